@@ -1,0 +1,20 @@
+#pragma once
+/// \file
+/// How a `bagflow` subcommand plugs into the CLI. Each command lives in apps/<name>_command.cc and exposes one
+/// Register function; main.cc calls them all. A command's callback returns its exit code through
+/// `CommandResult`; bad input is reported by throwing core::InputError (exit 2) and runtime failures by
+/// core::RuntimeError (exit 1); main.cc prints the message on stderr.
+
+#include <CLI/CLI.hpp>
+
+namespace bagflow::apps {
+
+struct CommandResult {
+  int exit_code = 0;
+};
+
+void RegisterValidateCommand(CLI::App& app, CommandResult& result);
+void RegisterExportSumoCommand(CLI::App& app, CommandResult& result);
+void RegisterReachCommand(CLI::App& app, CommandResult& result);
+
+}  // namespace bagflow::apps

@@ -1,0 +1,38 @@
+// The bagflow command-line tool (SPEC §9). Exit codes: 0 ok, 1 runtime failure, 2 bad input.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/command.h"
+#include "core/error.h"
+#include "core/log.h"
+
+int main(int argc, char** argv) {
+  using namespace bagflow;
+  CLI::App app{"bagflow: model-based control of DCV baggage handling systems, with SUMO co-simulation"};
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "log progress and decisions on stderr");
+  apps::CommandResult result;
+  apps::RegisterValidateCommand(app, result);
+  apps::RegisterExportSumoCommand(app, result);
+  apps::RegisterReachCommand(app, result);
+  app.parse_complete_callback([&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the parse error
+    return code == 0 ? 0 : 2;
+  } catch (const core::InputError& e) {
+    std::fprintf(stderr, "bagflow: error: %s\n", e.what());
+    return 2;
+  } catch (const core::RuntimeError& e) {
+    std::fprintf(stderr, "bagflow: failed: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bagflow: failed: %s\n", e.what());
+    return 1;
+  }
+  return result.exit_code;
+}

@@ -1,0 +1,32 @@
+# Third-party dependencies, all from Debian 12 packages (scripts/install-deps.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Graph is header-only
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+
+# SUMO: Debian's sumo 1.15 package ships libsumocpp.so and the headers but no CMake config, so we look for a
+# config first (newer SUMO builds install one) and otherwise define the same imported target ourselves.
+find_package(SUMO CONFIG QUIET PATHS /usr/share/sumo/cmake)
+if(NOT TARGET SUMO::libsumocpp)
+  find_library(SUMO_LIBSUMOCPP libsumocpp.so NAMES sumocpp REQUIRED)
+  find_path(SUMO_INCLUDE_DIR libsumo/Simulation.h REQUIRED)
+  add_library(SUMO::libsumocpp SHARED IMPORTED)
+  set_target_properties(SUMO::libsumocpp PROPERTIES
+    IMPORTED_LOCATION "${SUMO_LIBSUMOCPP}"
+    INTERFACE_INCLUDE_DIRECTORIES "${SUMO_INCLUDE_DIR}")
+endif()
+find_program(SUMO_NETCONVERT netconvert REQUIRED)
+find_program(SUMO_BINARY sumo)
+
+if(BAGFLOW_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(BAGFLOW_BUILD_BENCH)
+  find_package(benchmark QUIET)
+endif()

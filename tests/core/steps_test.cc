@@ -1,0 +1,42 @@
+#include "core/steps.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace bagflow::core {
+namespace {
+
+TEST(CeilSteps, SnapsNearIntegersBeforeRounding) {
+  // SPEC §3: 40 m / (√2 m/s · √2 s) is 20 steps, although 40 / (1.41421356 · 1.41421356) is 20.0000001.
+  const double v = 1.41421356, dt = 1.41421356;
+  const StepCount c = CeilSteps(40.0 / v, dt);
+  EXPECT_EQ(c.steps, 20);
+  EXPECT_FALSE(c.rounded);
+}
+
+TEST(CeilSteps, RoundsUpAndReports) {
+  const StepCount c = CeilSteps(1.6, 0.5);
+  EXPECT_EQ(c.steps, 4);
+  EXPECT_TRUE(c.rounded);
+  EXPECT_DOUBLE_EQ(c.exact, 3.2);
+}
+
+TEST(CeilSteps, NeverBelowTheFloor) {
+  EXPECT_EQ(CeilSteps(0.0, 0.5).steps, 1);
+  EXPECT_TRUE(CeilSteps(0.0, 0.5).rounded);
+  EXPECT_EQ(CeilSteps(0.5, 0.5).steps, 1);
+  EXPECT_FALSE(CeilSteps(0.5, 0.5).rounded);
+  EXPECT_EQ(CeilSteps(0.0, 0.5, 0).steps, 0);
+}
+
+TEST(NearestStep, WindowEdges) {
+  // ch3-single-od: window [56.5685, 98.9949) s at Δt = 1.41421356 s is steps 40–70.
+  EXPECT_EQ(NearestStep(56.5685, 1.41421356).steps, 40);
+  EXPECT_EQ(NearestStep(98.9949, 1.41421356).steps, 70);
+  EXPECT_EQ(NearestStep(30.0, 0.5).steps, 60);
+  EXPECT_FALSE(NearestStep(30.0, 0.5).rounded);
+}
+
+}  // namespace
+}  // namespace bagflow::core
