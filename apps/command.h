@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// How a `bagflow` subcommand plugs into the CLI. Each command lives in apps/<name>_command.cc and exposes one
-/// Register function; main.cc calls them all. A command's callback returns its exit code through
+/// How a `bagflow` subcommand plugs into the CLI. Each command lives in apps/<name>_command.cc and exposes
+/// one Register function; main.cc calls them all. A command's callback returns its exit code through
 /// `CommandResult`; bad input is reported by throwing core::InputError (exit 2) and runtime failures by
 /// core::RuntimeError (exit 1); main.cc prints the message on stderr.
 

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   apps::RegisterValidateCommand(app, result);
   apps::RegisterExportSumoCommand(app, result);
   apps::RegisterReachCommand(app, result);
-  app.parse_complete_callback([&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
+  app.parse_complete_callback(
+      [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,8 @@
 /// \file
 /// bagflow's three kinds of failure (STYLE.md "Errors"):
 ///  1. our own bug: BAGFLOW_ASSERT throws InternalError (always active; the checks are cheap);
-///  2. bad input at a public entry: InputError, whose message names the file, the entry, the value and the rule;
+///  2. bad input at a public entry: InputError, whose message names the file, the entry, the value and the
+///  rule;
 ///     the CLI maps it to exit code 2;
 ///  3. runtime failures that are not the input's fault (a child process that fails, an output directory that
 ///     cannot be written): RuntimeError, exit code 1.
@@ -49,16 +50,17 @@ template <typename... Args>
 std::string AssertMessage(fmt::format_string<Args...> format, Args&&... args) {
   return fmt::format(format, std::forward<Args>(args)...);
 }
-[[noreturn]] void AssertionFailed(const char* condition, const char* file, int line, const std::string& message);
+[[noreturn]] void AssertionFailed(const char* condition, const char* file, int line,
+                                  const std::string& message);
 }  // namespace internal
 
 }  // namespace bagflow::core
 
 /// Checks an internal invariant; on failure throws core::InternalError naming the condition and the place.
-#define BAGFLOW_ASSERT(condition, ...)                                                            \
-  do {                                                                                            \
-    if (!(condition)) {                                                                           \
-      ::bagflow::core::internal::AssertionFailed(#condition, __FILE__, __LINE__,                  \
-                                                 ::bagflow::core::internal::AssertMessage(__VA_ARGS__));  \
-    }                                                                                             \
+#define BAGFLOW_ASSERT(condition, ...)                                                                   \
+  do {                                                                                                   \
+    if (!(condition)) {                                                                                  \
+      ::bagflow::core::internal::AssertionFailed(#condition, __FILE__, __LINE__,                         \
+                                                 ::bagflow::core::internal::AssertMessage(__VA_ARGS__)); \
+    }                                                                                                    \
   } while (false)

@@ -35,16 +35,6 @@ StepCount CeilSteps(double time_s, double dt_s, int min_steps) {
   return result;
 }
 
-StepCount NearestStep(double time_s, double dt_s) {
-  BAGFLOW_ASSERT(dt_s > 0.0, "dt {} must be > 0", dt_s);
-  StepCount result;
-  result.exact = time_s / dt_s;
-  const double snapped = Snapped(result.exact);
-  result.rounded = std::isnan(snapped);
-  result.steps = static_cast<int>(std::isnan(snapped) ? std::round(result.exact) : snapped);
-  return result;
-}
-
 std::string FormatNumber(double value) { return fmt::format("{:g}", value); }
 
 }  // namespace bagflow::core

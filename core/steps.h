@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// Conversion of times to whole model steps (SPEC §3): a value within 1e-6 (relative) of an integer snaps to it,
-/// otherwise it is rounded up; the result is at least `min_steps`. Whether rounding happened is reported so that
-/// callers can tell the user (rounding is reported, never refused).
+/// Conversion of times to whole model steps (SPEC §3): a value within 1e-6 (relative) of an integer snaps to
+/// it, otherwise it is rounded up; the result is at least `min_steps`. Whether rounding happened is reported
+/// so that callers can tell the user (rounding is reported, never refused).
 
 #include <string>
 
@@ -12,17 +12,14 @@ namespace bagflow::core {
 inline constexpr double kStepSnapTolerance = 1e-6;
 
 struct StepCount {
-  int steps = 0;           ///< the whole number of steps used
-  double exact = 0.0;      ///< time / dt before rounding
-  bool rounded = false;    ///< true when `exact` was not (within tolerance) an integer, or was raised to the floor
+  int steps = 0;       ///< the whole number of steps used
+  double exact = 0.0;  ///< time / dt before rounding
+  bool rounded =
+      false;  ///< true when `exact` was not (within tolerance) an integer, or was raised to the floor
 };
 
 /// ⌈time_s / dt_s⌉ after snapping, at least `min_steps`. Preconditions: dt_s > 0, time_s ≥ 0.
 StepCount CeilSteps(double time_s, double dt_s, int min_steps = 1);
-
-/// A time in seconds as a whole step index, snapped first and rounded *to nearest* otherwise (used for window
-/// edges, where ⌈·⌉ and ⌊·⌋ would both be a choice; `rounded` says it happened).
-StepCount NearestStep(double time_s, double dt_s);
 
 /// Formats a double compactly for messages and tables ("15", "0.5", "1.41421").
 std::string FormatNumber(double value);

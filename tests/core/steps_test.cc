@@ -30,12 +30,12 @@ TEST(CeilSteps, NeverBelowTheFloor) {
   EXPECT_EQ(CeilSteps(0.0, 0.5, 0).steps, 0);
 }
 
-TEST(NearestStep, WindowEdges) {
-  // ch3-single-od: window [56.5685, 98.9949) s at Δt = 1.41421356 s is steps 40–70.
-  EXPECT_EQ(NearestStep(56.5685, 1.41421356).steps, 40);
-  EXPECT_EQ(NearestStep(98.9949, 1.41421356).steps, 70);
-  EXPECT_EQ(NearestStep(30.0, 0.5).steps, 60);
-  EXPECT_FALSE(NearestStep(30.0, 0.5).rounded);
+TEST(CeilSteps, WindowEdgesAsStepIndices) {
+  // ch3-single-od: window [56.5685, 98.9949) s at Δt = 1.41421356 s is steps 40–70 after snapping.
+  EXPECT_EQ(CeilSteps(56.5685, 1.41421356, 0).steps, 40);
+  EXPECT_EQ(CeilSteps(98.9949, 1.41421356, 0).steps, 70);
+  EXPECT_EQ(CeilSteps(30.0, 0.5, 0).steps, 60);
+  EXPECT_FALSE(CeilSteps(30.0, 0.5, 0).rounded);
 }
 
 }  // namespace

@@ -1,0 +1,440 @@
+// YAML → Scenario. Parsing only; the rules of SPEC §3 are checked in scenario_validation.cc.
+#include "network/scenario_loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+
+namespace bagflow::network {
+namespace {
+
+// A YAML map with the path that leads to it, for messages such as
+// "x.yaml: line 12: tracks[3] ('T3').length_m: 'abc' is not a number".
+class Section {
+ public:
+  // `node` may be absent (a section the file leaves out): then every key is absent. yaml-cpp's non-const
+  // operator[] inserts keys, so every lookup goes through the const Lookup().
+  Section(const YAML::Node& node, std::string path, const std::string& file)
+      : node_(node), present_(node.IsDefined() && !node.IsNull()), path_(std::move(path)), file_(file) {
+    if (present_ && !node_.IsMap()) Fail(path_, "must be a map of keys to values");
+  }
+  bool Has(const std::string& key) const {
+    return present_ && Lookup(key).IsDefined() && !Lookup(key).IsNull();
+  }
+  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  [[noreturn]] void Fail(const std::string& entry, const std::string& rule) const {
+    const int line = present_ ? node_.Mark().line + 1 : 0;
+    throw core::InputError(file_, line > 0 ? fmt::format("line {}: {}: {}", line, entry, rule)
+                                           : fmt::format("{}: {}", entry, rule));
+  }
+
+  // Every key must be one of `allowed`: typos are errors, not silently ignored.
+  void AllowOnly(std::initializer_list<const char*> allowed) const {
+    if (!present_) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      bool ok = false;
+      std::string list;
+      for (const char* a : allowed) {
+        ok = ok || key == a;
+        list += list.empty() ? a : std::string(", ") + a;
+      }
+      if (!ok) Fail(Path(key), fmt::format("unknown key; expected one of: {}", list));
+    }
+  }
+
+  template <typename T>
+  T Get(const std::string& key, T fallback) const {
+    return Has(key) ? Convert<T>(Lookup(key), key) : fallback;
+  }
+  template <typename T>
+  T Require(const std::string& key) const {
+    if (!Has(key)) Fail(Path(key), "is required");
+    return Convert<T>(Lookup(key), key);
+  }
+  template <typename T>
+  std::optional<T> Optional(const std::string& key) const {
+    if (!Has(key)) return std::nullopt;
+    return Convert<T>(Lookup(key), key);
+  }
+
+  Section Child(const std::string& key) const { return Section(Raw(key), Path(key), file_); }
+  /// The value under `key`, or an undefined node when absent.
+  YAML::Node Raw(const std::string& key) const {
+    return Has(key) ? Lookup(key) : YAML::Node(YAML::NodeType::Undefined);
+  }
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+
+  // A value given in either of two units (e.g. bags_per_s or bags_per_min); exactly one must be present
+  // unless `required` is false, in which case `fallback` (in the first unit) is returned.
+  double EitherUnit(const std::string& key_a, const std::string& key_b, double b_to_a, bool required,
+                    double fallback = 0.0) const {
+    if (Has(key_a) && Has(key_b))
+      Fail(Path(key_b), fmt::format("give either {} or {}, not both", key_a, key_b));
+    if (Has(key_a)) return Require<double>(key_a);
+    if (Has(key_b)) return Require<double>(key_b) * b_to_a;
+    if (required) Fail(Path(key_a), fmt::format("is required (or {})", key_b));
+    return fallback;
+  }
+
+ private:
+  template <typename T>
+  T Convert(const YAML::Node& value, const std::string& key) const {
+    try {
+      return value.as<T>();
+    } catch (const YAML::Exception&) {
+      const std::string text =
+          value.IsScalar() ? value.Scalar() : std::string("(a ") + (value.IsMap() ? "map" : "list") + ")";
+      Fail(Path(key), fmt::format("'{}' is not {}", text, TypeName<T>()));
+    }
+  }
+  template <typename T>
+  static const char* TypeName() {
+    if constexpr (std::is_same_v<T, double>) return "a number";
+    if constexpr (std::is_same_v<T, int>) return "an integer";
+    if constexpr (std::is_same_v<T, bool>) return "true or false";
+    return "a string";
+  }
+
+  const YAML::Node Lookup(const std::string& key) const {
+    const YAML::Node& node = node_;
+    return node[key];
+  }
+
+  YAML::Node node_;
+  bool present_ = false;
+  std::string path_;
+  const std::string& file_;
+};
+
+// Iterates a list of maps, naming each item by its id when it has one.
+template <typename F>
+void ForEachItem(const Section& parent, const std::string& key, F&& visit) {
+  const YAML::Node list = parent.Raw(key);
+  if (!list.IsDefined()) return;
+  if (!list.IsSequence()) parent.Fail(parent.Path(key), "must be a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    std::string name = fmt::format("{}[{}]", parent.Path(key), i);
+    if (list[i].IsMap() && list[i]["id"] && list[i]["id"].IsScalar()) {
+      name += fmt::format(" ('{}')", list[i]["id"].Scalar());
+    }
+    visit(Section(list[i], name, parent.file()));
+  }
+}
+
+View ParseView(const Section& root) {
+  const std::string v = root.Require<std::string>("view");
+  if (v == "node") return View::kNode;
+  if (v == "vertical") return View::kVertical;
+  if (v == "link") return View::kLink;
+  root.Fail("view", fmt::format("'{}' is not a view; expected node, vertical or link", v));
+}
+
+void ParseLayout(const Section& root, Scenario* s) {
+  ForEachItem(root, "junctions", [&](const Section& j) {
+    j.AllowOnly({"id", "x_m", "y_m"});
+    s->junctions.push_back(
+        {j.Require<std::string>("id"), j.Optional<double>("x_m"), j.Optional<double>("y_m")});
+  });
+  ForEachItem(root, "tracks", [&](const Section& t) {
+    t.AllowOnly({"id", "from", "to", "length_m", "speed_limit_mps", "capacity_carts", "successors"});
+    Track track;
+    track.id = t.Require<std::string>("id");
+    track.from = t.Require<std::string>("from");
+    track.to = t.Require<std::string>("to");
+    track.length_m = t.Require<double>("length_m");
+    track.speed_limit_mps = t.Optional<double>("speed_limit_mps");
+    if (t.Has("capacity_carts")) {
+      track.capacity_carts = t.Require<int>("capacity_carts");
+      track.capacity_given = true;
+    }
+    track.successors = t.Get<std::vector<std::string>>("successors", {});
+    s->tracks.push_back(track);
+  });
+}
+
+StationKind ParseStationKind(const Section& st) {
+  const std::string k = st.Require<std::string>("kind");
+  if (k == "loading") return StationKind::kLoading;
+  if (k == "unloading") return StationKind::kUnloading;
+  if (k == "storage") return StationKind::kStorage;
+  if (k == "depot") return StationKind::kDepot;
+  st.Fail(st.Path("kind"),
+          fmt::format("'{}' is not a station kind; expected loading, unloading, storage or depot", k));
+}
+
+void ParseStations(const Section& root, Scenario* s) {
+  ForEachItem(root, "stations", [&](const Section& st) {
+    Station station;
+    station.id = st.Require<std::string>("id");
+    station.kind = ParseStationKind(st);
+    // The names of the two virtual-link times depend on the kind (SPEC §4.1's table).
+    const char* in_key = "store_time_s";
+    const char* out_key = "release_time_s";
+    if (station.kind == StationKind::kLoading) {
+      in_key = "store_empty_time_s";
+      out_key = "load_time_s";
+    } else if (station.kind == StationKind::kUnloading) {
+      in_key = "unload_time_s";
+    }
+    st.AllowOnly({"id", "kind", "junction", "link", "origin_link", "source_link", "capacity_carts", in_key,
+                  out_key, "servers", "window_s"});
+    station.junction = st.Get<std::string>("junction", "");
+    station.link = st.Get<std::string>("link", "");
+    station.origin_link = st.Get<std::string>("origin_link", "");
+    station.source_link = st.Get<std::string>("source_link", "");
+    station.capacity_carts = st.Get<int>("capacity_carts", 0);
+    station.in_time_s = st.Get<double>(in_key, 0.0);
+    station.out_time_s = st.Get<double>(out_key, 0.0);
+    station.servers = st.Get<int>("servers", 1);
+    if (st.Has("window_s")) {
+      const auto w = st.Require<std::vector<double>>("window_s");
+      if (w.size() != 2) st.Fail(st.Path("window_s"), "must be [open, close] in seconds");
+      station.window = TimeWindow{w[0], w[1]};
+    }
+    s->stations.push_back(station);
+  });
+}
+
+void ParseCartsTimeSumo(const Section& root, Scenario* s) {
+  const Section c = root.Child("carts");
+  c.AllowOnly({"fleet", "initial", "length_m", "gap_m", "max_speed_mps", "accel_mps2", "decel_mps2",
+               "emergency_decel_mps2"});
+  Carts& carts = s->carts;
+  carts.fleet = c.Get<int>("fleet", 0);
+  carts.initial_by_station = c.Get<std::map<std::string, int>>("initial", {});
+  carts.length_m = c.Get<double>("length_m", carts.length_m);
+  carts.gap_m = c.Get<double>("gap_m", carts.gap_m);
+  carts.max_speed_mps = c.Get<double>("max_speed_mps", carts.max_speed_mps);
+  carts.accel_mps2 = c.Get<double>("accel_mps2", carts.accel_mps2);
+  carts.decel_mps2 = c.Get<double>("decel_mps2", carts.decel_mps2);
+  carts.emergency_decel_mps2 = c.Get<double>("emergency_decel_mps2", carts.emergency_decel_mps2);
+
+  const Section t = root.Child("time");
+  if (!root.Has("time")) root.Fail("time", "is required (dt_s and duration_s)");
+  t.AllowOnly({"dt_s", "duration_s", "sim_steps"});
+  s->time.dt_s = t.Require<double>("dt_s");
+  if (t.Has("duration_s") && t.Has("sim_steps"))
+    t.Fail(t.Path("sim_steps"), "give either duration_s or sim_steps");
+  s->time.duration_s =
+      t.Has("sim_steps") ? t.Require<int>("sim_steps") * s->time.dt_s : t.Require<double>("duration_s");
+
+  const Section u = root.Child("sumo");
+  u.AllowOnly({"step_s", "tau_s", "car_following", "sigma"});
+  s->sumo.step_s = u.Get<double>("step_s", s->sumo.step_s);
+  s->sumo.tau_s = u.Get<double>("tau_s", s->sumo.tau_s);
+  s->sumo.car_following = u.Get<std::string>("car_following", s->sumo.car_following);
+  s->sumo.sigma = u.Get<double>("sigma", s->sumo.sigma);
+}
+
+constexpr double kPerMinute = 1.0 / 60.0;
+
+RateSegment ParseSegment(const Section& seg) {
+  seg.AllowOnly({"start_s", "end_s", "bags_per_s", "bags_per_min"});
+  return {seg.Require<double>("start_s"), seg.Require<double>("end_s"),
+          seg.EitherUnit("bags_per_s", "bags_per_min", kPerMinute, true)};
+}
+
+void ParseDisturbance(const Section& d, DisturbanceSpec* dist) {
+  d.AllowOnly({"bound", "normalised_demand", "perturbation"});
+  ForEachItem(d, "bound", [&](const Section& b) {
+    b.AllowOnly({"from", "to", "bags_per_s", "bags_per_min"});
+    dist->bound_bags_per_s[{b.Require<std::string>("from"), b.Require<std::string>("to")}] =
+        b.EitherUnit("bags_per_s", "bags_per_min", kPerMinute, true);
+  });
+  dist->normalised_demand = d.Get<std::map<std::string, double>>("normalised_demand", {});
+  const Section p = d.Child("perturbation");
+  p.AllowOnly({"energy", "first_step", "end_step", "seed"});
+  dist->perturbation_energy = p.Optional<double>("energy");
+  dist->perturbation_first_step = p.Get<int>("first_step", 0);
+  dist->perturbation_end_step = p.Get<int>("end_step", 0);
+  dist->perturbation_seed = p.Get<int>("seed", 1);
+}
+
+void ParseDemand(const Section& root, Scenario* s) {
+  const Section d = root.Child("demand");
+  d.AllowOnly({"rates", "manifest", "initial_bags", "poisson", "disturbance"});
+  ForEachItem(d, "rates", [&](const Section& r) {
+    r.AllowOnly({"from", "to", "segments", "start_s", "end_s", "bags_per_s", "bags_per_min"});
+    OdDemand od{r.Require<std::string>("from"), r.Require<std::string>("to"), {}};
+    if (r.Has("segments")) {
+      if (r.Has("start_s") || r.Has("bags_per_s") || r.Has("bags_per_min")) {
+        r.Fail(r.Path("segments"), "give either segments or one start_s/end_s/rate, not both");
+      }
+      ForEachItem(r, "segments", [&](const Section& seg) { od.segments.push_back(ParseSegment(seg)); });
+    } else {
+      od.segments.push_back({r.Require<double>("start_s"), r.Require<double>("end_s"),
+                             r.EitherUnit("bags_per_s", "bags_per_min", kPerMinute, true)});
+    }
+    s->demand.nominal.push_back(od);
+  });
+  ForEachItem(d, "initial_bags", [&](const Section& b) {
+    b.AllowOnly({"from", "to", "bags"});
+    s->demand.initial_bags.push_back(
+        {b.Require<std::string>("from"), b.Require<std::string>("to"), b.Require<double>("bags")});
+  });
+  s->demand.poisson = d.Get<bool>("poisson", false);
+  if (d.Has("manifest")) {
+    const std::filesystem::path manifest = d.Require<std::string>("manifest");
+    const std::filesystem::path base = std::filesystem::path(s->source_path).parent_path();
+    s->demand.manifest_path = (manifest.is_absolute() ? manifest : base / manifest).string();
+    s->demand.manifest = LoadManifest(s->demand.manifest_path);
+  }
+  if (d.Has("disturbance")) ParseDisturbance(d.Child("disturbance"), &s->demand.disturbance);
+}
+
+void ParseController(const Section& root, Scenario* s) {
+  const Section c = root.Child("controller");
+  c.AllowOnly({"name", "horizon_steps", "ilp_iterations", "time_limit_s", "warm_start_from_previous",
+               "control_every_steps", "u_max_carts_per_s", "u_max_carts_per_min", "weights"});
+  ControllerSpec& spec = s->controller;
+  spec.name = c.Get<std::string>("name", spec.name);
+  spec.horizon_steps = c.Get<int>("horizon_steps", spec.horizon_steps);
+  spec.ilp_iterations = c.Get<int>("ilp_iterations", spec.ilp_iterations);
+  spec.time_limit_s = c.Get<double>("time_limit_s", spec.time_limit_s);
+  spec.warm_start_from_previous = c.Get<bool>("warm_start_from_previous", spec.warm_start_from_previous);
+  spec.control_every_steps = c.Get<int>("control_every_steps", spec.control_every_steps);
+  spec.u_max_carts_per_s =
+      c.EitherUnit("u_max_carts_per_s", "u_max_carts_per_min", kPerMinute, false, spec.u_max_carts_per_s);
+  const Section w = c.Child("weights");
+  if (s->view == View::kVertical) {
+    w.AllowOnly({"alpha1", "alpha2", "alpha3", "c1_flow", "c2_flow", "c_tw", "c_gamma"});
+    VerticalCostWeights& v = spec.vertical;
+    v.alpha1 = w.Get("alpha1", v.alpha1), v.alpha2 = w.Get("alpha2", v.alpha2),
+    v.alpha3 = w.Get("alpha3", v.alpha3);
+    v.c1_flow = w.Get("c1_flow", v.c1_flow), v.c2_flow = w.Get("c2_flow", v.c2_flow),
+    v.c_tw = w.Get("c_tw", v.c_tw);
+    v.c_gamma = w.Get("c_gamma", v.c_gamma);
+  } else {
+    w.AllowOnly({"alpha1", "alpha2", "s0", "s1", "n1", "n2", "r0", "m1", "m2", "t1"});
+    NodeCostWeights& n = spec.node;
+    n.alpha1 = w.Get("alpha1", n.alpha1), n.alpha2 = w.Get("alpha2", n.alpha2);
+    n.s0 = w.Get("s0", n.s0), n.s1 = w.Get("s1", n.s1), n.n1 = w.Get("n1", n.n1), n.n2 = w.Get("n2", n.n2);
+    n.r0 = w.Get("r0", n.r0), n.m1 = w.Get("m1", n.m1), n.m2 = w.Get("m2", n.m2), n.t1 = w.Get("t1", n.t1);
+  }
+}
+
+FaultKind ParseFaultKind(const Section& f) {
+  const std::string k = f.Require<std::string>("kind");
+  for (FaultKind kind : {FaultKind::kTrackClosure, FaultKind::kCapacityDrop, FaultKind::kStationOutage,
+                         FaultKind::kDemandSurge, FaultKind::kControllerBudget}) {
+    if (k == ToString(kind)) return kind;
+  }
+  f.Fail(f.Path("kind"), fmt::format("'{}' is not a fault kind; expected track_closure, capacity_drop, "
+                                     "station_outage, demand_surge or controller_budget",
+                                     k));
+}
+
+void ParsePlantAndFaults(const Section& root, Scenario* s) {
+  const Section p = root.Child("plant");
+  p.AllowOnly({"kind", "gridlock_s"});
+  s->plant.kind = p.Get<std::string>("kind", s->plant.kind);
+  s->plant.gridlock_s = p.Get<double>("gridlock_s", s->plant.gridlock_s);
+  ForEachItem(root, "faults", [&](const Section& f) {
+    f.AllowOnly({"kind", "target", "start_s", "end_s", "factor"});
+    s->faults.push_back({ParseFaultKind(f), f.Get<std::string>("target", ""), f.Require<double>("start_s"),
+                         f.Require<double>("end_s"), f.Get<double>("factor", 1.0)});
+  });
+}
+
+Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
+  if (!doc.IsDefined() || !doc.IsMap()) throw core::InputError(source, "a scenario file must be a YAML map");
+  const Section root(doc, "", source);
+  root.AllowOnly({"name", "description", "view", "time", "carts", "sumo", "junctions", "tracks", "stations",
+                  "demand", "controller", "plant", "faults"});
+  Scenario s;
+  s.source_path = source;
+  s.name = root.Get<std::string>("name", std::filesystem::path(source).stem().string());
+  s.description = root.Get<std::string>("description", "");
+  s.view = ParseView(root);
+  ParseLayout(root, &s);
+  ParseStations(root, &s);
+  ParseCartsTimeSumo(root, &s);
+  ParseDemand(root, &s);
+  ParseController(root, &s);
+  ParsePlantAndFaults(root, &s);
+  // Default capacity: the carts a track holds queued, ⌊length / (cart length + gap)⌋ (snapped like steps).
+  for (Track& t : s.tracks) {
+    if (!t.capacity_given && s.carts.SpaceM() > 0.0) {
+      const double exact = t.length_m / s.carts.SpaceM();
+      const double nearest = std::round(exact);
+      t.capacity_carts = static_cast<int>(
+          std::abs(exact - nearest) <= 1e-9 * std::max(1.0, exact) ? nearest : std::floor(exact));
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw core::InputError(source_name, fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, e.msg));
+  }
+  Scenario scenario = ParseScenario(doc, source_name);
+  ValidateScenario(scenario);
+  return scenario;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, "cannot open the scenario file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return LoadScenarioFromString(text.str(), path);
+}
+
+std::vector<ManifestBag> LoadManifest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, "cannot open the bag manifest");
+  std::vector<ManifestBag> bags;
+  std::string line;
+  int line_no = 0;
+  std::set<std::string> ids;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    if (line_no == 1 && !fields.empty() && fields[0] == "bag_id") continue;  // header
+    if (fields.size() != 4) {
+      throw core::InputError(path,
+                             fmt::format("line {}: expected 4 fields (bag_id,arrival_s,origin,destination), "
+                                         "found {}",
+                                         line_no, fields.size()));
+    }
+    ManifestBag bag{fields[0], 0.0, fields[2], fields[3]};
+    try {
+      std::size_t used = 0;
+      bag.arrival_s = std::stod(fields[1], &used);
+      if (used != fields[1].size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw core::InputError(path,
+                             fmt::format("line {}: arrival_s '{}' is not a number", line_no, fields[1]));
+    }
+    if (bag.arrival_s < 0) {
+      throw core::InputError(path, fmt::format("line {}: arrival_s {} must be >= 0", line_no, fields[1]));
+    }
+    if (!ids.insert(bag.id).second) {
+      throw core::InputError(path, fmt::format("line {}: bag id '{}' appears twice", line_no, bag.id));
+    }
+    bags.push_back(bag);
+  }
+  return bags;
+}
+
+}  // namespace bagflow::network

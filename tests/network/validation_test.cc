@@ -1,0 +1,169 @@
+// Every rule that rejects a scenario, with the message asserted (SPEC §3).
+#include <regex>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "network/scenario_loader.h"
+
+namespace bagflow::network {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A small valid node-view scenario: a two-track loop A⇄B with L at A and U at B.
+const char* kBase = R"(
+name: tiny
+view: node
+time: {dt_s: 0.5, duration_s: 10}
+carts: {fleet: 3, initial: {L: 2, U: 1}, length_m: 1.5, gap_m: 0.1, max_speed_mps: 10}
+junctions:
+  - {id: A}
+  - {id: B}
+tracks:
+  - {id: AB, from: A, to: B, length_m: 16}
+  - {id: BA, from: B, to: A, length_m: 16}
+stations:
+  - {id: L, kind: loading, junction: A, capacity_carts: 5, load_time_s: 0.5, store_empty_time_s: 0.5}
+  - {id: U, kind: unloading, junction: B, capacity_carts: 5, unload_time_s: 0.5, release_time_s: 0.5, window_s: [2, 8]}
+demand:
+  rates:
+    - {from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 4}
+)";
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the base scenario";
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadScenarioFromString(yaml, "bad.yaml");
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Validation, BaseScenarioIsValid) { EXPECT_NO_THROW(LoadScenarioFromString(kBase, "tiny.yaml")); }
+
+struct BadCase {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* message;
+};
+
+class RejectsBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(RejectsBadInput, NamesFileEntryValueAndRule) {
+  const BadCase& c = GetParam();
+  const std::string message = ErrorOf(Replace(kBase, c.from, c.to));
+  EXPECT_THAT(message, HasSubstr("bad.yaml: ")) << c.name;
+  EXPECT_THAT(message, HasSubstr(c.message)) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rules, RejectsBadInput,
+    ::testing::Values(
+        BadCase{"duplicate_junction", "  - {id: B}", "  - {id: A}", "junction id 'A' is defined twice"},
+        BadCase{"duplicate_track", "{id: BA,", "{id: AB,", "track id 'AB' is defined twice"},
+        BadCase{"unknown_to", "{id: AB, from: A, to: B,", "{id: AB, from: A, to: J99,",
+                "track 'AB': to-junction 'J99' is not defined"},
+        BadCase{"unknown_from", "{id: BA, from: B,", "{id: BA, from: Q,",
+                "track 'BA': from-junction 'Q' is not defined"},
+        BadCase{"negative_length", "to: B, length_m: 16", "to: B, length_m: -3",
+                "track 'AB': length_m -3 m must be > 0"},
+        BadCase{"too_short", "to: B, length_m: 16", "to: B, length_m: 1",
+                "track 'AB': length 1 m holds no cart"},
+        BadCase{"zero_speed", "max_speed_mps: 10}", "max_speed_mps: 0}",
+                "carts: max_speed_mps 0 m/s must be > 0"},
+        BadCase{"zero_dt", "dt_s: 0.5", "dt_s: 0", "time: dt_s 0 s must be > 0"},
+        BadCase{"zero_capacity", "{id: AB, from: A, to: B, length_m: 16}",
+                "{id: AB, from: A, to: B, length_m: 16, capacity_carts: 0}",
+                "track 'AB': capacity_carts 0 must be >= 1"},
+        BadCase{"successor_in_node_view", "{id: AB, from: A, to: B, length_m: 16}",
+                "{id: AB, from: A, to: B, length_m: 16, successors: [BA]}",
+                "successors are given only in the link view"},
+        BadCase{"window_reversed", "window_s: [2, 8]", "window_s: [8, 2]",
+                "window [8, 2) s must open before it closes"},
+        BadCase{"window_on_loading", "store_empty_time_s: 0.5}", "store_empty_time_s: 0.5, window_s: [1, 2]}",
+                "window_s is for unloading stations only"},
+        BadCase{"demand_unknown_station", "{from: L, to: U,", "{from: L, to: X,",
+                "demand: rates L→X: to 'X' is not an unloading station"},
+        BadCase{"demand_from_unloading", "{from: L, to: U,", "{from: U, to: U,",
+                "from 'U' is not a loading station"},
+        BadCase{"station_unknown_junction", "junction: B, capacity_carts: 5",
+                "junction: Z, capacity_carts: 5", "station 'U': junction 'Z' is not defined"},
+        BadCase{"fleet_mismatch", "fleet: 3", "fleet: 4", "initial carts sum to 3, but the fleet is 4"},
+        BadCase{"unknown_view", "view: node", "view: graph", "'graph' is not a view"},
+        BadCase{"not_a_number", "length_m: 16}", "length_m: sixteen}", "'sixteen' is not a number"},
+        BadCase{"unknown_key", "load_time_s: 0.5,", "lod_time_s: 0.5,", "lod_time_s: unknown key"},
+        BadCase{"unknown_kind", "kind: unloading", "kind: sorter", "'sorter' is not a station kind"},
+        BadCase{"sumo_step_above_tau", "name: tiny", "name: tiny\nsumo: {step_s: 0.2, tau_s: 0.1}",
+                "sumo: step_s 0.2 s must not exceed tau_s 0.1 s"},
+        BadCase{"segment_reversed", "start_s: 0, end_s: 4", "start_s: 4, end_s: 1",
+                "must start before it ends"},
+        BadCase{"no_return_path", "  - {id: BA, from: B, to: A, length_m: 16}", "",
+                "empty carts cannot return to loading station 'L'"},
+        BadCase{"bad_controller", "name: tiny", "name: tiny\ncontroller: {name: magic}",
+                "controller: name 'magic' is not a controller"},
+        BadCase{"bad_horizon", "name: tiny", "name: tiny\ncontroller: {horizon_steps: 0}",
+                "controller: horizon_steps 0 must be >= 1"},
+        BadCase{"bad_plant", "name: tiny", "name: tiny\nplant: {kind: real}",
+                "plant: kind 'real' must be sumo or flow"},
+        BadCase{"fault_target", "name: tiny",
+                "name: tiny\nfaults: [{kind: track_closure, target: ZZ, start_s: 1, end_s: 2}]",
+                "faults: track_closure on 'ZZ': target is not a track"},
+        BadCase{"missing_time", "time: {dt_s: 0.5, duration_s: 10}", "", "time: is required"}));
+
+TEST(Validation, InitialCartsOverStackCapacity) {
+  const std::string yaml = Replace(Replace(kBase, "initial: {L: 2, U: 1}", "initial: {L: 0, U: 3}"),
+                                   "capacity_carts: 5, unload", "capacity_carts: 2, unload");
+  EXPECT_THAT(ErrorOf(yaml), HasSubstr("carts: initial: station 'U': 3 carts exceed its capacity 2"));
+}
+
+TEST(Validation, JunctionOnNoPath) {
+  // C is reachable from A but leads nowhere: it lies on no path from a loading to an unloading station.
+  const std::string yaml = Replace(
+      Replace(kBase, "  - {id: B}", "  - {id: B}\n  - {id: C}"), "  - {id: BA, from: B, to: A, length_m: 16}",
+      "  - {id: BA, from: B, to: A, length_m: 16}\n  - {id: AC, from: A, to: C, length_m: 16}");
+  EXPECT_THAT(ErrorOf(yaml), HasSubstr("junction 'C' is on no path from a loading to an unloading station"));
+}
+
+TEST(Validation, UnreachableDemand) {
+  // Two separate loops: L at A⇄B, U at C⇄D: U cannot be reached from L.
+  const std::string yaml = Replace(
+      Replace(Replace(kBase, "  - {id: B}", "  - {id: B}\n  - {id: C}\n  - {id: D}"),
+              "  - {id: BA, from: B, to: A, length_m: 16}",
+              "  - {id: BA, from: B, to: A, length_m: 16}\n  - {id: CD, from: C, to: D, length_m: 16}\n"
+              "  - {id: DC, from: D, to: C, length_m: 16}"),
+      "junction: B, capacity_carts: 5", "junction: D, capacity_carts: 5");
+  EXPECT_THAT(ErrorOf(yaml), HasSubstr("unloading station 'U' cannot be reached from loading station 'L'"));
+}
+
+TEST(Validation, YamlSyntaxErrorNamesTheLine) {
+  EXPECT_THAT(ErrorOf("name: x\nview: [node\n"), HasSubstr("bad.yaml: line"));
+}
+
+TEST(Validation, MissingFile) {
+  try {
+    LoadScenario("/nonexistent/s.yaml");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/s.yaml: cannot open the scenario file"));
+  }
+}
+
+TEST(Validation, RatesInBagsPerMinute) {
+  const Scenario s = LoadScenarioFromString(Replace(kBase, "bags_per_s: 1,", "bags_per_min: 30,"), "x.yaml");
+  EXPECT_DOUBLE_EQ(s.demand.nominal[0].segments[0].bags_per_s, 0.5);
+  EXPECT_THAT(ErrorOf(Replace(kBase, "bags_per_s: 1,", "bags_per_s: 1, bags_per_min: 30,")),
+              HasSubstr("give either bags_per_s or bags_per_min, not both"));
+}
+
+}  // namespace
+}  // namespace bagflow::network
