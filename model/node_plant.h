@@ -1,0 +1,79 @@
+#pragma once
+/// \file
+/// The node model C2 stepped as a plant (SPEC §4.1): flows are realised as commanded where the carts are
+/// there and the room downstream allows; capacities are enforced physically, as SUMO does. A track accepts
+/// inflow only while its carts (queued and in transit) stay within capacity; a stack (or the EBS) only while
+/// its carts, those on its in-link and those on its out-link (which may come back) stay within capacity. What
+/// cannot move waits upstream: at a track's end it stays in the queue; at the end of a station's virtual
+/// out-link it returns to the stack it came from (a loaded cart back to the stack with its bag back in the
+/// bag queue). Carts and bags are conserved exactly.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/controller.h"
+#include "model/node_model.h"
+
+namespace bagflow::model {
+
+/// What happened during one plant step.
+struct NodeStepReport {
+  double blocked_carts = 0.0;  ///< held back because the link or stack entered had no room (KPI blocked_flow)
+  double unavailable_carts = 0.0;   ///< commanded beyond what was there or beyond u_max (not blocking)
+  Eigen::VectorXd realised_inputs;  ///< the flows that moved, carts/s, in the model's input order
+  Eigen::VectorXd delivered_bags;  ///< per destination: bags unloaded this step (zero for empty destinations)
+};
+
+class NodePlant {
+ public:
+  /// Starts from the scenario's initial carts and waiting bags. `model` must outlive the plant.
+  explicit NodePlant(const NodeModel& model);
+
+  int step() const { return step_; }
+  const Eigen::VectorXd& state() const { return x_; }
+  /// in_transit()[j][pair]: carts reaching the end of a LinkDest at step() + j.
+  const std::vector<Eigen::VectorXd>& in_transit() const { return transit_; }
+  Observation Observe() const;
+
+  /// Advances one step with inputs `u` (carts/s, model input order) and realised demand Q(k) (bags/s per
+  /// demand pair, nominal plus disturbance). Preconditions (internal errors otherwise): sizes match, entries
+  /// finite.
+  NodeStepReport Step(const Eigen::VectorXd& u, const Eigen::VectorXd& demand_bags_per_s);
+
+  /// Multiplies a track's capacity (faults: 0 closes it to inflow). Factor ≥ 0.
+  void SetTrackCapacityFactor(int link, double factor);
+
+  /// Carts in stacks, the EBS, track queues and in transit: equals the fleet at every step.
+  double CartsTotal() const;
+  /// Bags that have arrived (waiting at t = 0 plus demand so far).
+  double bags_arrived() const { return bags_arrived_; }
+  double bags_delivered() const { return bags_delivered_; }
+  /// Bags waiting at loading stations plus bags on loaded carts: bags_arrived − bags_delivered.
+  double BagsInSystem() const;
+  /// Carts on a track, queued and in transit.
+  double TrackCarts(int link) const;
+  /// Carts queued at a track's end, x_l = Σ_z x_{l,z}.
+  double TrackQueue(int link) const;
+
+ private:
+  std::vector<double> StartOfStepRoom() const;
+  void ReceiveAtStations(const Eigen::VectorXd& arrivals, NodeStepReport* report);
+  Eigen::VectorXd Requests(const Eigen::VectorXd& u, const Eigen::VectorXd& arrivals,
+                           const Eigen::VectorXd& demand_bags_per_s, NodeStepReport* report) const;
+  void Admit(const std::vector<double>& room, Eigen::VectorXd* amounts, NodeStepReport* report) const;
+  void Apply(const Eigen::VectorXd& admitted, const Eigen::VectorXd& arrivals, const std::vector<int>& delays,
+             const Eigen::VectorXd& demand_bags_per_s);
+  double StationOccupancy(int station) const;
+  int DemandPairOf(int station, int destination) const;
+
+  const NodeModel& model_;
+  int step_ = 0;
+  Eigen::VectorXd x_;
+  std::vector<Eigen::VectorXd> transit_;
+  std::vector<double> capacity_factor_;  ///< per link
+  double bags_arrived_ = 0.0;
+  double bags_delivered_ = 0.0;
+};
+
+}  // namespace bagflow::model

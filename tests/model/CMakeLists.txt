@@ -1,0 +1,2 @@
+file(GLOB MODEL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+bagflow_add_test(model_test SOURCES ${MODEL_TEST_SOURCES} LIBS bagflow_model)
