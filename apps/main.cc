@@ -17,7 +17,6 @@ int main(int argc, char** argv) {
   apps::CommandResult result;
   apps::RegisterValidateCommand(app, result);
   apps::RegisterExportSumoCommand(app, result);
-  apps::RegisterReachCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {

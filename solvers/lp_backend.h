@@ -41,6 +41,11 @@ enum class ModelStatus {
 std::string_view ToString(CallStatus status);
 std::string_view ToString(ModelStatus status);
 
+/// "" when [lower, upper] is a usable pair of bounds of `entry` (e.g. "LP column 3"), else the first rule
+/// broken, prefixed by `entry`: no NaN, lower < +kInfinity, upper > −kInfinity, lower ≤ upper
+/// ("LP column 3: lower bound 2 > upper bound 1").
+std::string ValidateBounds(std::string_view entry, double lower, double upper);
+
 /// The outcome of one solve. Vectors are empty unless the backend produced a point (optimal, or a limit hit
 /// with a current iterate).
 struct SolveResult {
@@ -50,13 +55,16 @@ struct SolveResult {
   int raw_secondary_status = 0;  ///< the backend's secondary status code, for logs
   std::string raw_message;       ///< backend-specific explanation, for logs
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< including the offset
-  Eigen::VectorXd primal;         ///< x, one per column
-  Eigen::VectorXd row_activity;   ///< A x, one per row
-  Eigen::VectorXd row_duals;      ///< dual values of the rows (sign convention of a minimisation)
-  Eigen::VectorXd reduced_costs;  ///< one per column
+  Eigen::VectorXd primal;                                       ///< x, one per column
+  Eigen::VectorXd row_activity;                                 ///< A x, one per row
+  /// Dual values of the rows in the sign convention of a minimisation: ∂objective/∂(active row bound) for a
+  /// minimisation; for a maximisation, the duals of the equivalent minimisation of −cᵀx. In either sense a
+  /// row at its lower bound has a dual ≥ 0 and a row at its upper bound a dual ≤ 0.
+  Eigen::VectorXd row_duals;
+  Eigen::VectorXd reduced_costs;  ///< one per column, c − Aᵀ·row_duals in the same (minimisation) convention
   int iterations = 0;             ///< simplex iterations of this solve
-  double solve_time_ms = 0.0;     ///< wall time of this solve
-  bool warm_started = false;      ///< true when the solve started from the previous basis
+  double solve_time_ms = 0.0;  ///< wall time of this solve
+  bool warm_started = false;   ///< true when the solve started from the previous basis
 
   bool ok() const { return call_status == CallStatus::kOk; }
   bool optimal() const { return ok() && model_status == ModelStatus::kOptimal; }
@@ -64,8 +72,8 @@ struct SolveResult {
 
 enum class Sense { kMinimise, kMaximise };
 
-/// A sparse LP. The nonzero pattern of `constraints` (explicitly stored zeros included) is the pattern on which
-/// LpBackend::SetCoefficient may later change values.
+/// A sparse LP. The nonzero pattern of `constraints` (explicitly stored zeros included) is the pattern on
+/// which LpBackend::SetCoefficient may later change values.
 struct LpProblem {
   Eigen::SparseMatrix<double, Eigen::ColMajor> constraints;  ///< A: rows × cols
   Eigen::VectorXd row_lower, row_upper;                      ///< one per row
@@ -80,12 +88,14 @@ struct LpProblem {
   std::string Validate() const;
 };
 
+/// kAutomatic lets the backend choose (Clp: initialSolve, with presolve, from scratch; the dual simplex from
+/// a basis).
 enum class LpAlgorithm { kDualSimplex, kPrimalSimplex, kAutomatic };
 
 struct LpSolveOptions {
-  int iteration_limit = 1'000'000;     ///< simplex iterations per solve
-  double time_limit_s = kInfinity;     ///< wall time per solve
-  bool warm_start = true;              ///< start from the previous basis when there is one
+  int iteration_limit = 1'000'000;  ///< simplex iterations per solve
+  double time_limit_s = kInfinity;  ///< wall time per solve
+  bool warm_start = true;           ///< start from the previous basis when there is one
   LpAlgorithm algorithm = LpAlgorithm::kDualSimplex;
   double primal_tolerance = 1e-9;
   double dual_tolerance = 1e-9;
@@ -106,20 +116,23 @@ class LpBackend {
   virtual int num_rows() const = 0;
   virtual int num_cols() const = 0;
 
-  /// Bounds of one column / of all columns. Throws core::InputError on an index out of range or lower > upper.
+  /// Bounds of one column / of all columns. Throws core::InputError on an index out of range or bounds that
+  /// ValidateBounds rejects (NaN, lower > upper, …).
   virtual void SetColumnBounds(int col, double lower, double upper) = 0;
   virtual void SetColumnBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) = 0;
-  /// Bounds (right-hand sides) of one row / of all rows.
+  /// Bounds (right-hand sides) of one row / of all rows; they throw like SetColumnBounds.
   virtual void SetRowBounds(int row, double lower, double upper) = 0;
   virtual void SetRowBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) = 0;
-  /// Objective coefficients.
+  /// Objective coefficients. Throws core::InputError on an index out of range or a cost that is not finite.
   virtual void SetCost(int col, double cost) = 0;
   virtual void SetCosts(const Eigen::VectorXd& cost) = 0;
   /// Changes A(row, col), which must be in the pattern given to Build (a stored zero counts); a zero written
   /// here stays in the pattern. Throws core::InputError for an entry outside the pattern.
   virtual void SetCoefficient(int row, int col, double value) = 0;
 
-  /// Solves from the previous basis when `options.warm_start` and one exists, else from scratch.
+  /// Solves from the previous basis when `options.warm_start` and one exists, else from scratch. Throws
+  /// core::InputError when `options.Validate()` fails; a failure inside the backend is reported as
+  /// CallStatus::kBackendError, never thrown.
   virtual SolveResult Solve(const LpSolveOptions& options = {}) = 0;
   /// Forgets the basis: the next solve is cold.
   virtual void ResetBasis() = 0;
