@@ -15,7 +15,7 @@
 
 #include "core/error.h"
 #include "core/steps.h"
-#include "sumo_bridge/process.h"
+#include "core/process.h"
 #include "sumo_bridge/xml.h"
 
 #ifndef BAGFLOW_NETCONVERT_PATH
@@ -460,7 +460,7 @@ std::string ConfigXml(const Scenario& scenario, const std::string& name) {
 // netconvert
 
 void RunNetconvert(const ExportOptions& options, const ExportResult& result) {
-  ProcessOptions process;
+  core::ProcessOptions process;
   process.argv = {options.netconvert_path.empty() ? BAGFLOW_NETCONVERT_PATH : options.netconvert_path,
                   "--node-files", result.nodes_path, "--edge-files", result.edges_path, "--connection-files",
                   result.connections_path, "--output-file", result.net_path, "--no-internal-links",
@@ -473,10 +473,10 @@ void RunNetconvert(const ExportOptions& options, const ExportResult& result) {
                   "--xml-validation", "never"};
   process.environment = {{"SUMO_HOME", options.sumo_home}};
   process.output_path = result.netconvert_log_path;
-  const ProcessResult ran = RunProcess(process);
+  const core::ProcessResult ran = core::RunProcess(process);
   if (!ran.ok()) {
     throw core::RuntimeError(fmt::format("netconvert failed with exit code {} (log '{}'):\n{}", ran.exit_code,
-                                         result.netconvert_log_path, FileTail(result.netconvert_log_path)));
+                                         result.netconvert_log_path, core::FileTail(result.netconvert_log_path)));
   }
 }
 

@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "network/scenario_loader.h"
-#include "test_paths.h"
+#include "tests/common/test_util.h"
 
 namespace bagflow::network {
 namespace {
 
-using bagflow::testing::ScenarioPath;
+using bagflow::test::ScenarioPath;
 
 class Ch2Graph : public ::testing::Test {
  protected:

@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include "test_paths.h"
+#include "tests/common/test_util.h"
 
 namespace bagflow::network {
 namespace {
 
-using bagflow::testing::ScenarioPath;
+using bagflow::test::ScenarioPath;
 
 double TotalBags(const Scenario& s) {
   double total = 0.0;

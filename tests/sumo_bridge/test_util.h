@@ -6,14 +6,13 @@
 #include "network/network_graph.h"
 #include "network/scenario.h"
 #include "sumo_bridge/export.h"
+#include "tests/common/test_util.h"
 
 namespace bagflow::sumo_bridge::testing {
 
-/// scenarios/<name>.yaml in the source tree.
-std::string ScenarioPath(const std::string& name);
-
-/// A fresh, empty directory for the running test: <build>/tests/sumo_bridge/out/<suite>.<test>.
-std::string FreshTempDir();
+using bagflow::test::FreshTempDir;
+using bagflow::test::ReadFile;
+using bagflow::test::ScenarioPath;
 
 /// Loads scenarios/<name>.yaml and builds its graph.
 struct Loaded {
@@ -24,8 +23,5 @@ Loaded Load(const std::string& name);
 
 /// Exports `loaded` into a FreshTempDir() with default options.
 ExportResult ExportToTemp(const Loaded& loaded);
-
-/// The whole text of a file ("" when missing).
-std::string ReadFile(const std::string& path);
 
 }  // namespace bagflow::sumo_bridge::testing

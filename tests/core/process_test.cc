@@ -1,4 +1,4 @@
-#include "sumo_bridge/process.h"
+#include "core/process.h"
 
 #include <filesystem>
 #include <fstream>
@@ -7,14 +7,14 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "tests/sumo_bridge/test_util.h"
+#include "tests/common/test_util.h"
 
-namespace bagflow::sumo_bridge {
+namespace bagflow::core {
 namespace {
 
-using testing::FreshTempDir;
+using bagflow::test::FreshTempDir;
 using ::testing::HasSubstr;
-using testing::ReadFile;
+using bagflow::test::ReadFile;
 
 ProcessOptions Command(std::vector<std::string> argv, std::string output_path = "",
                        std::vector<std::pair<std::string, std::string>> environment = {}) {
@@ -90,4 +90,4 @@ TEST(FileTail, KeepsTheLastWholeLines) {
 }
 
 }  // namespace
-}  // namespace bagflow::sumo_bridge
+}  // namespace bagflow::core

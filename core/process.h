@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-namespace bagflow::sumo_bridge {
+namespace bagflow::core {
 
 /// What to run and where its output goes.
 struct ProcessOptions {
@@ -40,4 +40,4 @@ ProcessResult RunProcess(const ProcessOptions& options);
 /// read. For error messages that quote a child's output.
 std::string FileTail(const std::string& path, std::size_t max_bytes = 2000);
 
-}  // namespace bagflow::sumo_bridge
+}  // namespace bagflow::core

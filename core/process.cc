@@ -1,4 +1,4 @@
-#include "sumo_bridge/process.h"
+#include "core/process.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -17,7 +17,7 @@
 
 extern char** environ;
 
-namespace bagflow::sumo_bridge {
+namespace bagflow::core {
 namespace {
 
 // The parent's environment with `overrides` replacing (or adding) their variables, as "NAME=value" strings.
@@ -148,4 +148,4 @@ std::string FileTail(const std::string& path, std::size_t max_bytes) {
   return text.substr(start);
 }
 
-}  // namespace bagflow::sumo_bridge
+}  // namespace bagflow::core

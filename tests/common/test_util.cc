@@ -1,0 +1,38 @@
+#include "tests/common/test_util.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace bagflow::test {
+
+std::string ScenarioPath(const std::string& name) {
+  return std::string(BAGFLOW_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+std::string SharedReferencePath(const std::string& file) {
+  return std::string(BAGFLOW_SOURCE_DIR) + "/../shared/reference/" + file;
+}
+
+std::string FreshTempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : name) {
+    if (c == '/') c = '_';  // parameterised tests
+  }
+  const std::filesystem::path dir = std::filesystem::path(BAGFLOW_BINARY_DIR) / "tests" / "out" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace bagflow::test

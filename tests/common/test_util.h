@@ -1,0 +1,22 @@
+#pragma once
+// Helpers shared by every test suite: paths into the source tree and the shared reference data, per-test
+// output directories in the build tree, whole-file reads.
+
+#include <string>
+
+namespace bagflow::test {
+
+/// scenarios/<name>.yaml in the source tree.
+std::string ScenarioPath(const std::string& name);
+
+/// ../shared/reference/<file> beside the project (as laid for developers and CI).
+std::string SharedReferencePath(const std::string& file);
+
+/// A fresh, empty directory for the running test: <build>/tests/out/<suite>.<test>. Nothing is left in /tmp,
+/// and the last run's files can be inspected.
+std::string FreshTempDir();
+
+/// The whole text of a file ("" when missing).
+std::string ReadFile(const std::string& path);
+
+}  // namespace bagflow::test
