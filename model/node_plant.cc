@@ -5,14 +5,13 @@
 #include <limits>
 
 #include "core/error.h"
+#include "model/node_occupancy.h"
 
 namespace bagflow::model {
 namespace {
 
 using network::LinkKind;
 using network::StationKind;
-
-constexpr double kInfiniteRoom = std::numeric_limits<double>::infinity();
 
 // Scales the entries `indices` of `amounts` down so that their sum is at most `limit`; returns what was cut.
 double CapSum(const std::vector<int>& indices, double limit, Eigen::VectorXd* amounts) {
@@ -48,6 +47,8 @@ NodePlant::NodePlant(const NodeModel& model) : model_(model) {
   transit_.assign(model.max_delay_steps() + 1,
                   Eigen::VectorXd::Zero(static_cast<int>(model.link_dests().size())));
   capacity_factor_.assign(model.graph().links().size(), 1.0);
+  closed_.assign(model.graph().links().size(), false);
+  outage_.assign(s.stations.size(), false);
 }
 
 Observation NodePlant::Observe() const {
@@ -65,39 +66,19 @@ void NodePlant::SetTrackCapacityFactor(int link, double factor) {
   capacity_factor_[link] = factor;
 }
 
-double NodePlant::TrackQueue(int link) const {
-  double q = 0.0;
-  for (const LinkDest& ld : model_.link_dests()) {
-    if (ld.link == link && ld.queue_state >= 0) q += x_[ld.queue_state];
-  }
-  return q;
+void NodePlant::SetTrackClosed(int link, bool closed) {
+  BAGFLOW_ASSERT(link >= 0 && link < static_cast<int>(closed_.size()));
+  closed_[link] = closed;
 }
 
-double NodePlant::TrackCarts(int link) const {
-  double carts = TrackQueue(link);
-  for (int p = 0; p < static_cast<int>(model_.link_dests().size()); ++p) {
-    if (model_.link_dests()[p].link != link) continue;
-    for (const Eigen::VectorXd& slot : transit_) carts += slot[p];
-  }
-  return carts;
+void NodePlant::SetStationOutage(int station, bool out) {
+  BAGFLOW_ASSERT(station >= 0 && station < static_cast<int>(outage_.size()));
+  outage_[station] = out;
 }
 
-// A stack's (or the EBS's) carts, plus those on its in-link and on its out-link (they may return).
-double NodePlant::StationOccupancy(int station) const {
-  double carts = 0.0;
-  for (int i = 0; i < static_cast<int>(model_.states().size()); ++i) {
-    const NodeState& st = model_.states()[i];
-    if (st.station == station && (st.kind == NodeStateKind::kStack || st.kind == NodeStateKind::kEbsQueue)) {
-      carts += x_[i];
-    }
-  }
-  for (int p = 0; p < static_cast<int>(model_.link_dests().size()); ++p) {
-    const network::Link& l = model_.graph().links()[model_.link_dests()[p].link];
-    if (l.kind == LinkKind::kTrack || l.station != station) continue;
-    for (const Eigen::VectorXd& slot : transit_) carts += slot[p];
-  }
-  return carts;
-}
+double NodePlant::TrackQueue(int link) const { return NodeOccupancy(model_, x_, transit_).Queue(link); }
+
+double NodePlant::TrackCarts(int link) const { return NodeOccupancy(model_, x_, transit_).Carts(link); }
 
 double NodePlant::CartsTotal() const {
   double carts = 0.0;
@@ -123,24 +104,6 @@ double NodePlant::BagsInSystem() const {
     for (const Eigen::VectorXd& slot : transit_) bags += slot[p];
   }
   return bags;
-}
-
-// Room per link at the start of the step: a track's capacity minus its carts; a station in-link's, its
-// stack's capacity minus the station's occupancy; out-links are entered from their own stack and always have
-// room.
-std::vector<double> NodePlant::StartOfStepRoom() const {
-  const network::Scenario& s = model_.scenario();
-  std::vector<double> room(model_.graph().links().size(), kInfiniteRoom);
-  for (int l = 0; l < static_cast<int>(room.size()); ++l) {
-    const network::Link& link = model_.graph().links()[l];
-    if (link.kind == LinkKind::kTrack) {
-      room[l] = link.capacity_carts * capacity_factor_[l] - TrackCarts(l);
-    } else if (link.kind == LinkKind::kStationIn) {
-      room[l] = s.stations[link.station].capacity_carts - StationOccupancy(link.station);
-    }
-    room[l] = std::max(0.0, room[l]);
-  }
-  return room;
 }
 
 // Carts arriving at the end of virtual in-links enter their stack ((2.5), (2.9)) or EBS queue (2.13); at an
@@ -210,6 +173,15 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
   }
   for (const auto& track_inputs : by_track) {
     if (!track_inputs.empty()) report->unavailable_carts += CapSum(track_inputs, u_max * dt, &r);
+  }
+  // Faults: a closed track's carts wait; a station out of service dispatches nothing.
+  for (int i = 0; i < r.size(); ++i) {
+    const NodeInput& in = inputs[i];
+    if ((in.kind == NodeInputKind::kDispatch && outage_[in.station]) ||
+        (in.kind == NodeInputKind::kRoute && closed_[in.from_link])) {
+      report->blocked_carts += r[i];
+      r[i] = 0.0;
+    }
   }
   return r;
 }
@@ -287,9 +259,16 @@ NodeStepReport NodePlant::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& 
   report.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(model_.graph().destinations().size()));
 
   // Room and travel times are fixed by the state at the start of the step.
-  const std::vector<double> room = StartOfStepRoom();
-  std::vector<int> delays(model_.graph().links().size());
-  for (int l = 0; l < static_cast<int>(delays.size()); ++l) delays[l] = model_.TravelSteps(l, TrackQueue(l));
+  const NodeOccupancy occupancy(model_, x_, transit_);
+  const int num_links = static_cast<int>(model_.graph().links().size());
+  std::vector<double> room(num_links);
+  std::vector<int> delays(num_links);
+  for (int l = 0; l < num_links; ++l) {
+    const network::Link& link = model_.graph().links()[l];
+    const bool out_of_service = closed_[l] || (link.kind == network::LinkKind::kStationIn && outage_[link.station]);
+    room[l] = out_of_service ? 0.0 : occupancy.Room(l, capacity_factor_[l]);
+    delays[l] = model_.TravelSteps(l, occupancy.Queue(l));
+  }
 
   const Eigen::VectorXd arrivals = transit_.front();
   ReceiveAtStations(arrivals, &report);

@@ -41,8 +41,12 @@ class NodePlant {
   /// finite.
   NodeStepReport Step(const Eigen::VectorXd& u, const Eigen::VectorXd& demand_bags_per_s);
 
-  /// Multiplies a track's capacity (faults: 0 closes it to inflow). Factor ≥ 0.
+  /// Multiplies a track's capacity (fault "capacity_drop"). Factor ≥ 0.
   void SetTrackCapacityFactor(int link, double factor);
+  /// Fault "track_closure": no inflow and no outflow (the carts on it wait).
+  void SetTrackClosed(int link, bool closed);
+  /// Fault "station_outage": the station neither dispatches nor accepts carts.
+  void SetStationOutage(int station, bool out);
 
   /// Carts in stacks, the EBS, track queues and in transit: equals the fleet at every step.
   double CartsTotal() const;
@@ -57,14 +61,12 @@ class NodePlant {
   double TrackQueue(int link) const;
 
  private:
-  std::vector<double> StartOfStepRoom() const;
   void ReceiveAtStations(const Eigen::VectorXd& arrivals, NodeStepReport* report);
   Eigen::VectorXd Requests(const Eigen::VectorXd& u, const Eigen::VectorXd& arrivals,
                            const Eigen::VectorXd& demand_bags_per_s, NodeStepReport* report) const;
   void Admit(const std::vector<double>& room, Eigen::VectorXd* amounts, NodeStepReport* report) const;
   void Apply(const Eigen::VectorXd& admitted, const Eigen::VectorXd& arrivals, const std::vector<int>& delays,
              const Eigen::VectorXd& demand_bags_per_s);
-  double StationOccupancy(int station) const;
   int DemandPairOf(int station, int destination) const;
 
   const NodeModel& model_;
@@ -72,6 +74,8 @@ class NodePlant {
   Eigen::VectorXd x_;
   std::vector<Eigen::VectorXd> transit_;
   std::vector<double> capacity_factor_;  ///< per link
+  std::vector<bool> closed_;             ///< per link
+  std::vector<bool> outage_;             ///< per station
   double bags_arrived_ = 0.0;
   double bags_delivered_ = 0.0;
 };

@@ -1,0 +1,191 @@
+#include "model/link_plant.h"
+
+#include <algorithm>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace bagflow::model {
+namespace {
+
+// The factor in [0, 1] that scales `requested` down to `available` (1 when it fits).
+double FitFactor(double available, double requested) {
+  if (requested <= available) return 1.0;
+  return std::max(0.0, available) / requested;
+}
+
+}  // namespace
+
+LinkPlant::LinkPlant(const LinkModel& model, LinkPlantOptions options) : model_(model), options_(options) {
+  if (const std::string error = options_.Validate(); !error.empty()) {
+    throw core::InputError("link plant options", error);
+  }
+  Reset();
+}
+
+void LinkPlant::Reset() {
+  xi_ = model_.Augment(model_.InitialState(), {});
+  waiting_ = Eigen::VectorXd::Zero(model_.num_disturbances());
+  step_ = 0;
+  delivered_ = 0.0;
+  arrived_ = 0.0;
+  // Initial bags beyond an origin link's capacity wait before it (SPEC §4.1).
+  const std::vector<double> occupancy = Occupancy();  // origin links: the initial bags on them
+  const std::vector<double> empty(occupancy.size(), 0.0);
+  for (int p = 0; p < model_.num_disturbances(); ++p) {
+    const int q = model_.DemandState(p);
+    const int o = model_.states()[q].link;
+    const double keep = FitFactor(RoomOf(o, empty), occupancy[o]);
+    arrived_ += xi_[q];
+    waiting_[p] = (1.0 - keep) * xi_[q];
+    xi_[q] *= keep;
+  }
+}
+
+double LinkPlant::InTransit(int input) const {
+  const int tau = model_.inputs()[input].delay_steps;
+  double flow = 0.0;
+  for (int lag = 1; lag <= tau; ++lag) flow += xi_[model_.DelayState(input, lag)];  // u(t−1) … u(t−τ)
+  return model_.dt_s() * flow;
+}
+
+std::vector<double> LinkPlant::Occupancy() const {
+  std::vector<double> occupancy(model_.graph().links().size(), 0.0);
+  for (int q = 0; q < model_.num_queue_states(); ++q) occupancy[model_.states()[q].link] += xi_[q];
+  for (int i = 0; i < model_.num_inputs(); ++i) occupancy[model_.inputs()[i].to_link] += InTransit(i);
+  return occupancy;
+}
+
+double LinkPlant::LinkOccupancy(int link) const { return Occupancy().at(link); }
+
+// Room for new entries, taken at the start of the step as a cell-transmission receiving function does.
+double LinkPlant::RoomOf(int link, const std::vector<double>& occupancy) const {
+  if (!options_.limit_link_occupancy) return std::numeric_limits<double>::infinity();
+  return model_.LinkCapacityCarts(link) - occupancy[link];
+}
+
+// Adds this step's bags to those waiting before the origin links and admits what fits (4.29); returns the
+// admitted bags per disturbance entry.
+Eigen::VectorXd LinkPlant::AdmitDemand(const Eigen::VectorXd& omega, const std::vector<double>& occupancy) {
+  const double dt = model_.dt_s();
+  waiting_ += dt * omega;
+  arrived_ += dt * omega.sum();
+  std::vector<double> waiting_at(occupancy.size(), 0.0);
+  for (int p = 0; p < model_.num_disturbances(); ++p) {
+    waiting_at[model_.states()[model_.DemandState(p)].link] += waiting_[p];
+  }
+  Eigen::VectorXd admitted(model_.num_disturbances());
+  for (int p = 0; p < model_.num_disturbances(); ++p) {
+    const int o = model_.states()[model_.DemandState(p)].link;
+    admitted[p] = waiting_[p] * FitFactor(RoomOf(o, occupancy), waiting_at[o]);
+  }
+  waiting_ -= admitted;
+  return admitted;
+}
+
+// Commanded flows clipped to what each queue holds this step: x + arrivals + admitted bags, so that
+// x(t+1) ≥ 0; a route out of an origin link also needs its empty cart from the source link (4.34).
+Eigen::VectorXd LinkPlant::Sendable(const Eigen::VectorXd& admitted, const Eigen::VectorXd& u) const {
+  const double dt = model_.dt_s();
+  const int n = model_.num_queue_states();
+  Eigen::VectorXd supply = xi_.head(n);
+  Eigen::VectorXd requested = Eigen::VectorXd::Zero(n);
+  for (int p = 0; p < model_.num_disturbances(); ++p) supply[model_.DemandState(p)] += admitted[p];
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    const LinkInput& in = model_.inputs()[i];
+    supply[in.to_state] += dt * xi_[model_.DelayState(i, in.delay_steps)];  // u(t − t_y) arrives now
+    requested[in.from_state] += dt * u[i];
+    if (in.empty_state >= 0) requested[in.empty_state] += dt * u[i];
+  }
+  Eigen::VectorXd sendable(model_.num_inputs());
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    const LinkInput& in = model_.inputs()[i];
+    double factor = FitFactor(supply[in.from_state], requested[in.from_state]);
+    if (in.empty_state >= 0)
+      factor = std::min(factor, FitFactor(supply[in.empty_state], requested[in.empty_state]));
+    sendable[i] = u[i] * factor;
+  }
+  return sendable;
+}
+
+// Sendable flows held back where the receiving link (queued + in transit) would exceed its capacity.
+Eigen::VectorXd LinkPlant::Admissible(const Eigen::VectorXd& sendable,
+                                      const std::vector<double>& occupancy) const {
+  std::vector<double> claim(occupancy.size(), 0.0);
+  for (int i = 0; i < model_.num_inputs(); ++i)
+    claim[model_.inputs()[i].to_link] += model_.dt_s() * sendable[i];
+  Eigen::VectorXd applied(model_.num_inputs());
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    const int y = model_.inputs()[i].to_link;
+    applied[i] = sendable[i] * FitFactor(RoomOf(y, occupancy), claim[y]);
+  }
+  return applied;
+}
+
+LinkStepResult LinkPlant::Step(const Eigen::VectorXd& omega, const Eigen::VectorXd& commanded) {
+  BAGFLOW_ASSERT(omega.size() == model_.num_disturbances(), "omega has {} entries, expected {}", omega.size(),
+                 model_.num_disturbances());
+  BAGFLOW_ASSERT(commanded.size() == model_.num_inputs(), "{} inputs commanded, expected {}",
+                 commanded.size(), model_.num_inputs());
+  BAGFLOW_ASSERT(omega.allFinite() && commanded.allFinite() && (omega.array() >= 0.0).all());
+  const double dt = model_.dt_s();
+  const Eigen::VectorXd u = commanded.cwiseMax(0.0);
+  const std::vector<double> occupancy = Occupancy();
+  LinkStepResult result;
+  const Eigen::VectorXd admitted = AdmitDemand(omega, occupancy);
+  const Eigen::VectorXd sendable = Sendable(admitted, u);
+  result.applied = Admissible(sendable, occupancy);
+  result.admitted_demand = admitted / dt;
+  result.clipped_carts = dt * (u - sendable).sum();
+  result.blocked_carts = dt * (sendable - result.applied).sum();
+  result.blocked_bags = waiting_.sum();
+  result.delivered_bags = Eigen::VectorXd::Zero(model_.graph().destinations().size());
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    const LinkInput& in = model_.inputs()[i];
+    if (in.kind == LinkInputKind::kUnload) result.delivered_bags[in.destination] += dt * result.applied[i];
+  }
+  delivered_ += result.delivered_bags.sum();
+  xi_ = model_.AugmentedNext(xi_, result.admitted_demand, result.applied);  // (4.52a) with what was applied
+  ++step_;
+  return result;
+}
+
+LinkBalance LinkPlant::Balance() const {
+  LinkBalance b;
+  b.fleet_carts = model_.fleet_carts();
+  for (int q = 0; q < model_.num_queue_states(); ++q) {
+    const LinkStateKind kind = model_.states()[q].kind;
+    if (q == model_.cds_state()) {
+      b.cds_carts += xi_[q];
+    } else if (kind == LinkStateKind::kEmpty) {
+      b.source_carts += xi_[q];
+    } else if (kind == LinkStateKind::kLoaded) {
+      b.loaded_carts += xi_[q];
+    } else {
+      b.origin_bags += xi_[q];
+    }
+  }
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    const double carts = InTransit(i);
+    b.in_transit_carts += carts;
+    if (model_.inputs()[i].kind == LinkInputKind::kRoute) b.loaded_in_transit_carts += carts;
+  }
+  b.arrived_bags = arrived_;
+  b.waiting_bags = waiting_.sum();
+  b.delivered_bags = delivered_;
+  return b;
+}
+
+Observation LinkPlant::Observe() const {
+  Observation obs;
+  obs.view = network::View::kLink;
+  obs.step = step_;
+  obs.time_s = step_ * model_.dt_s();
+  obs.state = Queues();
+  obs.past_inputs = model_.PastInputs(xi_);
+  return obs;
+}
+
+}  // namespace bagflow::model
