@@ -14,7 +14,9 @@ struct CommandResult {
 };
 
 void RegisterValidateCommand(CLI::App& app, CommandResult& result);
+void RegisterRunCommand(CLI::App& app, CommandResult& result);
 void RegisterExportSumoCommand(CLI::App& app, CommandResult& result);
 void RegisterReachCommand(CLI::App& app, CommandResult& result);
+void RegisterReportCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

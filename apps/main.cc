@@ -15,8 +15,11 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "log progress and decisions on stderr");
   apps::CommandResult result;
+  apps::RegisterRunCommand(app, result);
   apps::RegisterValidateCommand(app, result);
   apps::RegisterExportSumoCommand(app, result);
+  apps::RegisterReachCommand(app, result);
+  apps::RegisterReportCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {

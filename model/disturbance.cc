@@ -14,11 +14,12 @@ namespace {
 const std::vector<std::string> kTableScenarios = {"I", "II", "III", "IV", "V", "VI", "VII"};
 
 // I–VII (SPEC §10.3).
-DisturbanceSequence TableScenario(const network::Scenario& s, const DemandIndex& index, const std::string& name,
-                                  int num_steps) {
+DisturbanceSequence TableScenario(const network::Scenario& s, const DemandIndex& index,
+                                  const std::string& name, int num_steps) {
   const double dt = s.time.dt_s;
   const int number = static_cast<int>(std::find(kTableScenarios.begin(), kTableScenarios.end(), name) -
-                                      kTableScenarios.begin()) + 1;
+                                      kTableScenarios.begin()) +
+                     1;
   std::mt19937_64 rng(number);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Eigen::VectorXd bound = Eigen::VectorXd::Zero(index.size());
@@ -97,8 +98,8 @@ DisturbanceSequence MakeDisturbance(const network::Scenario& scenario, const Dem
   const std::vector<std::string> available = AvailableDisturbances(scenario);
   if (std::find(available.begin(), available.end(), name) == available.end()) {
     throw core::InputError(scenario.source_path,
-                           fmt::format("disturbance '{}' is not defined for scenario '{}'; available: {}", name,
-                                       scenario.name, fmt::join(available, ", ")));
+                           fmt::format("disturbance '{}' is not defined for scenario '{}'; available: {}",
+                                       name, scenario.name, fmt::join(available, ", ")));
   }
   if (name == "nominal") return DisturbanceSequence{};
   if (name == "perturbed") return Perturbed(scenario, index, num_steps);

@@ -5,7 +5,8 @@
 ///  - "I" … "VII" (SPEC §10.3, Table 4.61): per pair and step while the pair's nominal demand is on, ω drawn
 ///    uniform in [0, ω_M]; a factor s found by bisection so that Σ min(s·ω, ω_M)·Δt is the scenario's target
 ///    (normalised demand − 1) × nominal total; the seed is the scenario number (I = 1 … VII = 7).
-///  - "perturbed" (SPEC §10.2): d̃ ~ U(0, 1) per step on the perturbation's steps, at the origin of every pair,
+///  - "perturbed" (SPEC §10.2): d̃ ~ U(0, 1) per step on the perturbation's steps, at the origin of every
+///  pair,
 ///    scaled so that Σ d̃² equals the stated energy; its seed is the scenario's.
 
 #include <string>
@@ -26,12 +27,12 @@ struct DisturbanceSequence {
   Eigen::VectorXd At(int step, int num_pairs) const;
 };
 
-/// The names the scenario supports: "nominal", plus I–VII when it has bounds and targets, plus "perturbed" when
-/// it has a perturbation.
+/// The names the scenario supports: "nominal", plus I–VII when it has bounds and targets, plus "perturbed"
+/// when it has a perturbation.
 std::vector<std::string> AvailableDisturbances(const network::Scenario& scenario);
 
-/// Builds the named sequence over `num_steps` steps. Throws core::InputError naming the scenario, the value and
-/// the names available when `name` is not one of them.
+/// Builds the named sequence over `num_steps` steps. Throws core::InputError naming the scenario, the value
+/// and the names available when `name` is not one of them.
 DisturbanceSequence MakeDisturbance(const network::Scenario& scenario, const DemandIndex& index,
                                     const std::string& name, int num_steps);
 

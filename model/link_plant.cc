@@ -12,7 +12,7 @@ namespace {
 
 // The factor in [0, 1] that scales `requested` down to `available` (1 when it fits).
 double FitFactor(double available, double requested) {
-  if (requested <= available) return 1.0;
+  if (requested <= 0.0 || requested <= available) return 1.0;
   return std::max(0.0, available) / requested;
 }
 
@@ -22,6 +22,9 @@ LinkPlant::LinkPlant(const LinkModel& model, LinkPlantOptions options) : model_(
   if (const std::string error = options_.Validate(); !error.empty()) {
     throw core::InputError("link plant options", error);
   }
+  capacity_factor_.assign(model.graph().links().size(), 1.0);
+  closed_.assign(model.graph().links().size(), false);
+  outage_.assign(model.scenario().stations.size(), false);
   Reset();
 }
 
@@ -51,19 +54,28 @@ double LinkPlant::InTransit(int input) const {
   return model_.dt_s() * flow;
 }
 
-std::vector<double> LinkPlant::Occupancy() const {
-  std::vector<double> occupancy(model_.graph().links().size(), 0.0);
-  for (int q = 0; q < model_.num_queue_states(); ++q) occupancy[model_.states()[q].link] += xi_[q];
-  for (int i = 0; i < model_.num_inputs(); ++i) occupancy[model_.inputs()[i].to_link] += InTransit(i);
+std::vector<double> LinkOccupancyOf(const LinkModel& model, const Observation& observation) {
+  std::vector<double> occupancy(model.graph().links().size(), 0.0);
+  for (int q = 0; q < model.num_queue_states(); ++q)
+    occupancy[model.states()[q].link] += observation.state[q];
+  for (int i = 0; i < model.num_inputs(); ++i) {
+    double flow = 0.0;  // u(t−1) … u(t−τ) are on their way into the link
+    for (int lag = 1; lag <= model.inputs()[i].delay_steps; ++lag)
+      flow += observation.past_inputs[lag - 1][i];
+    occupancy[model.inputs()[i].to_link] += model.dt_s() * flow;
+  }
   return occupancy;
 }
+
+std::vector<double> LinkPlant::Occupancy() const { return LinkOccupancyOf(model_, Observe()); }
 
 double LinkPlant::LinkOccupancy(int link) const { return Occupancy().at(link); }
 
 // Room for new entries, taken at the start of the step as a cell-transmission receiving function does.
 double LinkPlant::RoomOf(int link, const std::vector<double>& occupancy) const {
+  if (closed_[link]) return 0.0;
   if (!options_.limit_link_occupancy) return std::numeric_limits<double>::infinity();
-  return model_.LinkCapacityCarts(link) - occupancy[link];
+  return model_.LinkCapacityCarts(link) * capacity_factor_[link] - occupancy[link];
 }
 
 // Adds this step's bags to those waiting before the origin links and admits what fits (4.29); returns the
@@ -137,9 +149,12 @@ LinkStepResult LinkPlant::Step(const Eigen::VectorXd& omega, const Eigen::Vector
   const Eigen::VectorXd admitted = AdmitDemand(omega, occupancy);
   const Eigen::VectorXd sendable = Sendable(admitted, u);
   result.applied = Admissible(sendable, occupancy);
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    if (Held(i)) result.applied[i] = 0.0;
+  }
   result.admitted_demand = admitted / dt;
   result.clipped_carts = dt * (u - sendable).sum();
-  result.blocked_carts = dt * (sendable - result.applied).sum();
+  result.blocked_carts = dt * (sendable - result.applied).sum();  // includes what faults held
   result.blocked_bags = waiting_.sum();
   result.delivered_bags = Eigen::VectorXd::Zero(model_.graph().destinations().size());
   for (int i = 0; i < model_.num_inputs(); ++i) {
@@ -150,6 +165,32 @@ LinkStepResult LinkPlant::Step(const Eigen::VectorXd& omega, const Eigen::Vector
   xi_ = model_.AugmentedNext(xi_, result.admitted_demand, result.applied);  // (4.52a) with what was applied
   ++step_;
   return result;
+}
+
+void LinkPlant::SetLinkCapacityFactor(int link, double factor) {
+  BAGFLOW_ASSERT(factor >= 0.0 && link >= 0 && link < static_cast<int>(capacity_factor_.size()));
+  capacity_factor_[link] = factor;
+}
+
+void LinkPlant::SetLinkClosed(int link, bool closed) {
+  BAGFLOW_ASSERT(link >= 0 && link < static_cast<int>(closed_.size()));
+  closed_[link] = closed;
+}
+
+void LinkPlant::SetStationOutage(int station, bool out) {
+  BAGFLOW_ASSERT(station >= 0 && station < static_cast<int>(outage_.size()));
+  outage_[station] = out;
+}
+
+// Faults that hold an input back: its link is closed, or its station is out of service.
+bool LinkPlant::Held(int i) const {
+  const LinkInput& in = model_.inputs()[i];
+  if (in.kind == LinkInputKind::kRoute && closed_[in.from_link]) return true;
+  const network::Link& from = model_.graph().links()[in.from_link];
+  const bool station_link = from.role == network::LinkRole::kOrigin ||
+                            from.role == network::LinkRole::kDestination ||
+                            from.role == network::LinkRole::kDepot;
+  return station_link && from.station >= 0 && outage_[from.station];
 }
 
 LinkBalance LinkPlant::Balance() const {

@@ -58,6 +58,10 @@ struct LinkBalance {
   }
 };
 
+/// Carts on each link (bags on origin links), queued and in transit, as seen in an observation (queues x and
+/// past inputs); index by NetworkGraph link. The plant counts room the same way.
+std::vector<double> LinkOccupancyOf(const LinkModel& model, const Observation& observation);
+
 class LinkPlant {
  public:
   /// Throws core::InputError when the options are invalid.
@@ -81,6 +85,14 @@ class LinkPlant {
   /// The controller's view: the queues x and the applied inputs u(k−1 … k−d).
   Observation Observe() const;
 
+  /// Faults (SPEC §8) by link index: capacity × factor (≥ 0); a closed link takes no inflow and its carts
+  /// wait.
+  void SetLinkCapacityFactor(int link, double factor);
+  void SetLinkClosed(int link, bool closed);
+  /// Station outage: a loading station loads nothing (no flow leaves its origin link), an unloading station
+  /// unloads nothing, the depot dispatches nothing.
+  void SetStationOutage(int station, bool out);
+
  private:
   std::vector<double> Occupancy() const;
   double RoomOf(int link, const std::vector<double>& occupancy) const;
@@ -88,11 +100,15 @@ class LinkPlant {
   Eigen::VectorXd Sendable(const Eigen::VectorXd& admitted, const Eigen::VectorXd& u) const;
   Eigen::VectorXd Admissible(const Eigen::VectorXd& sendable, const std::vector<double>& occupancy) const;
   double InTransit(int input) const;
+  bool Held(int input) const;
 
   const LinkModel& model_;
   LinkPlantOptions options_;
   Eigen::VectorXd xi_;
   Eigen::VectorXd waiting_;
+  std::vector<double> capacity_factor_;  ///< per link
+  std::vector<bool> closed_;             ///< per link
+  std::vector<bool> outage_;             ///< per station
   int step_ = 0;
   double arrived_ = 0.0;
   double delivered_ = 0.0;

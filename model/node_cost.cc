@@ -88,7 +88,8 @@ Eigen::VectorXd NodeCost::InputWeights(int k) const {
     const bool loaded = graph.destinations()[in.destination].cart_class == CartClass::kLoaded;
     if (in.kind == NodeInputKind::kDispatch) {
       const StationKind kind = stations[in.station].kind;
-      if (kind == StationKind::kLoading) w[i] = w_.alpha1 * Cf(k, node_of_station_[in.station], in.destination);
+      if (kind == StationKind::kLoading)
+        w[i] = w_.alpha1 * Cf(k, node_of_station_[in.station], in.destination);
       if (kind == StationKind::kStorage) w[i] = w_.alpha1 * CfEbsOut(k, in.destination);  // (2.22)
       continue;
     }
@@ -101,7 +102,8 @@ Eigen::VectorXd NodeCost::InputWeights(int k) const {
     const network::Link& to = graph.links()[in.to_link];
     if (to.kind != LinkKind::kStationIn) continue;
     const int arrival = k + to.delay_steps;  // weighted when the flow reaches the stack
-    if (stations[to.station].kind == StationKind::kStorage) w[i] += w_.alpha1 * CfEbsIn(arrival, in.destination);
+    if (stations[to.station].kind == StationKind::kStorage)
+      w[i] += w_.alpha1 * CfEbsIn(arrival, in.destination);
     if (stations[to.station].kind == StationKind::kUnloading) {
       w[i] += w_.alpha1 * CfUnloading(arrival, in.destination);  // (2.23)
     }

@@ -18,7 +18,8 @@ NodeOccupancy::NodeOccupancy(const NodeModel& model, const Eigen::VectorXd& stat
   }
   for (int i = 0; i < static_cast<int>(model.states().size()); ++i) {
     const NodeState& st = model.states()[i];
-    if (st.kind == NodeStateKind::kStack || st.kind == NodeStateKind::kEbsQueue) station_[st.station] += state[i];
+    if (st.kind == NodeStateKind::kStack || st.kind == NodeStateKind::kEbsQueue)
+      station_[st.station] += state[i];
   }
   for (int l = 0; l < static_cast<int>(links.size()); ++l) {
     if (links[l].kind != network::LinkKind::kTrack) station_[links[l].station] += transit_[l];

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// Where the carts of a node-model state are: per link (queued at its end, in transit on it) and per station
-/// (its stack or EBS queues plus the carts on its virtual links). Shared by the plant and the controllers so that
-/// both count room the same way (docs/flow-models-node.md).
+/// (its stack or EBS queues plus the carts on its virtual links). Shared by the plant and the controllers so
+/// that both count room the same way (docs/flow-models-node.md).
 
 #include <limits>
 #include <vector>
@@ -18,7 +18,8 @@ inline constexpr double kUnlimitedRoom = std::numeric_limits<double>::infinity()
 class NodeOccupancy {
  public:
   /// `in_transit[j][pair]`: carts reaching the end of a LinkDest at the current step + j.
-  NodeOccupancy(const NodeModel& model, const Eigen::VectorXd& state, const std::vector<Eigen::VectorXd>& in_transit);
+  NodeOccupancy(const NodeModel& model, const Eigen::VectorXd& state,
+                const std::vector<Eigen::VectorXd>& in_transit);
 
   /// x_l = Σ_z x_{l,z}: carts queued at the end of a track (0 for virtual links).
   double Queue(int link) const { return queue_[link]; }

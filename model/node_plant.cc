@@ -265,7 +265,8 @@ NodeStepReport NodePlant::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& 
   std::vector<int> delays(num_links);
   for (int l = 0; l < num_links; ++l) {
     const network::Link& link = model_.graph().links()[l];
-    const bool out_of_service = closed_[l] || (link.kind == network::LinkKind::kStationIn && outage_[link.station]);
+    const bool out_of_service =
+        closed_[l] || (link.kind == network::LinkKind::kStationIn && outage_[link.station]);
     room[l] = out_of_service ? 0.0 : occupancy.Room(l, capacity_factor_[l]);
     delays[l] = model_.TravelSteps(l, occupancy.Queue(l));
   }

@@ -99,5 +99,34 @@ TEST(Cli, UnwritableOutputIsARuntimeFailure) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
 }
 
+TEST(Cli, RunOnTheFlowPlantPrintsKpisAndWritesTheRunDirectory) {
+  const std::string dir = TestDir() + "/run";
+  const CliRun r = Cli({"run", test::ScenarioPath("ch2-integrated"), "--plant", "flow", "--controller",
+                        "static", "--out", dir, "--no-plots"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("bags_total               95"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/timeseries.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/controller.csv"));
+}
+
+TEST(Cli, RunRejectsBadArgumentsWithExitCode2) {
+  const std::string ch2 = test::ScenarioPath("ch2-integrated");
+  EXPECT_EQ(Cli({"run", ch2, "--plant", "water"}).exit_code, 2);
+  EXPECT_EQ(Cli({"run", ch2, "--plant", "flow", "--controller", "magic"}).exit_code, 2);
+  EXPECT_EQ(Cli({"run", ch2, "--plant", "flow", "--seed", "-3"}).exit_code, 2);
+  EXPECT_EQ(Cli({"run", ch2, "--plant", "flow", "--disturbance", "IX"}).exit_code, 2);
+  EXPECT_EQ(Cli({"run", ch2, "--plant", "flow", "--horizon", "x"}).exit_code, 2);
+  const CliRun vertical = Cli({"run", test::ScenarioPath("ch3-single-od"), "--controller", "soa"});
+  EXPECT_EQ(vertical.exit_code, 2);
+  EXPECT_THAT(vertical.output, HasSubstr("not available for the vertical view"));
+}
+
+TEST(Cli, ReportNeedsARunDirectory) {
+  const CliRun r = Cli({"report", TestDir()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("summary.json"));
+}
+
 }  // namespace
 }  // namespace bagflow

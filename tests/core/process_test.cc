@@ -13,8 +13,8 @@ namespace bagflow::core {
 namespace {
 
 using bagflow::test::FreshTempDir;
-using ::testing::HasSubstr;
 using bagflow::test::ReadFile;
+using ::testing::HasSubstr;
 
 ProcessOptions Command(std::vector<std::string> argv, std::string output_path = "",
                        std::vector<std::pair<std::string, std::string>> environment = {}) {

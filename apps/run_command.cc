@@ -1,0 +1,52 @@
+// `bagflow run [SCENARIO] [--plant sumo|flow] [--controller …] [--out DIR] [--seed N]` (SPEC §9).
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "apps/command.h"
+#include "co_sim/run.h"
+#include "network/scenario_loader.h"
+
+namespace bagflow::apps {
+
+void RegisterRunCommand(CLI::App& app, CommandResult& result) {
+  auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
+  struct Args {
+    std::string scenario = "scenarios/ch2-integrated.yaml";
+    co_sim::RunRequest request;
+    int horizon = 0, iterations = 0;
+    bool no_plots = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (default: the reference ch2-integrated)");
+  cmd->add_option("--plant", args->request.plant, "sumo or flow (default: the scenario's plant)");
+  cmd->add_option("--controller", args->request.controller, "controller name (default: the scenario's)");
+  cmd->add_option("--out", args->request.out_dir,
+                  "run directory (default: runs/<scenario>-<plant>-<controller>)");
+  cmd->add_option("--seed", args->request.seed, "seed of every random draw of the run")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--disturbance", args->request.disturbance,
+                  "nominal, I … VII, perturbed (as the scenario has)");
+  cmd->add_option("--horizon", args->horizon, "prediction horizon N_p in steps (MPCs)");
+  cmd->add_option("--ilp-iterations", args->iterations, "LP solves per step (ILP-MPC)");
+  cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
+  cmd->callback([args, &result] {
+    co_sim::RunRequest request = args->request;
+    if (args->horizon != 0) request.horizon_steps = args->horizon;
+    if (args->iterations != 0) request.ilp_iterations = args->iterations;
+    request.plots = !args->no_plots;
+    request.progress = isatty(fileno(stderr)) != 0;
+    const network::Scenario scenario = network::LoadScenario(args->scenario);
+    std::string dir;
+    const co_sim::RunResult run = co_sim::RunScenario(scenario, request, &dir);
+    fmt::print("{}run directory: {}\n", co_sim::KpiTable(run), dir);
+    std::fflush(stdout);
+    result.exit_code = 0;
+  });
+}
+
+}  // namespace bagflow::apps

@@ -1,0 +1,8 @@
+add_library(bagflow_co_sim
+  run_result.cc outputs.cc plots.cc
+  # engine sources (lead)
+  engine.cc link_flow_plant.cc node_flow_plant.cc run.cc
+)
+bagflow_target_defaults(bagflow_co_sim)
+target_link_libraries(bagflow_co_sim PUBLIC bagflow_mpc bagflow_model bagflow_sumo_bridge bagflow_network bagflow_core
+                                            nlohmann_json::nlohmann_json fmt::fmt)

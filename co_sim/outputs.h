@@ -1,0 +1,59 @@
+#pragma once
+/// \file
+/// The run directory (SPEC §9, docs/outputs.md): writing a RunResult as summary.json, timeseries.csv and
+/// controller.csv, and reading them back (for `bagflow report` and for tests). The plots are made from the
+/// written files by co_sim/plots.h. The CSV building blocks (RFC 4180 quoting, the number format) are public
+/// so that every CSV bagflow writes (compare.csv, …) looks the same.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "co_sim/run_result.h"
+
+namespace bagflow::co_sim {
+
+/// The files of a run directory.
+inline constexpr char kSummaryFile[] = "summary.json";
+inline constexpr char kTimeSeriesFile[] = "timeseries.csv";
+inline constexpr char kControllerFile[] = "controller.csv";
+
+/// Writes timeseries.csv, controller.csv and, last, summary.json into `dir`, creating it (and its parents)
+/// when missing and replacing files of the same names. summary.json is written last so that its presence
+/// marks a complete run directory. Throws core::RuntimeError naming the path when the directory or a file
+/// cannot be written. Preconditions (core::InternalError otherwise): every time-series row has one value per
+/// column, destination ids are unique and non-empty, and the summary's numbers are finite (JSON has no NaN).
+void WriteRunDirectory(const RunResult& result, const std::string& dir);
+
+/// Reads a run directory written by WriteRunDirectory back into a RunResult. Throws core::InputError naming
+/// the file and the entry when `dir` is not a directory, has no summary.json, or a file is missing or
+/// malformed. A per-destination window that summary.json does not give reads as NaN.
+RunResult ReadRunDirectory(const std::string& dir);
+
+/// The text of summary.json: pretty-printed JSON ending in a newline, keys in SPEC §9's order,
+/// per_destination in the order of `result.per_destination` (scenario order), nullopt written as null.
+std::string SummaryJson(const RunResult& result);
+/// Parses summary.json text into the summary part of a RunResult (timeseries and controller_log stay empty).
+/// `where` names the source in error messages. Unknown keys are ignored (validation is the schema's job).
+RunResult ParseSummaryJson(const std::string& text, const std::string& where);
+
+/// The text of timeseries.csv: the header row, then one row per time step.
+std::string TimeSeriesCsv(const TimeSeries& series);
+TimeSeries ParseTimeSeriesCsv(const std::string& text, const std::string& where);
+
+/// The text of controller.csv: "step,t_s,solve_ms,status,objective,iterations,fallback", fallback as 0/1.
+std::string ControllerCsv(const std::vector<ControllerRecord>& log);
+std::vector<ControllerRecord> ParseControllerCsv(const std::string& text, const std::string& where);
+
+/// A number as bagflow's CSV files write it: 10 significant digits, shortest form, "C" locale always
+/// (fmt "{:.10g}": 0.1 → "0.1", 1e-12 → "1e-12", 12 → "12"); NaN as "" (an empty field).
+std::string CsvNumber(double value);
+/// `field` as a CSV field (RFC 4180): verbatim, or in double quotes with inner quotes doubled when it holds a
+/// comma, a double quote, CR or LF.
+std::string CsvField(std::string_view field);
+/// The records of an RFC 4180 text as fields. Quoted fields may hold commas, doubled quotes and line breaks;
+/// lines may end in LF or CRLF; a final line break is optional. Throws core::InputError naming `where` and
+/// the line on an unterminated quote or text after a closing quote.
+std::vector<std::vector<std::string>> ParseCsv(std::string_view text, const std::string& where);
+
+}  // namespace bagflow::co_sim

@@ -1,0 +1,202 @@
+#include "co_sim/run.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "co_sim/costs.h"
+#include "co_sim/engine.h"
+#include "co_sim/link_flow_plant.h"
+#include "co_sim/node_flow_plant.h"
+#include "co_sim/outputs.h"
+#include "co_sim/plots.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/steps.h"
+#include "model/disturbance.h"
+#include "model/link_model.h"
+#include "model/node_model.h"
+#include "mpc/link_heuristics.h"
+#include "mpc/node_heuristics.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+using network::View;
+
+// The pieces of one run, kept alive together.
+struct Assembly {
+  std::unique_ptr<model::NodeModel> node_model;
+  std::unique_ptr<model::LinkModel> link_model;
+  std::unique_ptr<Plant> plant;
+  std::unique_ptr<model::Controller> controller;
+  std::unique_ptr<model::Controller> fallback;
+  std::unique_ptr<StageCost> cost;
+  std::optional<int> horizon;
+  std::optional<int> ilp_iterations;
+};
+
+std::unique_ptr<model::Controller> NodeController(const std::string& name, const model::NodeModel& m) {
+  if (name == "soa") return std::make_unique<mpc::NodeSoaController>(m);
+  if (name == "static") return std::make_unique<mpc::NodeStaticController>(m);
+  return nullptr;
+}
+
+void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
+                  Assembly* a) {
+  a->node_model = std::make_unique<model::NodeModel>(model::NodeModel::Build(s, g));
+  a->plant = std::make_unique<NodeFlowPlant>(*a->node_model);
+  a->controller = NodeController(controller, *a->node_model);
+  a->fallback = NodeController("soa", *a->node_model);
+  a->cost = std::make_unique<NodeStageCost>(*a->node_model);
+}
+
+std::unique_ptr<model::Controller> LinkController(const std::string& name, const model::LinkModel& m) {
+  if (name == "soa") return std::make_unique<mpc::LinkSoaController>(m);
+  if (name == "static") return std::make_unique<mpc::LinkStaticController>(m);
+  return nullptr;
+}
+
+void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
+                  Assembly* a) {
+  a->link_model = std::make_unique<model::LinkModel>(model::LinkModel::Build(s, g));
+  a->plant = std::make_unique<LinkFlowPlant>(*a->link_model);
+  a->controller = LinkController(controller, *a->link_model);
+  a->fallback = LinkController("soa", *a->link_model);
+  a->cost = std::make_unique<LinkStageCost>(*a->link_model);
+}
+
+std::string DefaultRunDir(const network::Scenario& s, const std::string& plant, const std::string& controller,
+                          const std::string& disturbance) {
+  std::string dir = fmt::format("runs/{}-{}-{}", s.name, plant, controller);
+  if (disturbance != "nominal") dir += "-" + disturbance;
+  return dir;
+}
+
+}  // namespace
+
+std::string RunRequest::Validate() const {
+  if (!plant.empty() && plant != "flow" && plant != "sumo") {
+    return fmt::format("--plant '{}' must be flow or sumo", plant);
+  }
+  if (horizon_steps && *horizon_steps < 1) return fmt::format("--horizon {} must be >= 1", *horizon_steps);
+  if (ilp_iterations && *ilp_iterations < 1)
+    return fmt::format("--ilp-iterations {} must be >= 1", *ilp_iterations);
+  return "";
+}
+
+std::vector<std::string> ControllersForView(View view) {
+  switch (view) {
+    case View::kNode:
+      return {"soa", "static"};
+    case View::kLink:
+      return {"soa", "static"};
+    case View::kVertical:
+      return {};
+  }
+  return {};
+}
+
+RunResult RunScenario(const network::Scenario& scenario, const RunRequest& request, std::string* run_dir) {
+  if (const std::string error = request.Validate(); !error.empty())
+    throw core::InputError("bagflow run", error);
+  const std::string plant = request.plant.empty() ? scenario.plant.kind : request.plant;
+  const std::string controller = request.controller.empty() ? scenario.controller.name : request.controller;
+  const std::vector<std::string> available = ControllersForView(scenario.view);
+  if (std::find(available.begin(), available.end(), controller) == available.end()) {
+    throw core::InputError(
+        scenario.source_path,
+        fmt::format("controller '{}' is not available for the {} view of scenario '{}' "
+                    "(available: {})",
+                    controller, ToString(scenario.view), scenario.name,
+                    available.empty() ? "none yet" : fmt::format("{}", fmt::join(available, ", "))));
+  }
+  if (plant == "sumo") {
+    throw core::InputError(scenario.source_path, "the SUMO plant is not implemented yet; use --plant flow");
+  }
+  const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
+  const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
+  Assembly a;
+  if (scenario.view == View::kNode) AssembleNode(scenario, graph, controller, &a);
+  if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, &a);
+  BAGFLOW_ASSERT(a.plant && a.controller, "controller '{}' was listed but not assembled", controller);
+
+  EngineOptions options;
+  options.seed = request.seed;
+  options.horizon_steps = a.horizon.value_or(1);
+  options.progress = request.progress;
+  const int num_steps = core::CeilSteps(scenario.time.duration_s, scenario.time.dt_s, 0).steps;
+  options.disturbance = model::MakeDisturbance(scenario, demand, request.disturbance, num_steps);
+  EngineParts parts{&scenario,          &graph,           &demand,     a.plant.get(),
+                    a.controller.get(), a.fallback.get(), a.cost.get()};
+  RunResult result = RunEngine(parts, options);
+
+  result.scenario = scenario.name;
+  result.plant = plant;
+  result.controller = controller;
+  result.options.view = ToString(scenario.view);
+  result.options.dt_s = scenario.time.dt_s;
+  result.options.horizon = a.horizon;
+  result.options.ilp_iterations = a.ilp_iterations;
+  result.options.disturbance = request.disturbance;
+  result.options.duration_s = scenario.time.duration_s;
+  result.options.control_every_steps = scenario.controller.control_every_steps;
+
+  const std::string dir = request.out_dir.empty()
+                              ? DefaultRunDir(scenario, plant, controller, request.disturbance)
+                              : request.out_dir;
+  WriteRunDirectory(result, dir);
+  if (request.plots) {
+    try {
+      MakePlots(dir);
+    } catch (const core::RuntimeError& e) {
+      core::Log(core::LogLevel::kWarning, "plots not drawn: {}", e.what());  // the run itself is kept
+    }
+  }
+  if (run_dir != nullptr) *run_dir = dir;
+  return result;
+}
+
+std::string KpiTable(const RunResult& r) {
+  const Kpi& k = r.kpi;
+  std::string t = fmt::format("{} on the {} plant with {} (seed {}, disturbance {})\n", r.scenario, r.plant,
+                              r.controller, r.seed, r.options.disturbance);
+  auto line = [&](const char* name, const std::string& value) {
+    t += fmt::format("  {:<24} {}\n", name, value);
+  };
+  auto num = [](double v) { return fmt::format("{:.6g}", v); };
+  auto opt = [&](const std::optional<double>& v) { return v ? num(*v) : std::string("null"); };
+  line("bags_total", num(k.bags_total));
+  line("bags_delivered", num(k.bags_delivered));
+  line("bags_on_time", fmt::format("{} ({:.1f} %)", num(k.bags_on_time), 100.0 * k.on_time_share));
+  line("bags_early", num(k.bags_early));
+  line("bags_late", num(k.bags_late));
+  line("bags_undelivered", num(k.bags_undelivered));
+  line("loss_share", fmt::format("{:.4f}", k.loss_share));
+  line("closed_loop_cost", opt(k.closed_loop_cost));
+  line("cart_km loaded / empty", fmt::format("{} / {}", num(k.cart_km_loaded), num(k.cart_km_empty)));
+  line("peak_ebs", num(k.peak_ebs));
+  line("peak_link_queue", num(k.peak_link_queue));
+  line("blocked_flow", num(k.blocked_flow));
+  line("capacity_violations", std::to_string(k.capacity_violations));
+  line("fleet_violations", std::to_string(k.fleet_violations));
+  line("fallbacks", std::to_string(k.fallbacks));
+  line("throughput_bags_per_h", num(k.throughput_bags_per_h));
+  if (k.controller_ms) {
+    line("controller_ms", fmt::format("min {:.3g} / median {:.3g} / mean {:.3g} / p95 {:.3g} / max {:.3g}",
+                                      k.controller_ms->min, k.controller_ms->median, k.controller_ms->mean,
+                                      k.controller_ms->p95, k.controller_ms->max));
+  }
+  line("gridlock", k.gridlock ? fmt::format("yes, at {} s: {}", *k.gridlock_t_s, *k.gridlock_where) : "no");
+  t += "  per destination            total   on time   early    late  undelivered  on-time share\n";
+  for (const DestinationKpi& d : r.per_destination) {
+    t += fmt::format("    {:<22} {:>7.4g} {:>9.4g} {:>7.4g} {:>7.4g} {:>12.4g} {:>10.1f} %\n", d.id,
+                     d.bags_total, d.bags_on_time, d.bags_early, d.bags_late, d.bags_undelivered,
+                     100.0 * d.on_time_share);
+  }
+  return t;
+}
+
+}  // namespace bagflow::co_sim

@@ -1,0 +1,39 @@
+#pragma once
+/// \file
+/// One closed-loop run from a scenario file: builds the view's model, plant and controller, runs the engine
+/// and writes the run directory (SPEC §9). `bagflow run` is a thin layer over RunScenario.
+
+#include <optional>
+#include <string>
+
+#include "co_sim/run_result.h"
+#include "network/scenario.h"
+
+namespace bagflow::co_sim {
+
+struct RunRequest {
+  std::string plant;       ///< "flow" or "sumo"; "" = the scenario's plant section
+  std::string controller;  ///< "" = the scenario's controller section
+  std::string out_dir;     ///< "" = runs/<scenario>-<plant>-<controller>
+  int seed = 1;
+  std::string disturbance = "nominal";
+  std::optional<int> horizon_steps;   ///< overrides the scenario's N_p
+  std::optional<int> ilp_iterations;  ///< overrides the scenario's LP solves per step
+  bool plots = true;
+  bool progress = false;
+  /// "" when valid, else the first rule broken, with the value.
+  std::string Validate() const;
+};
+
+/// Controllers available in a view (for messages and `bagflow run --help`).
+std::vector<std::string> ControllersForView(network::View view);
+
+/// Runs `scenario` as requested and writes the run directory (when `out_dir` is not empty after defaults).
+/// Throws core::InputError for a controller or plant the scenario's view does not have (naming what it has),
+/// core::RuntimeError when the outputs cannot be written.
+RunResult RunScenario(const network::Scenario& scenario, const RunRequest& request, std::string* run_dir);
+
+/// The KPI table printed by `bagflow run`.
+std::string KpiTable(const RunResult& result);
+
+}  // namespace bagflow::co_sim

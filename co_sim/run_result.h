@@ -1,0 +1,107 @@
+#pragma once
+/// \file
+/// Everything a closed-loop run produces (SPEC §9), as data: the summary (scenario, plant, controller, seed,
+/// options, KPIs, per-destination counts), the per-step time series and the controller log. The engine fills
+/// it; co_sim/outputs.h writes it into a run directory (summary.json, timeseries.csv, controller.csv, plots).
+/// docs/outputs.md is the public contract of those files.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bagflow::co_sim {
+
+/// Order statistics of a sample (controller time per step, bag system time).
+struct Stats {
+  double min = 0.0, median = 0.0, mean = 0.0, p95 = 0.0, max = 0.0;
+};
+/// min / median / mean / p95 / max of `values`; nullopt when empty. p95 by nearest rank.
+std::optional<Stats> ComputeStats(std::vector<double> values);
+
+struct DestinationKpi {
+  std::string id;  ///< the unloading station's id as in the scenario
+  double bags_total = 0.0;
+  double bags_on_time = 0.0;
+  double bags_early = 0.0;
+  double bags_late = 0.0;
+  double bags_undelivered = 0.0;
+  double on_time_share = 0.0;  ///< of bags_total; 0 when no bags
+  double window_open_s = 0.0;  ///< the station's window, for reports (an extension of SPEC §9)
+  double window_close_s = 0.0;
+};
+
+/// The `kpi` object of summary.json. Keys that do not apply are null (nullopt), never absent.
+struct Kpi {
+  double bags_total = 0.0;
+  double bags_delivered = 0.0;
+  double bags_on_time = 0.0;
+  double bags_early = 0.0;
+  double bags_late = 0.0;
+  double bags_undelivered = 0.0;
+  double on_time_share = 0.0;
+  double loss_share = 0.0;  ///< (late + undelivered) / total
+  std::optional<double> closed_loop_cost;
+  double cart_km_loaded = 0.0;
+  double cart_km_empty = 0.0;
+  double peak_ebs = 0.0;         ///< max over time of carts stored in all EBS
+  double peak_link_queue = 0.0;  ///< max over tracks and time of carts on one track
+  int capacity_violations = 0;   ///< track-steps above capacity + 1e-9
+  double blocked_flow = 0.0;     ///< carts held back by blocking, summed over the run
+  int fleet_violations = 0;
+  std::optional<int> teleports;  ///< SUMO plant only
+  std::optional<int> collisions;
+  std::optional<int> route_changes_refused;
+  int fallbacks = 0;
+  double throughput_bags_per_h = 0.0;
+  std::optional<Stats> system_time_s;  ///< SUMO plant only
+  std::optional<Stats> controller_ms;
+  bool gridlock = false;
+  std::optional<double> gridlock_t_s;
+  std::optional<std::string> gridlock_where;
+};
+
+/// The `options` object of summary.json.
+struct RunOptionsEcho {
+  std::string view;
+  double dt_s = 0.0;
+  std::optional<int> horizon;         ///< null for controllers without a horizon
+  std::optional<int> ilp_iterations;  ///< null unless the controller iterates LPs
+  std::string disturbance = "nominal";
+  std::optional<double> sumo_step_s;  ///< null on the flow plant
+  double duration_s = 0.0;
+  int control_every_steps = 1;
+};
+
+/// Per-step records. Column names follow docs/outputs.md: "step", "t_s", then "bag[<loading station>]",
+/// "stack[<station>]", "ebs[<station>]", "inflow[<unloading station>]" (bags/s delivered during the step),
+/// "track[<track id>]" (carts on the track), "blocked", "cost".
+struct TimeSeries {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+/// One line of controller.csv.
+struct ControllerRecord {
+  int step = 0;
+  double t_s = 0.0;
+  double solve_ms = 0.0;
+  std::string status;
+  double objective = 0.0;  ///< NaN when none (written as an empty field)
+  int iterations = 0;
+  bool fallback = false;
+};
+
+struct RunResult {
+  std::string scenario;
+  std::string plant;       ///< "flow" or "sumo"
+  std::string controller;  ///< its name as on the command line
+  int seed = 0;
+  RunOptionsEcho options;
+  Kpi kpi;
+  std::vector<DestinationKpi> per_destination;  ///< in scenario order
+  TimeSeries timeseries;
+  std::vector<ControllerRecord> controller_log;
+};
+
+}  // namespace bagflow::co_sim
