@@ -1,0 +1,13 @@
+#pragma once
+/// \file
+/// Every bench file's Register function; RegisterAll calls them in order.
+
+#include "bench/bench.h"
+
+namespace bagflow::bench {
+
+void RegisterPlantBenches(BenchList& benches);
+
+inline void RegisterAll(BenchList& benches) { RegisterPlantBenches(benches); }
+
+}  // namespace bagflow::bench
