@@ -28,6 +28,13 @@ std::string FreshTempDir() {
   return dir.string();
 }
 
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' is not in the text";
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;

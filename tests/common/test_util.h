@@ -16,6 +16,9 @@ std::string SharedReferencePath(const std::string& file);
 /// and the last run's files can be inspected.
 std::string FreshTempDir();
 
+/// `text` with the first `from` replaced by `to`; a test failure when `from` is not there (a bug in the test).
+std::string Replace(std::string text, const std::string& from, const std::string& to);
+
 /// The whole text of a file ("" when missing).
 std::string ReadFile(const std::string& path);
 

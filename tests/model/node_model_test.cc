@@ -8,6 +8,7 @@
 
 #include "model/node_plant.h"
 #include "network/scenario_loader.h"
+#include "tests/common/test_util.h"
 
 namespace bagflow::model {
 namespace {
@@ -30,12 +31,7 @@ demand:
 controller: {u_max_carts_per_s: 100}
 )";
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not found";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
+using test::Replace;
 
 struct Fixture {
   explicit Fixture(const std::string& yaml)

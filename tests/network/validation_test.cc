@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "network/scenario_loader.h"
+#include "tests/common/test_util.h"
 
 namespace bagflow::network {
 namespace {
@@ -32,12 +33,7 @@ demand:
     - {from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 4}
 )";
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the base scenario";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
+using test::Replace;
 
 std::string ErrorOf(const std::string& yaml) {
   try {
