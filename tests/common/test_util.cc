@@ -12,10 +12,6 @@ std::string ScenarioPath(const std::string& name) {
   return std::string(BAGFLOW_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
 }
 
-std::string SharedReferencePath(const std::string& file) {
-  return std::string(BAGFLOW_SOURCE_DIR) + "/../shared/reference/" + file;
-}
-
 std::string FreshTempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = std::string(info->test_suite_name()) + "." + info->name();

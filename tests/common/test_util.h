@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by every test suite: paths into the source tree and the shared reference data, per-test
+// Helpers shared by every test suite: paths into the source tree, per-test
 // output directories in the build tree, whole-file reads.
 
 #include <string>
@@ -9,14 +9,12 @@ namespace bagflow::test {
 /// scenarios/<name>.yaml in the source tree.
 std::string ScenarioPath(const std::string& name);
 
-/// ../shared/reference/<file> beside the project (as laid for developers and CI).
-std::string SharedReferencePath(const std::string& file);
-
 /// A fresh, empty directory for the running test: <build>/tests/out/<suite>.<test>. Nothing is left in /tmp,
 /// and the last run's files can be inspected.
 std::string FreshTempDir();
 
-/// `text` with the first `from` replaced by `to`; a test failure when `from` is not there (a bug in the test).
+/// `text` with the first `from` replaced by `to`; a test failure when `from` is not there (a bug in the
+/// test).
 std::string Replace(std::string text, const std::string& from, const std::string& to);
 
 /// The whole text of a file ("" when missing).
