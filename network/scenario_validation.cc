@@ -243,6 +243,11 @@ class Checker {
       if (f.kind == FaultKind::kStationOutage && s_.StationIndex(f.target) < 0) {
         Fail(fmt::format("{}: target is not a station", entry));
       }
+      if (f.kind == FaultKind::kDemandSurge && !f.target.empty() &&
+          (s_.StationIndex(f.target) < 0 ||
+           s_.stations[s_.StationIndex(f.target)].kind != StationKind::kLoading)) {
+        Fail(fmt::format("{}: target must be a loading station, or empty for all demand", entry));
+      }
       NonNegative(f.start_s, entry + ": start_s", " s");
       if (!(f.start_s < f.end_s)) {
         Fail(fmt::format("{}: [{}, {}) s must start before it ends", entry, FormatNumber(f.start_s),

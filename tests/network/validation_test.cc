@@ -114,6 +114,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"fault_target", "name: tiny",
                 "name: tiny\nfaults: [{kind: track_closure, target: ZZ, start_s: 1, end_s: 2}]",
                 "faults: track_closure on 'ZZ': target is not a track"},
+        BadCase{"surge_target", "name: tiny",
+                "name: tiny\nfaults: [{kind: demand_surge, target: U, start_s: 1, end_s: 2, factor: 2}]",
+                "target must be a loading station"},
         BadCase{"missing_time", "time: {dt_s: 0.5, duration_s: 10}", "", "time: is required"}));
 
 TEST(Validation, InitialCartsOverStackCapacity) {
