@@ -2,6 +2,7 @@
 // reproducibility, bag accounting.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -123,6 +124,24 @@ TEST(Engine, BagsTotalIsDeliveredPlusUndelivered) {
   EXPECT_EQ(r.kpi.fleet_violations, 0);
   EXPECT_EQ(r.kpi.capacity_violations, 0);
   EXPECT_TRUE(r.kpi.closed_loop_cost.has_value());
+}
+
+TEST(Engine, ABagManifestIsTheDemand) {
+  const std::string dir = test::FreshTempDir();
+  std::ofstream(dir + "/bags.csv")
+      << "bag_id,arrival_s,origin,destination\nb1,0,L,U\nb2,2.5,L,U\nb3,12,L,U\n";
+  std::string yaml =
+      test::Replace(kWithEbs, "  rates: [{from: L, to: U, bags_per_s: 0.5, start_s: 0, end_s: 10}]",
+                    "  manifest: bags.csv");
+  const network::Scenario s = network::LoadScenarioFromString(yaml, dir + "/manifest.yaml");
+  RunRequest request;
+  request.plant = "flow";
+  request.controller = "static";
+  request.out_dir = dir + "/run";
+  request.plots = false;
+  const RunResult r = RunScenario(s, request, nullptr);
+  EXPECT_NEAR(r.kpi.bags_total, 3.0, 1e-12);
+  EXPECT_NEAR(r.kpi.bags_delivered, 3.0, 1e-9);
 }
 
 TEST(Engine, TrackClosureStopsInflowOnlyInsideItsInterval) {

@@ -1,4 +1,5 @@
 // Every rule that rejects a scenario, with the message asserted (SPEC §3).
+#include <fstream>
 #include <regex>
 
 #include <gmock/gmock.h>
@@ -155,6 +156,25 @@ TEST(Validation, MissingFile) {
   } catch (const core::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/s.yaml: cannot open the scenario file"));
   }
+}
+
+TEST(Manifest, LoadsBagsAndChecksTheirStations) {
+  const std::string dir = test::FreshTempDir();
+  std::ofstream(dir + "/bags.csv") << "bag_id,arrival_s,origin,destination\nb1,0.5,L,U\nb2,1.25,L,U\n";
+  const Scenario s = LoadScenarioFromString(Replace(kBase, "demand:\n", "demand:\n  manifest: bags.csv\n"),
+                                            dir + "/tiny.yaml");
+  ASSERT_EQ(s.demand.manifest.size(), 2u);
+  EXPECT_EQ(s.demand.manifest[1].id, "b2");
+  EXPECT_DOUBLE_EQ(s.demand.manifest[1].arrival_s, 1.25);
+  std::ofstream(dir + "/bad.csv") << "bag_id,arrival_s,origin,destination\nb1,soon,L,U\n";
+  EXPECT_THAT(ErrorOf(Replace(kBase, "demand:\n", "demand:\n  manifest: " + dir + "/bad.csv\n")),
+              HasSubstr("bad.csv: line 2: arrival_s 'soon' is not a number"));
+  std::ofstream(dir + "/twice.csv") << "b1,0,L,U\nb1,1,L,U\n";
+  EXPECT_THAT(ErrorOf(Replace(kBase, "demand:\n", "demand:\n  manifest: " + dir + "/twice.csv\n")),
+              HasSubstr("twice.csv: line 2: bag id 'b1' appears twice"));
+  std::ofstream(dir + "/nowhere.csv") << "b1,0,U,L\n";
+  EXPECT_THAT(ErrorOf(Replace(kBase, "demand:\n", "demand:\n  manifest: " + dir + "/nowhere.csv\n")),
+              HasSubstr("from 'U' is not a loading station"));
 }
 
 TEST(Validation, RatesInBagsPerMinute) {
