@@ -1,0 +1,196 @@
+#pragma once
+/// \file
+/// The DCV fleet as SUMO vehicles (SPEC §7.2, §7.4; docs/sumo-bridge.md), in network terms: carts have
+/// stable ids ("cart0" …), live on the exported network's edges (scenario tracks and, node view, the
+/// stations' spurs "<station>.in" / "<station>.out" — the network graph's link ids, called tracks here) and
+/// rest in the stations' parking areas. No libsumo type appears in this header.
+///
+/// Every route the fleet gives a cart ends in a stop, so no cart ever leaves SUMO: either the parking area
+/// of its park target, or a *hold* at the end of its last track (the cart waits there for SetNextTrack).
+/// The fleet is checked every step: carts known to SUMO (on tracks, between tracks, parked) + carts pending
+/// insertion = the fleet.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "network/scenario.h"
+#include "sumo_bridge/export.h"
+#include "sumo_bridge/sumo_session.h"
+
+namespace bagflow::sumo_bridge {
+
+/// How the fleet drives SUMO.
+struct FleetOptions {
+  std::string cart_prefix = "cart";  ///< cart ids are prefix + index
+  /// A parking or hold stop lasts this long unless ended by a command (i.e. "until told").
+  double stop_duration_s = 1e7;
+  double halting_speed_mps = 0.1;  ///< a cart slower than this is halting (queued)
+
+  /// "" when valid, else the first rule broken, with the value.
+  std::string Validate() const;
+};
+
+/// Where a cart is.
+enum class CartPlace {
+  kPending,  ///< being spawned: not yet in its initial stack (SUMO inserts one cart per lane and step)
+  kParked,   ///< in a station's parking area (its stack)
+  kOnTrack,  ///< on a track (or spur) of the exported network
+  kBetween,  ///< on a junction between two tracks, or leaving a parking area (not on a lane yet)
+};
+const char* ToString(CartPlace place);
+
+/// One cart's state after the last step, in network terms.
+struct CartState {
+  std::string id;  ///< "cart<i>"
+  CartPlace place = CartPlace::kPending;
+  /// On track: the track. Between: the track it came from (the one its route is at). Else "".
+  std::string track;
+  std::string station;  ///< parked: the station; pending: the station it is spawned into; else ""
+  /// The station whose parking area the cart is heading for ("" = none: it holds at its route's end).
+  std::string park_target;
+  bool holding = false;         ///< stopped at the end of its route, waiting for SetNextTrack
+  double speed_mps = 0.0;       ///< 0 when parked, pending or leaving a parking area
+  double position_m = 0.0;      ///< distance from the start of `track` (on track only)
+  std::string destination_tag;  ///< set by the caller (SetDestinationTag); "" = untagged
+};
+
+/// Did a command work. kRejected: our code refused it (wrong state, not a successor in our network, no
+/// route); kRefused: libsumo refused it (e.g. a route change while the cart is on a junction) — retry later.
+enum class CommandStatus { kOk, kRejected, kRefused };
+const char* ToString(CommandStatus status);
+
+struct CommandResult {
+  CommandStatus status = CommandStatus::kOk;
+  std::string message;  ///< why, naming the cart and the tracks; libsumo's words when refused
+  bool ok() const { return status == CommandStatus::kOk; }
+};
+
+/// A cart entering or leaving a track.
+struct TrackEvent {
+  std::string cart;
+  std::string track;
+  double time_s = 0.0;   ///< the simulation time of the step it was seen in
+  bool parking = false;  ///< entered: re-entered its lane from a parking area; left: parked on it
+};
+
+/// A cart arriving at a parking area, or leaving it.
+struct ParkingEvent {
+  std::string cart;
+  std::string station;
+  double time_s = 0.0;
+};
+
+/// What happened in one step.
+struct StepEvents {
+  double time_s = 0.0;
+  std::vector<TrackEvent> entered;
+  std::vector<TrackEvent> left;
+  std::vector<ParkingEvent> parked;     ///< arrived at a parking area (spawning carts not included)
+  std::vector<ParkingEvent> unparked;   ///< left a parking area
+  std::vector<ParkingEvent> spawned;    ///< inserted by SUMO into their initial stack
+  int collisions = 0;                   ///< SUMO's colliding vehicles this step
+  int teleports = 0;                    ///< SUMO's starting teleports this step
+  std::vector<std::string> lost_carts;  ///< carts SUMO no longer knows (a fleet violation)
+};
+
+/// The fleet by place.
+struct FleetCounts {
+  int fleet = 0;
+  int pending = 0, parked = 0, on_track = 0, between = 0;
+  int known_to_sumo = 0;  ///< vehicles SUMO has (inserted), after the last step
+  int sumo_pending = 0;   ///< vehicles SUMO has yet to insert, after the last step
+  /// Our places sum to the fleet (carts on tracks + between + parked + pending = fleet), and SUMO has every
+  /// cart (inserted + waiting for insertion = fleet).
+  bool Consistent() const {
+    return pending + parked + on_track + between == fleet && known_to_sumo + sumo_pending == fleet;
+  }
+};
+
+class SumoFleet {
+ public:
+  /// Adds the whole fleet to the open `session`: scenario.carts.initial_by_station carts per station, in the
+  /// scenario's station order, cart0 first, each with a parking stop at its station's parking area (SUMO
+  /// inserts one cart per lane and step, so they are pending for a while: run StepUntilSpawned). Throws
+  /// core::InputError for invalid options or a station with initial carts but no parking area, and
+  /// core::RuntimeError when the session is closed or libsumo refuses to add a cart.
+  SumoFleet(SumoSession& session, const network::Scenario& scenario, const ExportResult& exported,
+            const FleetOptions& options = {});
+
+  /// Advances SUMO one step and updates every cart; returns what happened. Checks the fleet.
+  StepEvents Step();
+  /// Steps until no cart is pending or `max_time_s` of simulation time is reached; returns true when spawned.
+  bool StepUntilSpawned(double max_time_s);
+  bool AllSpawned() const { return Counts().pending == 0; }
+
+  /// Leaves the parking area onto [parking edge, (node view: "<station>.out"), tracks…], then, with
+  /// `park_at`, on the shortest path to that station's parking area and parks there; without, holds at the
+  /// end of the last track. The cart must be parked and `tracks` non-empty and a chain of successors.
+  CommandResult Dispatch(const std::string& cart, const std::vector<std::string>& tracks,
+                         const std::string& park_at = "");
+  /// Sets the route to [current track, `track`, shortest path on to the park target] (or holds at the end of
+  /// `track` when the cart has none). Rejected unless `track` succeeds the current track in our network;
+  /// refused (and counted) when libsumo refuses the change.
+  CommandResult SetNextTrack(const std::string& cart, const std::string& track);
+  /// Makes `station` the cart's park target: a stop at its parking area, on the current route when the route
+  /// passes it (the rest of the route is kept, for Resume), else on the shortest path from the current track.
+  CommandResult Park(const std::string& cart, const std::string& station);
+  /// Ends a parked cart's stay when its route continues beyond the parking area (see Park).
+  CommandResult Resume(const std::string& cart);
+  /// Tags a cart with the caller's destination (for measurement); any string, "" = untagged.
+  void SetDestinationTag(const std::string& cart, const std::string& tag);
+
+  int size() const { return static_cast<int>(carts_.size()); }
+  const std::vector<CartState>& carts() const { return carts_; }
+  /// The cart with this id; throws core::InputError when unknown.
+  const CartState& cart(const std::string& id) const;
+  /// -1 when unknown.
+  int CartIndex(const std::string& id) const;
+  FleetCounts Counts() const;
+  double time_s() const { return session_->time_s(); }
+  const FleetOptions& options() const { return options_; }
+  /// The tracks that may follow `track` in the exported network (sorted); empty for an unknown track.
+  std::vector<std::string> SuccessorsOf(const std::string& track) const;
+
+  int refused_route_changes() const { return refused_route_changes_; }  ///< libsumo refusals, in total
+  int collisions() const { return collisions_; }                        ///< colliding vehicles, summed
+  int teleports() const { return teleports_; }                          ///< starting teleports, summed
+  int fleet_violations() const { return fleet_violations_; }            ///< steps failing the check
+
+ private:
+  struct StationArea {
+    std::string station;
+    std::string parking_area;
+    std::string edge;
+  };
+
+  int RequireCart(const std::string& id) const;
+  const StationArea* AreaOf(const std::string& station) const;
+  CommandResult Reject(std::string message) const;
+  CommandResult ApplyRoute(int cart, const std::vector<std::string>& route, bool resume_first);
+  CommandResult CheckChain(const std::string& cart, const std::vector<std::string>& chain) const;
+  std::vector<std::string> WithTail(std::vector<std::string> route, const std::string& park_target) const;
+  void UpdateCart(int index, StepEvents& events);
+  void CheckFleet(const std::vector<std::string>& known, const std::vector<std::string>& pending,
+                  StepEvents& events);
+
+  SumoSession* session_;
+  FleetOptions options_;
+  network::View view_;
+  std::string vtype_;
+  std::vector<StationArea> areas_;
+  std::vector<ExportedConnection> connections_;  ///< sorted
+  std::vector<CartState> carts_;
+  std::map<std::string, int> index_;  ///< cart id → index
+  std::vector<bool> spawning_;        ///< not yet parked in its initial stack
+  std::vector<bool> leaving_;         ///< left a parking area, not yet on a lane
+  std::vector<bool> lost_;            ///< no longer known to SUMO
+  int known_to_sumo_ = 0;
+  int sumo_pending_ = 0;
+  int refused_route_changes_ = 0;
+  int collisions_ = 0;
+  int teleports_ = 0;
+  int fleet_violations_ = 0;
+};
+
+}  // namespace bagflow::sumo_bridge
