@@ -18,5 +18,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result);
 void RegisterExportSumoCommand(CLI::App& app, CommandResult& result);
 void RegisterReachCommand(CLI::App& app, CommandResult& result);
 void RegisterReportCommand(CLI::App& app, CommandResult& result);
+void RegisterCompareCommand(CLI::App& app, CommandResult& result);
+void RegisterSynthFeedbackCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   apps::RegisterExportSumoCommand(app, result);
   apps::RegisterReachCommand(app, result);
   apps::RegisterReportCommand(app, result);
+  apps::RegisterCompareCommand(app, result);
+  apps::RegisterSynthFeedbackCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {

@@ -7,7 +7,13 @@
 namespace bagflow::bench {
 
 void RegisterPlantBenches(BenchList& benches);
+void RegisterLpMpcBenches(BenchList& benches);
+void RegisterSynthFeedbackBenches(BenchList& benches);
 
-inline void RegisterAll(BenchList& benches) { RegisterPlantBenches(benches); }
+inline void RegisterAll(BenchList& benches) {
+  RegisterPlantBenches(benches);
+  RegisterLpMpcBenches(benches);
+  RegisterSynthFeedbackBenches(benches);
+}
 
 }  // namespace bagflow::bench

@@ -1,5 +1,5 @@
 add_library(bagflow_co_sim
-  run_result.cc outputs.cc plots.cc
+  run_result.cc outputs.cc plots.cc compare.cc
   # engine sources (lead)
   engine.cc link_flow_plant.cc node_flow_plant.cc run.cc vertical_flow_plant.cc
 )

@@ -20,6 +20,7 @@
 #include "model/node_model.h"
 #include "mpc/link_heuristics.h"
 #include "mpc/node_heuristics.h"
+#include "mpc/node_lp_mpc.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -38,6 +39,19 @@ struct Assembly {
   std::optional<int> ilp_iterations;
 };
 
+bool IsNodeMpc(const std::string& name) { return name == "lp" || name == "ilp"; }
+
+// LP-MPC / ILP-MPC options: the scenario's controller section, then the request's overrides; `lp` is always
+// one LP solve per step.
+mpc::NodeLpMpcOptions NodeMpcOptions(const network::Scenario& s, const std::string& name,
+                                     const RunRequest& request) {
+  mpc::NodeLpMpcOptions o = mpc::NodeLpMpcOptions::FromSpec(s.controller);
+  if (request.horizon_steps) o.horizon_steps = *request.horizon_steps;
+  if (request.ilp_iterations) o.ilp_iterations = *request.ilp_iterations;
+  if (name == "lp") o.ilp_iterations = 1;
+  return o;
+}
+
 std::unique_ptr<model::Controller> NodeController(const std::string& name, const model::NodeModel& m) {
   if (name == "soa") return std::make_unique<mpc::NodeSoaController>(m);
   if (name == "static") return std::make_unique<mpc::NodeStaticController>(m);
@@ -45,10 +59,17 @@ std::unique_ptr<model::Controller> NodeController(const std::string& name, const
 }
 
 void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                  Assembly* a) {
+                  const RunRequest& request, Assembly* a) {
   a->node_model = std::make_unique<model::NodeModel>(model::NodeModel::Build(s, g));
   a->plant = std::make_unique<NodeFlowPlant>(*a->node_model);
-  a->controller = NodeController(controller, *a->node_model);
+  if (IsNodeMpc(controller)) {
+    const mpc::NodeLpMpcOptions o = NodeMpcOptions(s, controller, request);
+    a->controller = std::make_unique<mpc::NodeLpMpc>(*a->node_model, o);
+    a->horizon = o.horizon_steps;
+    a->ilp_iterations = o.ilp_iterations;
+  } else {
+    a->controller = NodeController(controller, *a->node_model);
+  }
   a->fallback = NodeController("soa", *a->node_model);
   a->cost = std::make_unique<NodeStageCost>(*a->node_model);
 }
@@ -90,7 +111,7 @@ std::string RunRequest::Validate() const {
 std::vector<std::string> ControllersForView(View view) {
   switch (view) {
     case View::kNode:
-      return {"soa", "static"};
+      return {"soa", "static", "lp", "ilp"};
     case View::kLink:
       return {"soa", "static"};
     case View::kVertical:
@@ -119,7 +140,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
   const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
   Assembly a;
-  if (scenario.view == View::kNode) AssembleNode(scenario, graph, controller, &a);
+  if (scenario.view == View::kNode) AssembleNode(scenario, graph, controller, request, &a);
   if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, &a);
   BAGFLOW_ASSERT(a.plant && a.controller, "controller '{}' was listed but not assembled", controller);
 

@@ -1,0 +1,51 @@
+// `bagflow compare SCENARIO --plant flow --controllers soa,lp,ilp --horizons 2,4,6,8 [--ilp-iterations 2,4,6]
+// [--disturbance d1,d2] [--seed N] --out DIR` (SPEC §9, C18): a thin layer over co_sim::RunCompare.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "apps/command.h"
+#include "co_sim/compare.h"
+#include "network/scenario_loader.h"
+
+namespace bagflow::apps {
+
+void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
+  auto* cmd = app.add_subcommand(
+      "compare",
+      "run several controllers on the same plant and demand; print a Table 2.2 and write compare.csv");
+  struct Args {
+    std::string scenario;
+    co_sim::CompareRequest request;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("SCENARIO", args->scenario, "scenario YAML file")->required();
+  cmd->add_option("--plant", args->request.plant, "flow or sumo (default: flow)");
+  cmd->add_option("--controllers", args->request.controllers, "comma-separated controllers, e.g. soa,lp,ilp")
+      ->delimiter(',')
+      ->required();
+  cmd->add_option("--horizons", args->request.horizons,
+                  "comma-separated N_p of the MPCs (default: scenario's)")
+      ->delimiter(',');
+  cmd->add_option("--ilp-iterations", args->request.ilp_iterations,
+                  "comma-separated LP solves per step of ILP-MPC (default: scenario's)")
+      ->delimiter(',');
+  cmd->add_option("--disturbance", args->request.disturbances,
+                  "comma-separated disturbances (default: nominal)")
+      ->delimiter(',');
+  cmd->add_option("--seed", args->request.seed, "seed of every run")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", args->request.out_dir, "output directory: compare.csv and one run per row")
+      ->required();
+  cmd->add_flag("--plots", args->request.plots, "draw each run's plots");
+  cmd->callback([args, &result] {
+    const network::Scenario scenario = network::LoadScenario(args->scenario);
+    const std::vector<co_sim::CompareRow> rows = co_sim::RunCompare(scenario, args->request);
+    fmt::print("{}\ncompare.csv: {}/compare.csv\n", co_sim::CompareTable(rows), args->request.out_dir);
+    std::fflush(stdout);
+    result.exit_code = 0;
+  });
+}
+
+}  // namespace bagflow::apps

@@ -1,0 +1,110 @@
+// Benches of LP-MPC and ILP-MPC on ch2-integrated (issue 5): median controller time per closed-loop step on
+// the flow plant, its growth with N_p, and warm against cold re-solves.
+#include <chrono>
+#include <memory>
+
+#include "bench/bench.h"
+#include "bench/benches.h"
+#include "model/demand.h"
+#include "model/node_model.h"
+#include "model/node_plant.h"
+#include "mpc/node_lp_mpc.h"
+#include "network/scenario_loader.h"
+
+namespace bagflow::bench {
+namespace {
+
+struct Ch2 {
+  Ch2()
+      : scenario(network::LoadScenario(std::string(BAGFLOW_SOURCE_DIR) + "/scenarios/ch2-integrated.yaml")),
+        graph(network::NetworkGraph::Build(scenario)),
+        model(model::NodeModel::Build(scenario, graph)),
+        demand(model::DemandIndex::Build(scenario, graph)) {}
+  network::Scenario scenario;
+  network::NetworkGraph graph;
+  model::NodeModel model;
+  model::DemandIndex demand;
+};
+
+struct LoopTimes {
+  std::vector<double> step_ms;
+  int solves = 0, fallbacks = 0;
+};
+
+// The controller in closed loop on the flow plant for the scenario's duration; the wall time of each Plan.
+LoopTimes ClosedLoop(const Ch2& c, const mpc::NodeLpMpcOptions& options) {
+  mpc::NodeLpMpc mpc(c.model, options);
+  model::NodePlant plant(c.model);
+  const int steps = static_cast<int>(c.scenario.time.duration_s / c.scenario.time.dt_s + 0.5);
+  LoopTimes t;
+  for (int k = 0; k < steps; ++k) {
+    model::Forecast f;
+    f.first_step = k;
+    for (int j = 0; j < options.horizon_steps; ++j)
+      f.demand.push_back(model::NominalDemandAtStep(c.scenario, c.demand, k + j));
+    const auto start = std::chrono::steady_clock::now();
+    const model::ControlPlan plan = mpc.Plan(plant.Observe(), f);
+    t.step_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    t.solves += plan.info.iterations;
+    t.fallbacks += plan.info.fallback ? 1 : 0;
+    plant.Step(plan.inputs[0], f.demand[0]);
+  }
+  return t;
+}
+
+mpc::NodeLpMpcOptions Options(int horizon, int iterations, bool warm = true) {
+  mpc::NodeLpMpcOptions o;
+  o.horizon_steps = horizon;
+  o.ilp_iterations = iterations;
+  o.lp_warm_start = warm;
+  return o;
+}
+
+BenchResult StepMedian(const Ch2& c, const std::string& name, int horizon, int iterations) {
+  const LoopTimes t = ClosedLoop(c, Options(horizon, iterations));
+  const mpc::NodeLpMpc probe(c.model, Options(horizon, iterations));
+  return {name,
+          Median(t.step_ms),
+          "ms",
+          {{"horizon", horizon},
+           {"ilp_iterations", iterations},
+           {"steps", t.step_ms.size()},
+           {"lp_solves", t.solves},
+           {"fallbacks", t.fallbacks},
+           {"lp_rows", probe.problem().num_rows()},
+           {"lp_cols", probe.problem().num_cols()},
+           {"max_ms", *std::max_element(t.step_ms.begin(), t.step_ms.end())}},
+          ""};
+}
+
+BenchResult WarmOverCold(const Ch2& c) {
+  const LoopTimes warm = ClosedLoop(c, Options(8, 1, true));
+  const LoopTimes cold = ClosedLoop(c, Options(8, 1, false));
+  const double w = Median(warm.step_ms), k = Median(cold.step_ms);
+  return {"ch2.lp_mpc.np8.warm_over_cold",
+          k > 0.0 ? w / k : 0.0,
+          "ratio",
+          {{"warm_median_ms", w}, {"cold_median_ms", k}},
+          ""};
+}
+
+}  // namespace
+
+void RegisterLpMpcBenches(BenchList& benches) {
+  benches.push_back({"ch2.lp_mpc", [] {
+                       const Ch2 c;
+                       std::vector<BenchResult> r;
+                       for (int n : {2, 4, 8, 16, 32})
+                         r.push_back(StepMedian(c, fmt::format("ch2.lp_mpc.np{}.step_ms_median", n), n, 1));
+                       r.push_back(WarmOverCold(c));
+                       return r;
+                     }});
+  benches.push_back({"ch2.ilp6_mpc", [] {
+                       const Ch2 c;
+                       return std::vector<BenchResult>{
+                           StepMedian(c, "ch2.ilp6_mpc.np8.step_ms_median", 8, 6)};
+                     }});
+}
+
+}  // namespace bagflow::bench

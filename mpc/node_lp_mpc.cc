@@ -1,0 +1,140 @@
+#include "mpc/node_lp_mpc.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/log.h"
+
+namespace bagflow::mpc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string StatusName(const solvers::SolveResult& r) {
+  if (!r.ok()) return fmt::format("backend error: {}", r.raw_message);
+  return std::string(solvers::ToString(r.model_status));
+}
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+NodeLpMpcOptions NodeLpMpcOptions::FromSpec(const network::ControllerSpec& spec) {
+  NodeLpMpcOptions o;
+  o.horizon_steps = spec.horizon_steps;
+  o.ilp_iterations = spec.name == "lp" ? 1 : spec.ilp_iterations;
+  o.time_limit_s = spec.time_limit_s;
+  o.warm_start_from_previous_plan = spec.warm_start_from_previous;
+  return o;
+}
+
+std::string NodeLpMpcOptions::Validate() const {
+  if (horizon_steps < 1) return fmt::format("horizon_steps {} must be >= 1", horizon_steps);
+  if (ilp_iterations < 1) return fmt::format("ilp_iterations {} must be >= 1", ilp_iterations);
+  if (!(time_limit_s > 0.0)) return fmt::format("time_limit_s {} must be > 0", time_limit_s);
+  if (lp_iteration_limit < 1) return fmt::format("lp_iteration_limit {} must be >= 1", lp_iteration_limit);
+  if (!(return_penalty >= 0.0) || !std::isfinite(return_penalty))
+    return fmt::format("return_penalty {} must be finite and >= 0", return_penalty);
+  return "";
+}
+
+NodeLpMpc::NodeLpMpc(const model::NodeModel& model, const NodeLpMpcOptions& options)
+    : model_(model), options_(options), cost_(model), soa_(model) {
+  if (const std::string error = options.Validate(); !error.empty())
+    throw core::InputError("LP-MPC options", error);
+  problem_ = std::make_unique<NodeLpProblem>(model_, cost_, options.horizon_steps, options.return_penalty);
+}
+
+// Iteration 1: A-LP at x(k); or, with footnote 3's option, along the previous prediction shifted by one step.
+FrozenDelays NodeLpMpc::InitialDelays(const model::Observation& observation) const {
+  const int shift = observation.step - previous_.first_step;
+  const auto& states = prediction_.solution.states;
+  if (!options_.warm_start_from_previous_plan || previous_.info.fallback || states.empty() || shift < 1)
+    return problem_->DelaysAt(observation.state);
+  std::vector<Eigen::VectorXd> shifted{observation.state};  // x_(0)(k) = x(k)
+  for (int j = 1; j < options_.horizon_steps; ++j) {
+    const int from = std::min(j + shift, static_cast<int>(states.size()) - 1);
+    shifted.push_back(states[from]);
+  }
+  return problem_->DelaysAlong(shifted);
+}
+
+model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const model::Forecast& forecast) {
+  const auto start = Clock::now();
+  problem_->SetStep(observation, forecast);
+  FrozenDelays delays = InitialDelays(observation);
+  NodeLpPrediction found;
+  std::string failure;
+  int solves = 0;
+  for (int i = 1; i <= options_.ilp_iterations; ++i) {
+    const double left_s = options_.time_limit_s - SecondsSince(start);
+    if (left_s <= 0.0) {
+      if (i == 1) failure = "time_limit";
+      break;
+    }
+    problem_->SetDelays(delays);
+    solvers::LpSolveOptions lp;
+    lp.warm_start = options_.lp_warm_start;
+    lp.time_limit_s = left_s;
+    lp.iteration_limit = options_.lp_iteration_limit;
+    if (!options_.lp_warm_start) problem_->ResetBasis();
+    const solvers::SolveResult result = problem_->Solve(lp);
+    ++solves;
+    if (!result.optimal()) {
+      // Keep the last optimal iteration's plan; only a failed first solve is a failure.
+      if (i == 1) failure = StatusName(result);
+      core::Log(core::LogLevel::kInfo, "step {}: LP solve {} ended {}", observation.step, i,
+                StatusName(result));
+      problem_->ResetBasis();  // a basis from a failed solve is no good start
+      break;
+    }
+    found.solution = problem_->Extract(result);
+    found.delays = delays;
+    // (2.30)–(2.31): the next iteration freezes the travel times along this prediction.
+    FrozenDelays next = problem_->DelaysAlong(found.solution.states);
+    if (next == delays) break;  // a fixed point: further solves would return the same LP
+    delays = std::move(next);
+  }
+  if (!failure.empty()) {
+    model::ControlPlan plan = Fallback(observation, forecast, failure);
+    plan.info.iterations = solves;
+    return plan;
+  }
+  found.solves = solves;
+  prediction_ = std::move(found);
+  model::ControlPlan plan;
+  plan.first_step = observation.step;
+  plan.inputs = prediction_.solution.inputs;
+  plan.info.status = "optimal";
+  plan.info.objective = prediction_.solution.objective;
+  plan.info.iterations = solves;
+  previous_ = plan;
+  return plan;
+}
+
+// SPEC §5: the previous plan shifted when it still covers this step and the next, else SOA.
+model::ControlPlan NodeLpMpc::Fallback(const model::Observation& observation, const model::Forecast& forecast,
+                                       const std::string& status) {
+  core::Log(core::LogLevel::kWarning, "step {}: {} failed ({}); falling back", observation.step, name(),
+            status);
+  model::ControlPlan plan;
+  const int shift = observation.step - previous_.first_step;
+  if (!previous_.inputs.empty() && shift >= 1 && shift + 1 < static_cast<int>(previous_.inputs.size())) {
+    plan.first_step = observation.step;
+    plan.inputs.assign(previous_.inputs.begin() + shift, previous_.inputs.end());
+  } else {
+    plan = soa_.Plan(observation, forecast);
+  }
+  plan.info.status = status;
+  plan.info.fallback = true;
+  plan.info.objective = std::numeric_limits<double>::quiet_NaN();
+  return plan;
+}
+
+}  // namespace bagflow::mpc
