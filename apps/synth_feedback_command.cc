@@ -17,6 +17,7 @@
 #include "apps/command.h"
 #include "core/error.h"
 #include "model/link_model.h"
+#include "mpc/link_positive_system.h"
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 #include "positive/invariance.h"
@@ -24,8 +25,6 @@
 
 namespace bagflow::apps {
 namespace {
-
-constexpr double kPerMinute = 60.0;  // seconds per minute: the thesis' u, ω are per minute
 
 struct SynthArgs {
   std::string scenario_path;
@@ -40,69 +39,6 @@ struct SynthArgs {
   double qu_max = 1.0;
   double terminal_scale = std::numeric_limits<double>::quiet_NaN();
 };
-
-// The synthesis model in the thesis' units, restricted to the chosen augmented states.
-struct GlueModel {
-  positive::PositiveSystem system;
-  Eigen::VectorXd omega_max_per_min;
-  std::vector<std::string> state_names;
-  Eigen::VectorXd x_max;          // carts for queues, carts/min for delay states
-  positive::SparseMatrix g_rows;  // (4.43)–(4.45) outflow rows
-  Eigen::VectorXd u_max_per_min;  // their bounds
-  int dropped_states = 0;
-};
-
-positive::SparseMatrix Sparse(const Eigen::MatrixXd& m) { return m.sparseView(); }
-
-// ξ' = T ξ with T = diag(1 on queues, 60 on delay states (carts/s → carts/min)); u' = 60 u, ω' = 60 ω:
-// A' = T A T⁻¹, B₁' = T B₁ / 60, B₂' = T B₂ / 60, z' = diag(1/l) C T⁻¹ (densities, carts/m).
-GlueModel BuildGlueModel(const model::LinkModel& m, const network::Scenario& s, bool loaded_only) {
-  const int n_aug = m.num_states(), n_q = m.num_queue_states();
-  std::vector<int> keep;
-  for (int i = 0; i < n_aug; ++i) {
-    const bool empty_queue = i < n_q && m.states()[i].kind == model::LinkStateKind::kEmpty;
-    if (!(loaded_only && empty_queue)) keep.push_back(i);
-  }
-  const int n = static_cast<int>(keep.size());
-  Eigen::VectorXd t(n_aug);
-  for (int i = 0; i < n_aug; ++i) t[i] = i < n_q ? 1.0 : kPerMinute;
-  positive::SparseMatrix select(n, n_aug);  // rows of the kept states
-  for (int r = 0; r < n; ++r) select.insert(r, keep[r]) = 1.0;
-  const positive::SparseMatrix t_mat = Sparse(t.asDiagonal().toDenseMatrix());
-  const positive::SparseMatrix t_inv = Sparse(t.cwiseInverse().asDiagonal().toDenseMatrix());
-  GlueModel g;
-  g.system.a = select * t_mat * m.A() * t_inv * positive::SparseMatrix(select.transpose());
-  g.system.b1 = select * t_mat * m.B1() / kPerMinute;
-  g.system.b2 = select * t_mat * m.B2() / kPerMinute;
-  Eigen::VectorXd inverse_length = Eigen::VectorXd::Zero(n_q);
-  for (int i = 0; i < n_q; ++i) inverse_length[i] = 1.0 / m.state_length_m()[i];
-  const positive::SparseMatrix density = Sparse(inverse_length.asDiagonal().toDenseMatrix());
-  positive::SparseMatrix c_rows = density * m.C() * t_inv * positive::SparseMatrix(select.transpose());
-  // Keep the outputs of the kept queue states only.
-  std::vector<int> z_keep;
-  for (int r = 0; r < n; ++r) {
-    if (keep[r] < n_q) z_keep.push_back(keep[r]);
-  }
-  positive::SparseMatrix z_select(static_cast<int>(z_keep.size()), n_q);
-  for (std::size_t r = 0; r < z_keep.size(); ++r) z_select.insert(static_cast<int>(r), z_keep[r]) = 1.0;
-  g.system.c = z_select * c_rows;
-  g.system.FillZeroFeedthrough();
-  g.omega_max_per_min = Eigen::VectorXd::Zero(m.num_disturbances());
-  for (const auto& [od, bound] : s.demand.disturbance.bound_bags_per_s) {
-    const int pair = m.demand().Find(s.StationIndex(od.first), s.StationIndex(od.second));
-    if (pair >= 0) g.omega_max_per_min[pair] = bound * kPerMinute;
-  }
-  const Eigen::VectorXd x_max = m.AugmentedXMax();
-  g.x_max.resize(n);
-  for (int r = 0; r < n; ++r) {
-    g.state_names.push_back(m.state_names().Name(keep[r]));
-    g.x_max[r] = x_max[keep[r]] * t[keep[r]];
-  }
-  g.g_rows = m.G();
-  g.u_max_per_min = m.u_max() * kPerMinute;
-  g.dropped_states = n_aug - n;
-  return g;
-}
 
 positive::ControlConstraint ParseForm(const std::string& form) {
   if (form == "vertex") return positive::ControlConstraint::kVertex;
@@ -176,7 +112,7 @@ int RunSynthFeedback(const SynthArgs& args) {
   }
   const network::NetworkGraph graph = network::NetworkGraph::Build(s);
   const model::LinkModel m = model::LinkModel::Build(s, graph);
-  const GlueModel g = BuildGlueModel(m, s, args.states == "loaded");
+  const mpc::LinkPositiveSystem g = mpc::BuildLinkPositiveSystem(m, args.states == "loaded");
   const int n = g.system.n(), nu = g.system.num_inputs();
   positive::FeedbackOptions o;
   o.control = ParseForm(args.form);

@@ -7,6 +7,7 @@
 #include "bench/bench.h"
 #include "bench/benches.h"
 #include "model/link_model.h"
+#include "mpc/link_positive_system.h"
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 #include "positive/invariance.h"
@@ -14,44 +15,14 @@
 namespace bagflow::bench {
 namespace {
 
-// The loaded part of (4.52) in the thesis' units (as apps/synth_feedback_command.cc builds it).
-positive::PositiveSystem Ch4System(const model::LinkModel& m, const network::Scenario& s,
-                                   Eigen::VectorXd& omega_max) {
-  const int n_aug = m.num_states(), n_q = m.num_queue_states();
-  std::vector<Eigen::Triplet<double>> keep, c;
-  int n = 0, z = 0;
-  for (int i = 0; i < n_aug; ++i) {
-    if (i < n_q && m.states()[i].kind == model::LinkStateKind::kEmpty) continue;
-    if (i < n_q) c.emplace_back(z++, n, 1.0 / m.state_length_m()[i]);
-    keep.emplace_back(n++, i, 1.0);
-  }
-  positive::SparseMatrix select(n, n_aug);
-  select.setFromTriplets(keep.begin(), keep.end());
-  Eigen::VectorXd t = Eigen::VectorXd::Constant(n_aug, 60.0);
-  t.head(n_q).setOnes();
-  const positive::SparseMatrix to = Eigen::MatrixXd(t.asDiagonal()).sparseView();
-  const positive::SparseMatrix from = Eigen::MatrixXd(t.cwiseInverse().asDiagonal()).sparseView();
-  positive::PositiveSystem sys;
-  sys.a = select * to * m.A() * from * positive::SparseMatrix(select.transpose());
-  sys.b1 = select * to * m.B1() / 60.0;
-  sys.b2 = select * to * m.B2() / 60.0;
-  sys.c.resize(z, n);
-  sys.c.setFromTriplets(c.begin(), c.end());
-  sys.FillZeroFeedthrough();
-  omega_max = Eigen::VectorXd::Zero(m.num_disturbances());
-  for (const auto& [od, bound] : s.demand.disturbance.bound_bags_per_s) {
-    omega_max[m.demand().Find(s.StationIndex(od.first), s.StationIndex(od.second))] = bound * 60.0;
-  }
-  return sys;
-}
-
 BenchResult SynthFeedback() {
   const network::Scenario s =
       network::LoadScenario(std::string(BAGFLOW_SOURCE_DIR) + "/scenarios/ch4-robust.yaml");
   const network::NetworkGraph graph = network::NetworkGraph::Build(s);
   const model::LinkModel m = model::LinkModel::Build(s, graph);
-  Eigen::VectorXd omega_max;
-  const positive::PositiveSystem sys = Ch4System(m, s, omega_max);
+  const mpc::LinkPositiveSystem glue = mpc::BuildLinkPositiveSystem(m, /*loaded_only=*/true);
+  const positive::PositiveSystem& sys = glue.system;
+  const Eigen::VectorXd& omega_max = glue.omega_max_per_min;
   positive::FeedbackOptions o;
   o.control_budget = Eigen::VectorXd::Constant(sys.num_inputs(), 10.0);
   o.min_box = Eigen::VectorXd::Ones(sys.n());

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "model/link_model.h"
+#include "mpc/link_positive_system.h"
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 
@@ -303,39 +304,12 @@ TEST(Thm42, Ch4RobustLinkModelIsVerified) {
       network::LoadScenario(std::string(BAGFLOW_SOURCE_DIR) + "/scenarios/ch4-robust.yaml");
   const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
   const model::LinkModel m = model::LinkModel::Build(scenario, graph);
-  const int n_aug = m.num_states(), n_q = m.num_queue_states();
-  std::vector<Eigen::Triplet<double>> keep;
-  int n = 0;
-  for (int i = 0; i < n_aug; ++i) {
-    if (i < n_q && m.states()[i].kind == model::LinkStateKind::kEmpty) continue;
-    keep.emplace_back(n++, i, 1.0);
-  }
-  SparseMatrix select(n, n_aug);
-  select.setFromTriplets(keep.begin(), keep.end());
-  Eigen::VectorXd t = Eigen::VectorXd::Constant(n_aug, 60.0);  // delay states in carts/min
-  t.head(n_q).setOnes();
-  const SparseMatrix to = Eigen::MatrixXd(t.asDiagonal()).sparseView();
-  const SparseMatrix from = Eigen::MatrixXd(t.cwiseInverse().asDiagonal()).sparseView();
-  PositiveSystem s;
-  s.a = select * to * m.A() * from * SparseMatrix(select.transpose());
-  s.b1 = select * to * m.B1() / 60.0;
-  s.b2 = select * to * m.B2() / 60.0;
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
-  int rows = 0;
-  for (int r = 0; r < n; ++r) {
-    const int i = keep[r].col();
-    if (i < n_q) c(rows++, r) = 1.0 / m.state_length_m()[i];  // densities, carts/m
-  }
-  s.c = c.topRows(rows).sparseView();
-  s.FillZeroFeedthrough();
-  Eigen::VectorXd omega_max = Eigen::VectorXd::Zero(m.num_disturbances());
-  for (const auto& [od, bound] : scenario.demand.disturbance.bound_bags_per_s) {
-    omega_max[m.demand().Find(scenario.StationIndex(od.first), scenario.StationIndex(od.second))] =
-        bound * 60;
-  }
+  const mpc::LinkPositiveSystem glue = mpc::BuildLinkPositiveSystem(m, /*loaded_only=*/true);
+  const PositiveSystem& s = glue.system;
+  const Eigen::VectorXd& omega_max = glue.omega_max_per_min;
   FeedbackOptions o;
   o.control_budget = Eigen::VectorXd::Constant(s.num_inputs(), 10.0);
-  o.min_box = MinimumBoxFromVertices(Eigen::MatrixXd::Identity(n, n));
+  o.min_box = MinimumBoxFromVertices(Eigen::MatrixXd::Identity(s.n(), s.n()));
   o.y2_zero = true;
   const FeedbackResult f = SynthesizeFeedback(s, omega_max, o);
   ASSERT_TRUE(f.feasible()) << f.lp.message;
