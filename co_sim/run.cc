@@ -1,6 +1,7 @@
 #include "co_sim/run.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -187,7 +188,9 @@ std::string KpiTable(const RunResult& r) {
   auto line = [&](const char* name, const std::string& value) {
     t += fmt::format("  {:<24} {}\n", name, value);
   };
-  auto num = [](double v) { return fmt::format("{:.6g}", v); };
+  // Counts are real numbers on the flow plants; rounding noise below 1e-9 is shown as 0.
+  auto clean = [](double v) { return std::abs(v) < 1e-9 ? 0.0 : v; };
+  auto num = [&](double v) { return fmt::format("{:.6g}", clean(v)); };
   auto opt = [&](const std::optional<double>& v) { return v ? num(*v) : std::string("null"); };
   line("bags_total", num(k.bags_total));
   line("bags_delivered", num(k.bags_delivered));
@@ -214,8 +217,8 @@ std::string KpiTable(const RunResult& r) {
   t += "  per destination            total   on time   early    late  undelivered  on-time share\n";
   for (const DestinationKpi& d : r.per_destination) {
     t += fmt::format("    {:<22} {:>7.4g} {:>9.4g} {:>7.4g} {:>7.4g} {:>12.4g} {:>10.1f} %\n", d.id,
-                     d.bags_total, d.bags_on_time, d.bags_early, d.bags_late, d.bags_undelivered,
-                     100.0 * d.on_time_share);
+                     clean(d.bags_total), clean(d.bags_on_time), clean(d.bags_early), clean(d.bags_late),
+                     clean(d.bags_undelivered), 100.0 * d.on_time_share);
   }
   return t;
 }
