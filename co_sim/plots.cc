@@ -48,8 +48,8 @@ std::string GpString(std::string_view text) {
 // Coordinates in the script keep the CSV's precision; numbers in titles are for reading.
 std::string GpNumber(double value) { return fmt::format("{:.10g}", value); }
 std::string Readable(double value) {
-  if (std::abs(value - std::round(value)) < 1e-9) value = std::round(value) + 0.0;  // rounding noise
-  if (value == 0.0) value = 0.0;                                                   // no "-0"
+  if (std::abs(value - std::round(value)) < 1e-9) value = std::round(value);  // rounding noise
+  if (value == 0.0) value = 0.0;                                              // no "-0"
   if (value == std::round(value) && std::abs(value) < 1e15) return fmt::format("{:.0f}", value);
   return fmt::format("{:.4g}", value);
 }
