@@ -54,7 +54,7 @@ void RegisterReachCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<ReachArgs>();
   positive::ReachabilityOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
-      "reach", "Reachable sets of x(t+1) = A x(t) + b u(t), u >= 0, from the origin (thesis ch. 5)");
+      "reach", "reachable sets of x(t+1) = A x(t) + b u(t), u >= 0, from the origin (thesis ch. 5)");
   cmd->add_option("--A", args->a_path, "CSV of the n x n system matrix A >= 0")->required();
   cmd->add_option("--b", args->b_path, "CSV of the input vector b >= 0 (one column or one row)")->required();
   cmd->add_option(

@@ -38,7 +38,7 @@ int RunReport(const ReportArgs& args) {
 void RegisterReportCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "report", "Re-draw the plots (PNG, gnuplot) of a run directory and print the files written");
+      "report", "re-draw the plots (PNG, gnuplot) of a run directory and print the files written");
   cmd->add_option("RUN_DIR", args->run_dir, "a run directory (summary.json, timeseries.csv, controller.csv)")
       ->required();
   cmd->add_option("--gnuplot", args->plots.gnuplot, "the gnuplot program (a path or a name in PATH)")
