@@ -45,8 +45,11 @@ Eigen::VectorXd NominalDemandAtStep(const network::Scenario& scenario, const Dem
     const int i = index.Find(scenario.StationIndex(od.origin), scenario.StationIndex(od.destination));
     if (i >= 0) q[i] += IntegrateSegments(od.segments, t0, t1) / dt;
   }
-  for (const network::ManifestBag& bag : scenario.demand.manifest) {
-    if (bag.arrival_s < t0 || bag.arrival_s >= t1) continue;
+  const auto& bags = scenario.demand.manifest;  // sorted by arrival
+  const auto first = std::lower_bound(
+      bags.begin(), bags.end(), t0, [](const network::ManifestBag& b, double t) { return b.arrival_s < t; });
+  for (auto it = first; it != bags.end() && it->arrival_s < t1; ++it) {
+    const network::ManifestBag& bag = *it;
     const int i = index.Find(scenario.StationIndex(bag.origin), scenario.StationIndex(bag.destination));
     if (i >= 0) q[i] += 1.0 / dt;
   }

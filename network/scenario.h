@@ -143,9 +143,9 @@ struct DisturbanceSpec {
 };
 
 struct DemandSpec {
-  std::vector<OdDemand> nominal;  ///< rate profiles
-  std::string manifest_path;      ///< a bag manifest CSV (resolved relative to the scenario file), or ""
-  std::vector<ManifestBag> manifest;
+  std::vector<OdDemand> nominal;      ///< rate profiles
+  std::string manifest_path;          ///< a bag manifest CSV (resolved relative to the scenario file), or ""
+  std::vector<ManifestBag> manifest;  ///< sorted by arrival time
   std::vector<InitialBags> initial_bags;
   bool poisson = false;  ///< SUMO plant: Poisson arrivals instead of the deterministic release
   DisturbanceSpec disturbance;

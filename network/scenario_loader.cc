@@ -1,6 +1,7 @@
 // YAML → Scenario. Parsing only; the rules of SPEC §3 are checked in scenario_validation.cc.
 #include "network/scenario_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -434,6 +435,9 @@ std::vector<ManifestBag> LoadManifest(const std::string& path) {
     }
     bags.push_back(bag);
   }
+  // In arrival order, so that a step's bags are found by binary search.
+  std::stable_sort(bags.begin(), bags.end(),
+                   [](const ManifestBag& a, const ManifestBag& b) { return a.arrival_s < b.arrival_s; });
   return bags;
 }
 
