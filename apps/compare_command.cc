@@ -23,7 +23,8 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file")->required();
   cmd->add_option("--plant", args->request.plant, "flow or sumo (default: flow)");
-  cmd->add_option("--controllers", args->request.controllers, "comma-separated controllers, e.g. soa,lp,ilp")
+  cmd->add_option("--controllers", args->request.controllers,
+                  "comma-separated controllers, e.g. soa,lp,ilp,nlp (vertical view: vlp)")
       ->delimiter(',')
       ->required();
   cmd->add_option("--horizons", args->request.horizons,

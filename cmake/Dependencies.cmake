@@ -7,7 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Graph is header-only
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
-pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # SUMO: Debian's sumo 1.15 package ships libsumocpp.so and the headers but no CMake config, so we look for a
 # config first (newer SUMO builds install one) and otherwise define the same imported target ourselves.

@@ -11,7 +11,11 @@
 namespace bagflow::co_sim {
 namespace {
 
-bool HasHorizon(const std::string& controller) { return controller == "lp" || controller == "ilp"; }
+// The MPCs: node-view lp, ilp and nlp, and the vertical-view vlp (one LP solve per step, like lp).
+bool HasHorizon(const std::string& controller) {
+  return controller == "lp" || controller == "ilp" || controller == "nlp" || controller == "vlp";
+}
+bool HasIterations(const std::string& controller) { return controller == "ilp"; }
 
 std::string RowName(const CompareRow& row) {
   std::string name = row.controller;
@@ -89,7 +93,7 @@ std::vector<CompareRow> CompareRows(const network::Scenario& scenario, const Com
       }
       for (int h : horizons) {
         row.horizon = h;
-        for (int it : controller == "lp" ? std::vector<int>{1} : iterations) {
+        for (int it : HasIterations(controller) ? iterations : std::vector<int>{1}) {
           row.iterations = it;
           rows.push_back(row);
         }

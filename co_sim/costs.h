@@ -5,6 +5,8 @@
 #include "co_sim/engine.h"
 #include "model/link_cost.h"
 #include "model/node_cost.h"
+#include "model/vertical_model.h"
+#include "mpc/vertical_lp_mpc.h"
 
 namespace bagflow::co_sim {
 
@@ -32,6 +34,26 @@ class LinkStageCost : public StageCost {
 
  private:
   model::LinkCost cost_;
+};
+
+/// Vertical view: Σ_k J(k) of (3.11) on the realised trajectory, J(k) = Σ C^tw(k+1)·x(k+1) +
+/// Σ (α₁C^flow(k) + α₂)·q(k) + α₃Σ|q(k) − q(k−1)| with Table 3.1's weights (no detour tie-break).
+/// Remembers the last realised inputs for the switching term, so the engine must call it once per step, in
+/// order (it does).
+class VerticalStageCost : public StageCost {
+ public:
+  VerticalStageCost(const model::VerticalModel& model, const network::VerticalCostWeights& weights)
+      : cost_(model, weights), previous_(Eigen::VectorXd::Zero(model.num_inputs())) {}
+  double Cost(int step, const model::Observation& after,
+              const Eigen::VectorXd& realised_inputs) const override {
+    const double stage = cost_.Stage(step, after.state, realised_inputs, previous_);
+    previous_ = realised_inputs;
+    return stage;
+  }
+
+ private:
+  mpc::VerticalCost cost_;
+  mutable Eigen::VectorXd previous_;  ///< q(k − 1) realised; q(−1) = 0
 };
 
 }  // namespace bagflow::co_sim

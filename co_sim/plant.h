@@ -2,7 +2,7 @@
 /// \file
 /// The `Plant` interface of the co-simulation engine (SPEC §2, §8): something that can be observed in a model
 /// view's terms, advanced one model step with a control input and the realised demand, and faulted. The flow
-/// plants wrap the thesis' models (model/); the SUMO plant (later) drives libsumo.
+/// plants wrap the thesis' models (model/); the SUMO plant (co_sim/sumo_plant.h) drives libsumo.
 
 #include <string>
 #include <vector>

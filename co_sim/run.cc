@@ -13,15 +13,19 @@
 #include "co_sim/node_flow_plant.h"
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
+#include "co_sim/sumo_plant.h"
+#include "co_sim/vertical_flow_plant.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/steps.h"
 #include "model/disturbance.h"
 #include "model/link_model.h"
 #include "model/node_model.h"
+#include "model/vertical_model.h"
 #include "mpc/link_heuristics.h"
 #include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
+#include "mpc/vertical_lp_mpc.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -32,6 +36,7 @@ using network::View;
 struct Assembly {
   std::unique_ptr<model::NodeModel> node_model;
   std::unique_ptr<model::LinkModel> link_model;
+  std::unique_ptr<model::VerticalModel> vertical_model;
   std::unique_ptr<Plant> plant;
   std::unique_ptr<model::Controller> controller;
   std::unique_ptr<model::Controller> fallback;
@@ -59,10 +64,15 @@ std::unique_ptr<model::Controller> NodeController(const std::string& name, const
   return nullptr;
 }
 
+// `sumo_dir` empty: the flow plant; else the SUMO plant exporting there.
 void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                  const RunRequest& request, Assembly* a) {
+                  const RunRequest& request, const std::string& sumo_dir, Assembly* a) {
   a->node_model = std::make_unique<model::NodeModel>(model::NodeModel::Build(s, g));
-  a->plant = std::make_unique<NodeFlowPlant>(*a->node_model);
+  if (sumo_dir.empty()) {
+    a->plant = std::make_unique<NodeFlowPlant>(*a->node_model);
+  } else {
+    a->plant = std::make_unique<SumoNodePlant>(*a->node_model, SumoPlantOptions{sumo_dir, request.seed});
+  }
   if (IsNodeMpc(controller)) {
     const mpc::NodeLpMpcOptions o = NodeMpcOptions(s, controller, request);
     a->controller = std::make_unique<mpc::NodeLpMpc>(*a->node_model, o);
@@ -88,6 +98,20 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
   a->controller = LinkController(controller, *a->link_model);
   a->fallback = LinkController("soa", *a->link_model);
   a->cost = std::make_unique<LinkStageCost>(*a->link_model);
+}
+
+// The vertical view (thesis ch. 3) has only `vlp`, and no SOA: the engine's last-resort fallback (after the
+// previous plan shifted) is VerticalHoldController, zero flows, always feasible there.
+void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g, const RunRequest& request,
+                      Assembly* a) {
+  a->vertical_model = std::make_unique<model::VerticalModel>(model::VerticalModel::Build(s, g));
+  a->plant = std::make_unique<VerticalFlowPlant>(*a->vertical_model);
+  mpc::VerticalLpMpcOptions o = mpc::VerticalLpMpcOptions::FromSpec(s.controller);
+  if (request.horizon_steps) o.horizon_steps = *request.horizon_steps;
+  a->controller = std::make_unique<mpc::VerticalLpMpc>(*a->vertical_model, o);
+  a->horizon = o.horizon_steps;
+  a->fallback = std::make_unique<mpc::VerticalHoldController>(*a->vertical_model);
+  a->cost = std::make_unique<VerticalStageCost>(*a->vertical_model, o.weights);
 }
 
 std::string DefaultRunDir(const network::Scenario& s, const std::string& plant, const std::string& controller,
@@ -116,7 +140,7 @@ std::vector<std::string> ControllersForView(View view) {
     case View::kLink:
       return {"soa", "static"};
     case View::kVertical:
-      return {};
+      return {"vlp"};
   }
   return {};
 }
@@ -135,14 +159,23 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
                     controller, ToString(scenario.view), scenario.name,
                     available.empty() ? "none yet" : fmt::format("{}", fmt::join(available, ", "))));
   }
-  if (plant == "sumo") {
-    throw core::InputError(scenario.source_path, "the SUMO plant is not implemented yet; use --plant flow");
+  if (plant == "sumo" && scenario.view != View::kNode) {
+    throw core::InputError(
+        scenario.source_path,
+        fmt::format("the SUMO plant is implemented for the node view only (scenario '{}' is "
+                    "in the {} view); use --plant flow",
+                    scenario.name, ToString(scenario.view)));
   }
+  const std::string dir = request.out_dir.empty()
+                              ? DefaultRunDir(scenario, plant, controller, request.disturbance)
+                              : request.out_dir;
   const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
   const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
   Assembly a;
-  if (scenario.view == View::kNode) AssembleNode(scenario, graph, controller, request, &a);
+  if (scenario.view == View::kNode)
+    AssembleNode(scenario, graph, controller, request, plant == "sumo" ? dir + "/sumo" : "", &a);
   if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, &a);
+  if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, request, &a);
   BAGFLOW_ASSERT(a.plant && a.controller, "controller '{}' was listed but not assembled", controller);
 
   EngineOptions options;
@@ -165,11 +198,11 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   result.options.disturbance = request.disturbance;
   result.options.duration_s = scenario.time.duration_s;
   result.options.control_every_steps = scenario.controller.control_every_steps;
+  const auto* sumo = dynamic_cast<const SumoNodePlant*>(a.plant.get());
+  if (sumo != nullptr) ApplySumoKpis(*sumo, &result);
 
-  const std::string dir = request.out_dir.empty()
-                              ? DefaultRunDir(scenario, plant, controller, request.disturbance)
-                              : request.out_dir;
   WriteRunDirectory(result, dir);
+  if (sumo != nullptr) WriteBagsCsv(*sumo, dir + "/bags.csv");
   if (request.plots) {
     try {
       MakePlots(dir);
@@ -212,6 +245,15 @@ std::string KpiTable(const RunResult& r) {
     line("controller_ms", fmt::format("min {:.3g} / median {:.3g} / mean {:.3g} / p95 {:.3g} / max {:.3g}",
                                       k.controller_ms->min, k.controller_ms->median, k.controller_ms->mean,
                                       k.controller_ms->p95, k.controller_ms->max));
+  }
+  if (k.teleports) {  // the SUMO plant's KPIs
+    line("teleports / collisions", fmt::format("{} / {}", *k.teleports, k.collisions.value_or(0)));
+    line("route_changes_refused", std::to_string(k.route_changes_refused.value_or(0)));
+  }
+  if (k.system_time_s) {
+    line("system_time_s", fmt::format("min {:.3g} / median {:.3g} / mean {:.3g} / p95 {:.3g} / max {:.3g}",
+                                      k.system_time_s->min, k.system_time_s->median, k.system_time_s->mean,
+                                      k.system_time_s->p95, k.system_time_s->max));
   }
   line("gridlock", k.gridlock ? fmt::format("yes, at {} s: {}", *k.gridlock_t_s, *k.gridlock_where) : "no");
   t += "  per destination            total   on time   early    late  undelivered  on-time share\n";

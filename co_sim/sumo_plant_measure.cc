@@ -1,0 +1,234 @@
+// The SUMO plant's measurement (SPEC §7.3: the fleet mapped into the node view, in one place), its records
+// and KPIs (SPEC §9: bags.csv, the SUMO-only keys of summary.json).
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "co_sim/outputs.h"
+#include "co_sim/sumo_plant.h"
+#include "core/error.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+using model::NodeStateKind;
+using network::LinkKind;
+using network::StationKind;
+using sumo_bridge::CartPlace;
+
+// The pipeline slot of something that reaches the end of its link in `seconds`: in_transit[j] arrives
+// during step k + j, so j = ⌈seconds / Δt⌉ − 1, within [0, max delay].
+int Slot(double seconds, double dt, int max_slot) {
+  const int steps = static_cast<int>(std::ceil(std::max(0.0, seconds) / dt - 1e-9));
+  return std::clamp(steps - 1, 0, max_slot);
+}
+
+}  // namespace
+
+model::Observation SumoNodePlant::Observe() const {
+  const double dt = model_.dt_s();
+  const int max_slot = model_.max_delay_steps();
+  model::Observation o;
+  o.view = network::View::kNode;
+  o.step = step_;
+  o.time_s = step_ * dt;
+  o.state = Eigen::VectorXd::Zero(static_cast<int>(model_.states().size()));
+  o.in_transit.assign(max_slot + 1, Eigen::VectorXd::Zero(static_cast<int>(model_.link_dests().size())));
+  for (int p = 0; p < model_.demand().size(); ++p)
+    o.state[model_.BagQueueState(p)] = static_cast<double>(waiting_[p].size());
+  unmapped_ = 0;
+  const double now = Now();
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const Cart& cart = carts_[c];
+    int state = -1, pair = -1;
+    switch (cart.phase) {
+      case Phase::kStack:
+        state = model_.StackState(cart.station);
+        break;
+      case Phase::kEbs:
+        state = ebs_state_[cart.station][cart.dest];
+        break;
+      case Phase::kOutHandling:  // on the virtual out-link: loading or release
+        pair = out_link_[cart.station] >= 0 ? model_.PairIndex(out_link_[cart.station], cart.dest) : -1;
+        break;
+      case Phase::kInHandling: {  // on the virtual in-link: unloading or storing
+        const int z =
+            cart.dest >= 0 ? cart.dest : graph_.DestinationIndex(scenario_.stations[cart.station].id);
+        pair = in_link_[cart.station] >= 0 && z >= 0 ? model_.PairIndex(in_link_[cart.station], z) : -1;
+        break;
+      }
+      case Phase::kDeparting:
+      case Phase::kMoving:
+        MapMovingCart(c, &o);
+        continue;
+    }
+    if (state >= 0) {
+      o.state[state] += 1.0;
+    } else if (pair >= 0) {
+      o.in_transit[Slot(cart.ready_s - now, dt, max_slot)][pair] += 1.0;
+    } else {
+      ++unmapped_;
+    }
+  }
+  return o;
+}
+
+// A cart on the network: halting on a track → the track queue x_{l,z}; moving → in transit on (l, z),
+// arriving after remaining length / the cart's free speed (at least the current step). A cart leaving its
+// stack is on the station's out-link; a cart on a junction at the end of the link it left.
+void SumoNodePlant::MapMovingCart(int c, model::Observation* o) const {
+  const Cart& cart = carts_[c];
+  const sumo_bridge::CartState& cs = fleet_->carts()[c];
+  const int max_slot = model_.max_delay_steps();
+  int link = cs.track.empty() ? -1 : graph_.LinkIndex(cs.track);
+  if (cart.phase == Phase::kDeparting && (cs.place != CartPlace::kOnTrack || link == in_link_[cart.station]))
+    link = out_link_[cart.station];
+  const int pair = link >= 0 ? model_.PairIndex(link, cart.dest) : -1;
+  if (pair < 0) {
+    ++unmapped_;
+    return;
+  }
+  const model::LinkDest& ld = model_.link_dests()[pair];
+  const bool on_lane = cs.place == CartPlace::kOnTrack && link == graph_.LinkIndex(cs.track);
+  if (on_lane && ld.queue_state >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
+    o->state[ld.queue_state] += 1.0;
+    return;
+  }
+  const double remaining = on_lane ? std::max(0.0, edge_length_[link] - cs.position_m) : 0.0;
+  const double v = std::max(0.1, scenario_.carts.max_speed_mps);
+  o->in_transit[Slot(remaining / v, model_.dt_s(), max_slot)][pair] += 1.0;
+}
+
+std::vector<std::string> SumoNodePlant::RecordColumns() const {
+  std::vector<std::string> columns;
+  for (int o : scenario_.StationsOfKind(StationKind::kLoading))
+    columns.push_back(fmt::format("bag[{}]", scenario_.stations[o].id));
+  for (int st = 0; st < static_cast<int>(scenario_.stations.size()); ++st) {
+    if (model_.StackState(st) >= 0) columns.push_back(fmt::format("stack[{}]", scenario_.stations[st].id));
+  }
+  for (int e : scenario_.StationsOfKind(StationKind::kStorage))
+    columns.push_back(fmt::format("ebs[{}]", scenario_.stations[e].id));
+  for (const network::Track& t : scenario_.tracks) columns.push_back(fmt::format("track[{}]", t.id));
+  return columns;
+}
+
+PlantSnapshot SumoNodePlant::Snapshot() const {
+  const int num_stations = static_cast<int>(scenario_.stations.size());
+  std::vector<double> bags(num_stations, 0.0), stack(num_stations, 0.0), ebs(num_stations, 0.0);
+  for (int p = 0; p < model_.demand().size(); ++p)
+    bags[model_.demand().pairs()[p].origin_station] += static_cast<double>(waiting_[p].size());
+  for (const Cart& cart : carts_) {
+    if (cart.phase == Phase::kStack) stack[cart.station] += 1.0;
+    if (cart.phase == Phase::kEbs) ebs[cart.station] += 1.0;
+  }
+  std::vector<double> on_track(scenario_.tracks.size(), 0.0);
+  for (const sumo_bridge::CartState& cs : fleet_->carts()) {
+    if (cs.place != CartPlace::kOnTrack) continue;
+    if (const int t = scenario_.TrackIndex(cs.track); t >= 0) on_track[t] += 1.0;
+  }
+  PlantSnapshot snap;
+  for (int o : scenario_.StationsOfKind(StationKind::kLoading)) snap.values.push_back(bags[o]);
+  for (int st = 0; st < num_stations; ++st) {
+    if (model_.StackState(st) >= 0) snap.values.push_back(stack[st]);
+  }
+  for (int e : scenario_.StationsOfKind(StationKind::kStorage)) {
+    snap.values.push_back(ebs[e]);
+    snap.ebs_carts += ebs[e];
+  }
+  for (int t = 0; t < static_cast<int>(scenario_.tracks.size()); ++t) {
+    snap.values.push_back(on_track[t]);
+    const network::Link& link = graph_.links()[graph_.LinkIndex(scenario_.tracks[t].id)];
+    if (on_track[t] > snap.max_track_carts) snap.max_track_carts = on_track[t], snap.max_track = link.id;
+    if (on_track[t] > link.capacity_carts + 1e-9) ++snap.tracks_over_capacity;
+  }
+  const sumo_bridge::FleetCounts counts = fleet_->Counts();
+  const int places = counts.pending + counts.parked + counts.on_track + counts.between;
+  snap.carts_total = places != counts.fleet ? places : counts.known_to_sumo + counts.sumo_pending;
+  snap.carts_to_move = counts.on_track + counts.between;
+  return snap;
+}
+
+int SumoNodePlant::BagsWaiting() const {
+  int n = 0;
+  for (const auto& w : waiting_) n += static_cast<int>(w.size());
+  return n;
+}
+
+int SumoNodePlant::BagsOnCarts() const {
+  return static_cast<int>(std::count_if(carts_.begin(), carts_.end(),
+                                        [](const Cart& c) { return c.bag >= 0 && c.phase != Phase::kEbs; }));
+}
+
+int SumoNodePlant::BagsStored() const {
+  return static_cast<int>(std::count_if(carts_.begin(), carts_.end(),
+                                        [](const Cart& c) { return c.bag >= 0 && c.phase == Phase::kEbs; }));
+}
+
+std::vector<int> SumoNodePlant::BagsArrivedByDestination() const {
+  std::vector<int> n(graph_.destinations().size(), 0);
+  for (const BagRecord& b : bags_) ++n[model_.demand().pairs()[b.demand_pair].destination];
+  return n;
+}
+
+void ApplySumoKpis(const SumoNodePlant& plant, RunResult* result) {
+  const sumo_bridge::SumoFleet& fleet = plant.fleet();
+  Kpi& k = result->kpi;
+  k.teleports = fleet.teleports();
+  k.collisions = fleet.collisions();
+  k.route_changes_refused = fleet.refused_route_changes() + plant.command_refusals();
+  k.fleet_violations = std::max(k.fleet_violations, fleet.fleet_violations());
+  std::vector<double> times;
+  for (const BagRecord& b : plant.bags()) {
+    if (b.delivery_s) times.push_back(*b.delivery_s - b.arrival_s);
+  }
+  k.system_time_s = ComputeStats(times);
+  result->options.sumo_step_s = plant.sumo_step_s();
+  // Bags are integers on SUMO: totals are the bags released, undelivered the rest.
+  const std::vector<int> arrived = plant.BagsArrivedByDestination();
+  k.bags_total = k.bags_undelivered = 0.0;
+  for (DestinationKpi& d : result->per_destination) {
+    const int z = plant.model().graph().DestinationIndex(d.id);
+    d.bags_total = z >= 0 ? arrived[z] : 0.0;
+    d.bags_undelivered = std::max(0.0, d.bags_total - d.bags_on_time - d.bags_early - d.bags_late);
+    d.on_time_share = d.bags_total > 0.0 ? std::min(1.0, d.bags_on_time / d.bags_total) : 0.0;
+    k.bags_total += d.bags_total;
+    k.bags_undelivered += d.bags_undelivered;
+  }
+  k.on_time_share = k.bags_total > 0.0 ? std::min(1.0, k.bags_on_time / k.bags_total) : 0.0;
+  k.loss_share =
+      k.bags_total > 0.0 ? std::clamp((k.bags_late + k.bags_undelivered) / k.bags_total, 0.0, 1.0) : 0.0;
+  if (k.gridlock && !plant.last_gridlock().track.empty()) {
+    k.gridlock_where =
+        fmt::format("{}; SUMO: most halting on track '{}' ({} carts)", k.gridlock_where.value_or(""),
+                    plant.last_gridlock().track, plant.last_gridlock().halting_on_track);
+  }
+}
+
+std::string BagsCsv(const SumoNodePlant& plant) {
+  const network::Scenario& s = plant.model().scenario();
+  const model::DemandIndex& demand = plant.model().demand();
+  auto opt = [](const std::optional<double>& v) { return v ? CsvNumber(*v) : std::string(); };
+  std::string out =
+      "bag,origin,destination,arrival_s,cart,load_s,ebs_in_s,ebs_out_s,delivery_s,system_time_s\n";
+  for (const BagRecord& b : plant.bags()) {
+    const model::DemandPair& p = demand.pairs()[b.demand_pair];
+    const std::optional<double> system =
+        b.delivery_s ? std::optional<double>(*b.delivery_s - b.arrival_s) : std::nullopt;
+    out +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", b.id, CsvField(s.stations[p.origin_station].id),
+                    CsvField(s.stations[p.destination_station].id), CsvNumber(b.arrival_s), CsvField(b.cart),
+                    opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s), opt(b.delivery_s), opt(system));
+  }
+  return out;
+}
+
+void WriteBagsCsv(const SumoNodePlant& plant, const std::string& path) {
+  std::ofstream file(path, std::ios::binary);
+  file << BagsCsv(plant);
+  if (!file) throw core::RuntimeError(fmt::format("cannot write '{}'", path));
+}
+
+}  // namespace bagflow::co_sim

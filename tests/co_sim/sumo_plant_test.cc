@@ -1,0 +1,113 @@
+// The SUMO plant of the node view (co_sim/sumo_plant.h) on a short ch2-integrated run. One SumoSession per
+// process at a time: every test builds and destroys its own plant.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "co_sim/run.h"
+#include "co_sim/sumo_plant.h"
+#include "model/demand.h"
+#include "model/node_model.h"
+#include "mpc/node_heuristics.h"
+#include "network/scenario_loader.h"
+#include "tests/co_sim/schema_check.h"
+#include "tests/common/test_util.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+// ch2-integrated cut to `steps` steps.
+std::string Ch2Text(int steps) {
+  return test::Replace(test::ReadFile(test::ScenarioPath("ch2-integrated")), "sim_steps: 150",
+                       "sim_steps: " + std::to_string(steps));
+}
+
+struct Ch2 {
+  explicit Ch2(const std::string& text)
+      : scenario(network::LoadScenarioFromString(text, test::ScenarioPath("ch2-integrated"))),
+        graph(network::NetworkGraph::Build(scenario)),
+        model(model::NodeModel::Build(scenario, graph)) {}
+  network::Scenario scenario;
+  network::NetworkGraph graph;
+  model::NodeModel model;
+};
+
+// Runs the static controller on the plant for `steps` steps, calling `check` after every step.
+template <typename Check>
+void RunStatic(const Ch2& ch2, SumoNodePlant& plant, int steps, Check check) {
+  mpc::NodeStaticController controller(ch2.model);
+  const model::DemandIndex& demand = ch2.model.demand();
+  for (int k = 0; k < steps; ++k) {
+    model::Forecast forecast;
+    forecast.first_step = k;
+    forecast.demand.push_back(model::NominalDemandAtStep(ch2.scenario, demand, k));
+    const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
+    plant.Step(plan.inputs.front(), forecast.demand.front());
+    check(k);
+  }
+}
+
+TEST(SumoNodePlant, FleetConstantAndBagsConservedEveryStep) {
+  const Ch2 ch2(Ch2Text(60));
+  SumoNodePlant plant(ch2.model, {test::FreshTempDir(), 1});
+  const int fleet = ch2.scenario.carts.fleet;
+  RunStatic(ch2, plant, 60, [&](int k) {
+    const PlantSnapshot snap = plant.Snapshot();
+    ASSERT_EQ(snap.carts_total, fleet) << "step " << k;
+    ASSERT_TRUE(plant.fleet().Counts().Consistent()) << "step " << k;
+    ASSERT_EQ(plant.bags_arrived(),
+              plant.BagsWaiting() + plant.BagsOnCarts() + plant.BagsStored() + plant.bags_delivered())
+        << "step " << k;
+    // The observation holds every cart (stacks, EBS, track queues, in transit).
+    const model::Observation o = plant.Observe();
+    double carts = 0.0;
+    for (int i = 0; i < static_cast<int>(ch2.model.states().size()); ++i) {
+      if (ch2.model.states()[i].kind != model::NodeStateKind::kBagQueue) carts += o.state[i];
+    }
+    for (const Eigen::VectorXd& slot : o.in_transit) carts += slot.sum();
+    ASSERT_EQ(carts, fleet) << "step " << k;
+    ASSERT_EQ(plant.unmapped_carts(), 0) << "step " << k;
+  });
+  EXPECT_GT(plant.bags_arrived(), 20.0);
+  EXPECT_GT(plant.bags_delivered(), 0.0);
+  EXPECT_EQ(plant.fleet().collisions(), 0);
+  EXPECT_EQ(plant.fleet().teleports(), 0);
+}
+
+TEST(SumoNodePlant, AClosedTrackGetsNoNewCarts) {
+  const Ch2 ch2(Ch2Text(60));
+  SumoNodePlant plant(ch2.model, {test::FreshTempDir(), 1});
+  const int chord = ch2.scenario.TrackIndex("3-11");
+  plant.SetTrackClosed(chord, true);
+  RunStatic(ch2, plant, 60, [](int) {});
+  EXPECT_EQ(plant.TrackEntries(chord), 0);
+  EXPECT_GT(plant.TrackEntries(ch2.scenario.TrackIndex("2-3")), 0);
+}
+
+TEST(SumoNodePlant, BagsCsvIsDeterministicAndSummaryValidates) {
+  const std::string dir = test::FreshTempDir();
+  const network::Scenario s =
+      network::LoadScenarioFromString(Ch2Text(60), test::ScenarioPath("ch2-integrated"));
+  std::string bags[2];
+  for (int run = 0; run < 2; ++run) {
+    RunRequest request;
+    request.plant = "sumo";
+    request.controller = "static";
+    request.out_dir = dir + "/run" + std::to_string(run);
+    request.plots = false;
+    const RunResult r = RunScenario(s, request, nullptr);
+    EXPECT_EQ(r.plant, "sumo");
+    EXPECT_EQ(r.kpi.bags_total, r.kpi.bags_delivered + r.kpi.bags_undelivered);
+    ASSERT_TRUE(r.kpi.collisions.has_value());
+    EXPECT_EQ(*r.kpi.collisions, 0);
+    EXPECT_EQ(r.kpi.fleet_violations, 0);
+    bags[run] = test::ReadFile(request.out_dir + "/bags.csv");
+  }
+  EXPECT_THAT(bags[0], ::testing::StartsWith("bag,origin,destination,arrival_s"));
+  EXPECT_EQ(bags[0], bags[1]);
+  const Validation v = ValidateAgainstSchema(test::ReadFile(dir + "/run0/summary.json"), dir, "summary");
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+}
+
+}  // namespace
+}  // namespace bagflow::co_sim
