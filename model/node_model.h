@@ -65,7 +65,8 @@ struct NodeInput {
 /// The structure of the node model of one scenario. Immutable once built.
 class NodeModel {
  public:
-  /// Throws core::InputError when the scenario is not in the node view.
+  /// Throws core::InputError when the scenario is not in the node view. The model keeps references: the
+  /// scenario and the graph must outlive it.
   static NodeModel Build(const network::Scenario& scenario, const network::NetworkGraph& graph);
 
   const network::Scenario& scenario() const { return *scenario_; }
