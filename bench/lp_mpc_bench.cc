@@ -9,6 +9,7 @@
 #include "model/node_model.h"
 #include "model/node_plant.h"
 #include "mpc/node_lp_mpc.h"
+#include "mpc/node_nlp_mpc.h"
 #include "network/scenario_loader.h"
 
 namespace bagflow::bench {
@@ -32,15 +33,14 @@ struct LoopTimes {
 };
 
 // The controller in closed loop on the flow plant for the scenario's duration; the wall time of each Plan.
-LoopTimes ClosedLoop(const Ch2& c, const mpc::NodeLpMpcOptions& options) {
-  mpc::NodeLpMpc mpc(c.model, options);
+LoopTimes ClosedLoop(const Ch2& c, model::Controller& mpc, int horizon_steps) {
   model::NodePlant plant(c.model);
   const int steps = static_cast<int>(c.scenario.time.duration_s / c.scenario.time.dt_s + 0.5);
   LoopTimes t;
   for (int k = 0; k < steps; ++k) {
     model::Forecast f;
     f.first_step = k;
-    for (int j = 0; j < options.horizon_steps; ++j)
+    for (int j = 0; j < horizon_steps; ++j)
       f.demand.push_back(model::NominalDemandAtStep(c.scenario, c.demand, k + j));
     const auto start = std::chrono::steady_clock::now();
     const model::ControlPlan plan = mpc.Plan(plant.Observe(), f);
@@ -51,6 +51,11 @@ LoopTimes ClosedLoop(const Ch2& c, const mpc::NodeLpMpcOptions& options) {
     plant.Step(plan.inputs[0], f.demand[0]);
   }
   return t;
+}
+
+LoopTimes ClosedLoop(const Ch2& c, const mpc::NodeLpMpcOptions& options) {
+  mpc::NodeLpMpc mpc(c.model, options);
+  return ClosedLoop(c, mpc, options.horizon_steps);
 }
 
 mpc::NodeLpMpcOptions Options(int horizon, int iterations, bool warm = true) {
@@ -89,6 +94,26 @@ BenchResult WarmOverCold(const Ch2& c) {
           ""};
 }
 
+// NLP-MPC (issue 6) from the ILP-MPC plan (the default 3 LP solves); `solves` counts LP solves plus Ipopt
+// iterations, `fallbacks` include the steps whose NLP solve failed (the LP plan was applied).
+BenchResult NlpStepMedian(const Ch2& c, int horizon) {
+  mpc::NodeNlpMpcOptions o;
+  o.lp.horizon_steps = horizon;
+  mpc::NodeNlpMpc mpc(c.model, o);
+  const LoopTimes t = ClosedLoop(c, mpc, horizon);
+  return {fmt::format("ch2.nlp_mpc.np{}.step_ms_median", horizon),
+          Median(t.step_ms),
+          "ms",
+          {{"horizon", horizon},
+           {"ilp_iterations", o.lp.ilp_iterations},
+           {"nlp_iteration_limit", o.nlp_iteration_limit},
+           {"steps", t.step_ms.size()},
+           {"lp_solves_plus_nlp_iterations", t.solves},
+           {"fallbacks", t.fallbacks},
+           {"max_ms", *std::max_element(t.step_ms.begin(), t.step_ms.end())}},
+          ""};
+}
+
 }  // namespace
 
 void RegisterLpMpcBenches(BenchList& benches) {
@@ -104,6 +129,10 @@ void RegisterLpMpcBenches(BenchList& benches) {
                        const Ch2 c;
                        return std::vector<BenchResult>{
                            StepMedian(c, "ch2.ilp6_mpc.np8.step_ms_median", 8, 6)};
+                     }});
+  benches.push_back({"ch2.nlp_mpc", [] {
+                       const Ch2 c;
+                       return std::vector<BenchResult>{NlpStepMedian(c, 6)};
                      }});
 }
 

@@ -25,6 +25,7 @@
 #include "mpc/link_heuristics.h"
 #include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
+#include "mpc/node_nlp_mpc.h"
 #include "mpc/vertical_lp_mpc.h"
 
 namespace bagflow::co_sim {
@@ -45,10 +46,10 @@ struct Assembly {
   std::optional<int> ilp_iterations;
 };
 
-bool IsNodeMpc(const std::string& name) { return name == "lp" || name == "ilp"; }
+bool IsNodeMpc(const std::string& name) { return name == "lp" || name == "ilp" || name == "nlp"; }
 
-// LP-MPC / ILP-MPC options: the scenario's controller section, then the request's overrides; `lp` is always
-// one LP solve per step.
+// LP-MPC / ILP-MPC options (for `nlp`: of its starting LP-MPC): the scenario's controller section, then the
+// request's overrides; `lp` is always one LP solve per step.
 mpc::NodeLpMpcOptions NodeMpcOptions(const network::Scenario& s, const std::string& name,
                                      const RunRequest& request) {
   mpc::NodeLpMpcOptions o = mpc::NodeLpMpcOptions::FromSpec(s.controller);
@@ -75,7 +76,13 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
   }
   if (IsNodeMpc(controller)) {
     const mpc::NodeLpMpcOptions o = NodeMpcOptions(s, controller, request);
-    a->controller = std::make_unique<mpc::NodeLpMpc>(*a->node_model, o);
+    if (controller == "nlp") {
+      mpc::NodeNlpMpcOptions nlp;
+      nlp.lp = o;
+      a->controller = std::make_unique<mpc::NodeNlpMpc>(*a->node_model, nlp);
+    } else {
+      a->controller = std::make_unique<mpc::NodeLpMpc>(*a->node_model, o);
+    }
     a->horizon = o.horizon_steps;
     a->ilp_iterations = o.ilp_iterations;
   } else {
@@ -136,7 +143,7 @@ std::string RunRequest::Validate() const {
 std::vector<std::string> ControllersForView(View view) {
   switch (view) {
     case View::kNode:
-      return {"soa", "static", "lp", "ilp"};
+      return {"soa", "static", "lp", "ilp", "nlp"};
     case View::kLink:
       return {"soa", "static"};
     case View::kVertical:

@@ -240,9 +240,9 @@ NodeLpProblem::NodeLpProblem(const model::NodeModel& model, const model::NodeCos
                              double return_penalty)
     : model_(model), cost_(cost), horizon_(horizon_steps), return_penalty_(return_penalty) {
   BAGFLOW_ASSERT(horizon_steps >= 1, "horizon {} < 1", horizon_steps);
-  const solvers::LpProblem lp = Builder(this).Run();
+  lp_ = Builder(this).Run();
   backend_ = solvers::MakeClpBackend();
-  backend_->Build(lp);
+  backend_->Build(lp_);
 }
 
 void NodeLpProblem::SetStep(const model::Observation& observation, const model::Forecast& forecast) {
@@ -250,13 +250,16 @@ void NodeLpProblem::SetStep(const model::Observation& observation, const model::
                  num_states_);
   const double dt = model_.dt_s();
   // x(0) and c(0) are fixed to the observation.
-  for (int s = 0; s < num_states_; ++s)
+  for (int s = 0; s < num_states_; ++s) {
     backend_->SetColumnBounds(X(s, 0), observation.state[s], observation.state[s]);
+    lp_.col_lower[X(s, 0)] = lp_.col_upper[X(s, 0)] = observation.state[s];
+  }
   const model::NodeOccupancy occupancy(model_, observation.state, observation.in_transit);
   for (int u = 0; u < num_units_; ++u) {
     const double carts =
         units_[u].station < 0 ? occupancy.Carts(units_[u].link) : occupancy.StationCarts(units_[u].station);
     backend_->SetColumnBounds(C(u, 0), carts, carts);
+    lp_.col_lower[C(u, 0)] = lp_.col_upper[C(u, 0)] = carts;
   }
   // Equality right-hand sides: carts already in transit arriving at k + j, and Δt·Q(k + j) for bag queues.
   Eigen::VectorXd lower = row_lower_, upper = row_upper_;
@@ -277,6 +280,8 @@ void NodeLpProblem::SetStep(const model::Observation& observation, const model::
     }
   }
   backend_->SetRowBounds(lower, upper);
+  lp_.row_lower = lower;
+  lp_.row_upper = upper;
   // (2.27) with normalisers 1: Σ_{j=1}^{N_p} J₁(k + j) + Σ_{j=0}^{N_p−1} [α₁J₂ + α₂Jᵉ](k + j).
   Eigen::VectorXd c = Eigen::VectorXd::Zero(num_cols());
   const int k = observation.step;
@@ -286,6 +291,7 @@ void NodeLpProblem::SetStep(const model::Observation& observation, const model::
   }
   c.segment(r0_, horizon_ * num_returns_).setConstant(return_penalty_);
   backend_->SetCosts(c);
+  lp_.cost = c;
 }
 
 void NodeLpProblem::SetDelays(const FrozenDelays& delays) {
@@ -324,6 +330,7 @@ NodeLpSolution NodeLpProblem::Extract(const solvers::SolveResult& result) const 
   BAGFLOW_ASSERT(result.primal.size() == num_cols(), "no primal point to extract");
   NodeLpSolution s;
   s.objective = result.objective;
+  s.primal = result.primal;
   const double u_max = model_.u_max_carts_per_s();
   for (int j = 0; j <= horizon_; ++j) s.states.push_back(result.primal.segment(X(0, j), num_states_));
   for (int j = 0; j < horizon_; ++j) {

@@ -29,6 +29,7 @@ struct NodeLpSolution {
   /// step); zero unless the tracks after the out-link are full (the plant's "waits in the stack", SPEC §4.1).
   std::vector<Eigen::VectorXd> returned;
   double objective = 0.0;  ///< the predicted cost (2.27) with normalisers 1, plus any return penalty
+  Eigen::VectorXd primal;  ///< the LP's whole column vector, unclamped (the NLP-MPC starts from it)
 };
 
 /// The LP, its layout and its updates. Not thread-safe.
@@ -60,11 +61,22 @@ class NodeLpProblem {
   /// Reads the primal of an optimal (or limit-hit) solve back in model terms.
   NodeLpSolution Extract(const solvers::SolveResult& result) const;
 
- private:
+  /// A delay tap: the entry (row, col) of the flow u_i(k + step) into `link` in the arrival row of
+  /// k + step + delay.
   struct Tap {
     int row, col, link, step, delay;
     double value;  ///< current coefficient: −Δt when `delay` is the frozen one, else 0
   };
+  /// For the NLP-MPC (mpc/node_nlp_mpc.h): the LP as last set by SetStep (bounds, costs), with the tap
+  /// entries' coefficients as built (the NLP replaces them), and the taps.
+  const solvers::LpProblem& lp() const { return lp_; }
+  const std::vector<Tap>& taps() const { return taps_; }
+  /// Column of u_i(k + j), j = 0 … N − 1, and of x_s(k + j), j = 0 … N. The dynamics row of state s at
+  /// step j (x(j + 1) − x(j) + … = …) is j·num_states + s.
+  int InputCol(int input, int j) const { return U(input, j); }
+  int StateCol(int state, int j) const { return X(state, j); }
+
+ private:
   struct Occupancy {
     int link;     ///< the track, or the station's in-link
     int station;  ///< −1 for a track
@@ -89,6 +101,7 @@ class NodeLpProblem {
   std::vector<std::vector<int>> arrival_row_;  ///< [pair][j]: the row its arrivals at k + j enter, or −1
   std::vector<Tap> taps_;
   std::unique_ptr<solvers::LpBackend> backend_;
+  solvers::LpProblem lp_;                  ///< a copy of what the backend holds, taps aside
   Eigen::VectorXd row_lower_, row_upper_;  ///< the static parts of the row bounds
 };
 
