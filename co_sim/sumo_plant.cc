@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "model/demand.h"
+#include "model/node_occupancy.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -25,6 +26,7 @@ constexpr double kEps = 1e-9;
 sumo_bridge::ExportResult ExportFor(const model::NodeModel& model, const SumoPlantOptions& options) {
   sumo_bridge::ExportOptions o;
   o.output_dir = options.work_dir;
+  o.station_exit_priority = options.station_exit_priority;
   std::filesystem::create_directories(options.work_dir);
   return sumo_bridge::ExportSumo(model.scenario(), model.graph(), o);
 }
@@ -153,6 +155,7 @@ PlantStep SumoNodePlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
 void SumoNodePlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
   const sumo_bridge::StepEvents events = fleet_->Step();
   HandleEvents(events, step);
+  RefreshStationLoad();
   FinishHandling(step);
   RouteDecisions(step);
   gridlock_ = detector_.Update(*fleet_);
@@ -288,6 +291,8 @@ bool SumoNodePlant::Depart(int c, PlantStep* step) {
     if (r.ok()) {
       if (cart.bag >= 0) bags_[cart.bag].ebs_out_s = Now();
       cart.decided_link = -1;
+      cart.next_link = -1;
+      cart.next_applied = true;
       return true;
     }
     if (r.status == CommandStatus::kRefused) {
@@ -297,8 +302,9 @@ bool SumoNodePlant::Depart(int c, PlantStep* step) {
   }
   const int out = out_link_[cart.station];
   const int pair = out >= 0 ? model_.PairIndex(out, cart.dest) : -1;
-  const int next = pair >= 0 ? ChooseSuccessor(pair, out, step) : -1;
-  if (next < 0) return false;  // every successor closed: wait
+  bool full = false;
+  const int next = pair >= 0 ? ChooseSuccessor(pair, out, step, &full) : -1;
+  if (next < 0) return false;  // every successor closed or full: wait
   const sumo_bridge::CommandResult r =
       fleet_->Dispatch(id, {graph_.links()[next].id}, scenario_.stations[dest.station].id);
   if (!r.ok()) {
@@ -321,6 +327,9 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
     const int st = scenario_.StationIndex(e.station);
     if (c < 0 || st < 0) continue;
     carts_[c].to_ebs = false;
+    carts_[c].held = false;
+    carts_[c].next_link = -1;
+    carts_[c].next_applied = true;
     StartHandling(c, st, /*out=*/false);
   }
   for (const sumo_bridge::TrackEvent& e : events.entered) {
@@ -349,14 +358,29 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
     const int link = graph_.LinkIndex(cs.track);
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != in_link_[cart.station]) cart.phase = Phase::kMoving;
-    if (link != cart.decided_link) {
+    if (link != cart.decided_link || cart.held) {
       const int pair = model_.PairIndex(link, cart.dest);
       if (pair < 0 || model_.InputsLeaving(pair).empty()) continue;
       const double v = cs.speed_mps;
-      if (edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      if (!cart.held && edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      bool full = false;
+      const int next = ChooseSuccessor(pair, link, step, &full);
+      if (full && !cart.held) step->blocked_carts += 1.0;
+      if (next < 0 && full) {  // admission: wait at the end of the link for room
+        if (!cart.held) {
+          const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
+          if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
+        }
+        cart.decided_link = link;
+        cart.next_link = -1;
+        cart.next_applied = true;
+        cart.held = true;
+        continue;
+      }
       cart.decided_link = link;
-      cart.next_link = ChooseSuccessor(pair, link, step);
-      cart.next_applied = cart.next_link < 0;
+      cart.next_link = next;
+      cart.next_applied = next < 0;
+      cart.held = false;
     }
     if (cart.next_applied) continue;
     const sumo_bridge::CommandResult r = fleet_->SetNextTrack(cs.id, graph_.links()[cart.next_link].id);
@@ -381,19 +405,33 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
 
 // The successor of `link` for the pair's destination: smooth weighted round robin over the open successors
 // with the current inputs' relative sizes as weights (the realised shares follow them without drift); with
-// no flow commanded, the shortest route. -1 when every successor is closed.
-int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step) {
+// no flow commanded, the shortest route. The in-spur of a station without room is no candidate (admission).
+// -1 when every successor is closed or full.
+int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step, bool* full) {
   const auto& inputs = model_.inputs();
   std::vector<int> open;
   double total = 0.0;
+  bool wanted_full = false;  // a full station's in-spur with flow commanded into it
+  int full_input = -1;
   for (int i : model_.InputsLeaving(pair)) {
     const network::Link& to = graph_.links()[inputs[i].to_link];
     if (!exported_route_[i] || closed_[inputs[i].to_link] ||
         (to.kind == LinkKind::kStationIn && outage_[to.station]))
       continue;
+    if (to.kind == LinkKind::kStationIn && !Admits(to.station)) {  // admission (docs/sumo-plant.md)
+      full_input = i;
+      wanted_full = wanted_full || u_[i] > kEps;
+      continue;
+    }
     open.push_back(i);
     total += std::max(0.0, u_[i]);
   }
+  if (full_input >= 0 && !wanted_full && total <= kEps) {
+    // No flow commanded: blocked when the shortest route goes into the full station.
+    const std::vector<int> route = graph_.ShortestRoute(link, model_.link_dests()[pair].destination);
+    wanted_full = route.size() > 1 && route[1] == inputs[full_input].to_link;
+  }
+  *full = wanted_full || (full_input >= 0 && open.empty());
   if (open.empty()) return -1;
   int pick = open.front();
   if (total > kEps) {
@@ -409,7 +447,32 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step) {
     }
   }
   if (step != nullptr) step->realised_inputs[pick] += 1.0 / model_.dt_s();
+  const network::Link& to = graph_.links()[inputs[pick].to_link];
+  if (to.kind == LinkKind::kStationIn) ++station_load_[to.station];
   return inputs[pick].to_link;
+}
+
+// Admission at station in-spurs: the station's carts as the Observation counts them (stack or EBS + its
+// spurs, model::NodeOccupancy) plus the carts committed to its in-spur that are not on it yet.
+void SumoNodePlant::RefreshStationLoad() {
+  const model::Observation o = Observe();
+  const model::NodeOccupancy occupancy(model_, o.state, o.in_transit);
+  station_load_.assign(scenario_.stations.size(), 0);
+  for (int st = 0; st < static_cast<int>(scenario_.stations.size()); ++st)
+    station_load_[st] = static_cast<int>(std::lround(occupancy.StationCarts(st)));
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const Cart& cart = carts_[c];
+    if ((cart.phase != Phase::kMoving && cart.phase != Phase::kDeparting) || cart.next_link < 0) continue;
+    const network::Link& next = graph_.links()[cart.next_link];
+    if (next.kind != LinkKind::kStationIn) continue;
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    if (cs.place == CartPlace::kOnTrack && graph_.LinkIndex(cs.track) == cart.next_link) continue;
+    ++station_load_[next.station];
+  }
+}
+
+bool SumoNodePlant::Admits(int station) const {
+  return station_load_.empty() || station_load_[station] + 1 <= scenario_.stations[station].capacity_carts;
 }
 
 void SumoNodePlant::SetTrackCapacityFactor(int track, double factor) {

@@ -27,6 +27,8 @@ struct SumoPlantOptions {
   std::string work_dir;          ///< where the SUMO files are exported (created when missing)
   int seed = 1;                  ///< SUMO's --seed
   double spawn_limit_s = 600.0;  ///< SUMO time allowed to fill the stacks before t = 0
+  /// Export: station out-spurs have the right of way at their junctions (sumo_bridge::ExportOptions).
+  bool station_exit_priority = true;
 };
 
 /// One bag's life (bags.csv). Times are model times (s since t = 0); nullopt = did not happen.
@@ -74,6 +76,8 @@ class SumoNodePlant : public Plant {
   int TrackEntries(int track) const { return track_entries_[track]; }
   const sumo_bridge::GridlockReport& last_gridlock() const { return gridlock_; }
   double sumo_step_s() const { return session_.step_length_s(); }
+  /// A station's carts as the Observation counts them (stack or EBS + carts on its in- and out-spur).
+  int StationCarts(int station) const;
   /// Carts on a link the model has no pair for (not in the Observation); 0 in a healthy run.
   int unmapped_carts() const { return unmapped_; }
   const model::NodeModel& model() const { return model_; }
@@ -91,6 +95,7 @@ class SumoNodePlant : public Plant {
     bool from_ebs = false;     ///< out-handling: leaves the EBS (Resume) rather than a stack (Dispatch)
     int next_link = -1;        ///< the successor chosen for decided_link
     bool next_applied = true;  ///< SetNextTrack for next_link done (else retried every SUMO step)
+    bool held = false;         ///< holding at the end of decided_link: every successor closed or full
   };
 
   double Now() const;
@@ -105,7 +110,11 @@ class SumoNodePlant : public Plant {
   void SubStep(PlantStep* step, std::vector<bool>* moved);
   void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
   void RouteDecisions(PlantStep* step);
-  int ChooseSuccessor(int pair, int link, PlantStep* step);
+  /// `*full`: a station's in-spur was left out for lack of room while flow was commanded into it (or it was
+  /// the only way).
+  int ChooseSuccessor(int pair, int link, PlantStep* step, bool* full);
+  void RefreshStationLoad();
+  bool Admits(int station) const;
   void MapMovingCart(int index, model::Observation* o) const;
 
   const model::NodeModel& model_;
@@ -140,6 +149,8 @@ class SumoNodePlant : public Plant {
   mutable int unmapped_ = 0;
   std::vector<int> in_link_, out_link_;      ///< per station: its virtual links (-1 when none)
   std::vector<std::vector<int>> ebs_state_;  ///< [station][destination]: the EBS queue state, or -1
+  /// Per station: its carts in the Observation + carts committed to its in-spur not yet on it (admission).
+  std::vector<int> station_load_;
 };
 
 /// Fills the SUMO-only KPIs of `result` (teleports, collisions, refused route changes, bag system time,

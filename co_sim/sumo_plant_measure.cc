@@ -10,6 +10,7 @@
 #include "co_sim/outputs.h"
 #include "co_sim/sumo_plant.h"
 #include "core/error.h"
+#include "model/node_occupancy.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -100,6 +101,12 @@ void SumoNodePlant::MapMovingCart(int c, model::Observation* o) const {
   const double remaining = on_lane ? std::max(0.0, edge_length_[link] - cs.position_m) : 0.0;
   const double v = std::max(0.1, scenario_.carts.max_speed_mps);
   o->in_transit[Slot(remaining / v, model_.dt_s(), max_slot)][pair] += 1.0;
+}
+
+int SumoNodePlant::StationCarts(int station) const {
+  const model::Observation o = Observe();
+  return static_cast<int>(
+      std::lround(model::NodeOccupancy(model_, o.state, o.in_transit).StationCarts(station)));
 }
 
 std::vector<std::string> SumoNodePlant::RecordColumns() const {

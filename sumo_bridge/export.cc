@@ -14,8 +14,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "core/steps.h"
 #include "core/process.h"
+#include "core/steps.h"
 #include "sumo_bridge/xml.h"
 
 #ifndef BAGFLOW_NETCONVERT_PATH
@@ -367,11 +367,16 @@ void WriteFile(const std::string& path, const std::string& content, ExportResult
   result.files_written.push_back(path);
 }
 
-std::string NodesXml(const Plan& plan) {
+std::string NodesXml(const Plan& plan, const ExportOptions& options) {
+  std::set<std::string> exits;  // junctions a station's out-spur enters
+  for (const ExportedEdge& e : plan.edges) {
+    if (e.kind == EdgeKind::kSpurOut) exits.insert(e.to_node);
+  }
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nodes>\n";
   for (const NodeXy& n : plan.nodes) {
-    xml += fmt::format("    <node id=\"{}\" x=\"{:.3f}\" y=\"{:.3f}\" type=\"priority\"/>\n", XmlEscape(n.id),
-                       n.x_m, n.y_m);
+    const bool by_priority = options.station_exit_priority && exits.contains(n.id);
+    xml += fmt::format("    <node id=\"{}\" x=\"{:.3f}\" y=\"{:.3f}\" type=\"priority\"{}/>\n",
+                       XmlEscape(n.id), n.x_m, n.y_m, by_priority ? " rightOfWay=\"edgePriority\"" : "");
   }
   return xml + "</nodes>\n";
 }
@@ -385,9 +390,10 @@ std::string EdgesXml(const Plan& plan, const ExportOptions& options) {
     const bool twin = directions.contains({e.to_node, e.from_node});
     xml += fmt::format(
         "    <edge id=\"{}\" from=\"{}\" to=\"{}\" numLanes=\"1\" length=\"{}\" speed=\"{}\" width=\"{}\" "
-        "spreadType=\"{}\"/>\n",
+        "spreadType=\"{}\"{}/>\n",
         XmlEscape(e.id), XmlEscape(e.from_node), XmlEscape(e.to_node), e.length_m, e.speed_mps,
-        options.lane_width_m, twin ? "right" : "center");
+        options.lane_width_m, twin ? "right" : "center",
+        options.station_exit_priority && e.kind == EdgeKind::kSpurOut ? " priority=\"1\"" : "");
   }
   return xml + "</edges>\n";
 }
@@ -476,7 +482,8 @@ void RunNetconvert(const ExportOptions& options, const ExportResult& result) {
   const core::ProcessResult ran = core::RunProcess(process);
   if (!ran.ok()) {
     throw core::RuntimeError(fmt::format("netconvert failed with exit code {} (log '{}'):\n{}", ran.exit_code,
-                                         result.netconvert_log_path, core::FileTail(result.netconvert_log_path)));
+                                         result.netconvert_log_path,
+                                         core::FileTail(result.netconvert_log_path)));
   }
 }
 
@@ -615,7 +622,7 @@ ExportResult ExportSumo(const Scenario& scenario, const network::NetworkGraph& g
   result.parking_areas = plan.parking_areas;
   result.capacities = plan.capacities;
 
-  WriteFile(result.nodes_path, NodesXml(plan), result);
+  WriteFile(result.nodes_path, NodesXml(plan, options), result);
   WriteFile(result.edges_path, EdgesXml(plan, options), result);
   WriteFile(result.connections_path, ConnectionsXml(plan), result);
   RunNetconvert(options, result);

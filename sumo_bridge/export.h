@@ -34,6 +34,10 @@ struct ExportOptions {
   /// model does not have), grow with it; DCV tracks are narrow.
   double lane_width_m = 0.5;
   bool internal_links = true;  ///< false: netconvert --no-internal-links (carts jump across junctions)
+  /// Node view: a station's out-spur has the right of way at its junction (edge priority 1 over the tracks'
+  /// default −1, rightOfWay="edgePriority"), so carts leaving a station do not wait for every gap in the
+  /// ring.
+  bool station_exit_priority = true;
   double layout_spacing_m =
       40.0;  ///< automatic layout: distance between neighbouring junctions on the circle
 

@@ -465,6 +465,25 @@ CommandResult SumoFleet::SetNextTrack(const std::string& cart_id, const std::str
   return ApplyRoute(index, route, /*resume_first=*/false);
 }
 
+CommandResult SumoFleet::Hold(const std::string& cart_id) {
+  const int index = RequireCart(cart_id);
+  const CartState& cart = carts_[index];
+  if (cart.place != CartPlace::kOnTrack || cart.track.empty() || leaving_[index]) {
+    return Reject(fmt::format("cart '{}' is {}: only a cart on a track can be held", cart_id,
+                              leaving_[index] ? "leaving a parking area" : ToString(cart.place)));
+  }
+  const std::string& id = cart.id;
+  const std::string& track = cart.track;
+  if (auto refused = Refusal([&] {
+        libsumo::Vehicle::setStop(id, track, LaneLength(track), 0, options_.stop_duration_s,
+                                  libsumo::STOP_DEFAULT);
+      })) {
+    return {CommandStatus::kRefused,
+            fmt::format("cart '{}': SUMO refused the hold at the end of '{}': {}", id, track, *refused)};
+  }
+  return {};
+}
+
 CommandResult SumoFleet::Park(const std::string& cart_id, const std::string& station) {
   const int index = RequireCart(cart_id);
   CartState& cart = carts_[index];

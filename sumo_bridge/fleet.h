@@ -132,6 +132,10 @@ class SumoFleet {
   /// `track` when the cart has none). Rejected unless `track` succeeds the current track in our network;
   /// refused (and counted) when libsumo refuses the change.
   CommandResult SetNextTrack(const std::string& cart, const std::string& track);
+  /// Holds a cart on a track at the end of that track (a stop there; its route and park target are kept):
+  /// it waits until the next SetNextTrack (which drops the hold). Rejected unless the cart is on a track;
+  /// refused when libsumo refuses the stop (e.g. too close to brake) — the cart then drives on.
+  CommandResult Hold(const std::string& cart);
   /// Makes `station` the cart's park target: a stop at its parking area, on the current route when the route
   /// passes it (the rest of the route is kept, for Resume), else on the shortest path from the current track.
   CommandResult Park(const std::string& cart, const std::string& station);
