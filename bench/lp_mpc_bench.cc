@@ -38,10 +38,7 @@ LoopTimes ClosedLoop(const Ch2& c, model::Controller& mpc, int horizon_steps) {
   const int steps = static_cast<int>(c.scenario.time.duration_s / c.scenario.time.dt_s + 0.5);
   LoopTimes t;
   for (int k = 0; k < steps; ++k) {
-    model::Forecast f;
-    f.first_step = k;
-    for (int j = 0; j < horizon_steps; ++j)
-      f.demand.push_back(model::NominalDemandAtStep(c.scenario, c.demand, k + j));
+    const model::Forecast f = model::NominalForecast(c.scenario, c.demand, k, horizon_steps);
     const auto start = std::chrono::steady_clock::now();
     const model::ControlPlan plan = mpc.Plan(plant.Observe(), f);
     t.step_ms.push_back(

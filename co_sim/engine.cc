@@ -203,12 +203,7 @@ class Engine {
   }
 
   model::Forecast MakeForecast(int k) const {
-    model::Forecast f;
-    f.first_step = k;
-    for (int j = 0; j < std::max(1, o_.horizon_steps); ++j) {
-      f.demand.push_back(model::NominalDemandAtStep(*p_.scenario, *p_.demand, k + j));
-    }
-    return f;
+    return model::NominalForecast(*p_.scenario, *p_.demand, k, o_.horizon_steps);
   }
 
   // Plans, falling back (SPEC §5) to the previous plan shifted, then to SOA, when the controller fails or

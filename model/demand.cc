@@ -56,6 +56,15 @@ Eigen::VectorXd NominalDemandAtStep(const network::Scenario& scenario, const Dem
   return q;
 }
 
+Forecast NominalForecast(const network::Scenario& scenario, const DemandIndex& index, int first_step,
+                         int steps) {
+  Forecast f;
+  f.first_step = first_step;
+  for (int j = 0; j < std::max(1, steps); ++j)
+    f.demand.push_back(NominalDemandAtStep(scenario, index, first_step + j));
+  return f;
+}
+
 Eigen::VectorXd InitialBags(const network::Scenario& scenario, const DemandIndex& index) {
   Eigen::VectorXd bags = Eigen::VectorXd::Zero(index.size());
   for (const network::InitialBags& b : scenario.demand.initial_bags) {

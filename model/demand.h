@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "model/controller.h"
 #include "model/index_map.h"
 #include "network/network_graph.h"
 #include "network/scenario.h"
@@ -39,6 +40,10 @@ class DemandIndex {
 
 /// Q(k) in bags/s per demand pair: the nominal rates (and manifest bags) averaged over step k.
 Eigen::VectorXd NominalDemandAtStep(const network::Scenario& scenario, const DemandIndex& index, int step);
+
+/// The nominal forecast a controller sees (SPEC §5): Q(k) … Q(k + steps − 1), at least one step.
+Forecast NominalForecast(const network::Scenario& scenario, const DemandIndex& index, int first_step,
+                         int steps);
 
 /// Bags waiting at t = 0 per demand pair.
 Eigen::VectorXd InitialBags(const network::Scenario& scenario, const DemandIndex& index);

@@ -45,12 +45,7 @@ struct Fixture {
   static Fixture Ch2() { return Fixture(test::ReadFile(test::ScenarioPath("ch2-integrated"))); }
   int Input(const std::string& name) const { return model.input_names().Find(name); }
   int State(const std::string& name) const { return model.state_names().Find(name); }
-  model::Forecast Forecast(int k, int n) const {
-    model::Forecast f;
-    f.first_step = k;
-    for (int j = 0; j < n; ++j) f.demand.push_back(model::NominalDemandAtStep(scenario, demand, k + j));
-    return f;
-  }
+  model::Forecast Forecast(int k, int n) const { return model::NominalForecast(scenario, demand, k, n); }
   network::Scenario scenario;
   network::NetworkGraph graph;
   model::NodeModel model;

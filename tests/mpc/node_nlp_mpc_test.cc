@@ -24,12 +24,7 @@ struct Fixture {
         graph(network::NetworkGraph::Build(scenario)),
         model(model::NodeModel::Build(scenario, graph)),
         demand(model::DemandIndex::Build(scenario, graph)) {}
-  model::Forecast Forecast(int k, int n) const {
-    model::Forecast f;
-    f.first_step = k;
-    for (int j = 0; j < n; ++j) f.demand.push_back(model::NominalDemandAtStep(scenario, demand, k + j));
-    return f;
-  }
+  model::Forecast Forecast(int k, int n) const { return model::NominalForecast(scenario, demand, k, n); }
   // The plant after `steps` steps under SOA (queues on the tracks, so delays below free flow).
   model::NodePlant PlantAfterSoa(int steps) const {
     model::NodePlant plant(model);

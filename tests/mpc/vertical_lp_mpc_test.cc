@@ -47,12 +47,7 @@ struct Fixture {
         model(model::VerticalModel::Build(scenario, graph)),
         demand(model::DemandIndex::Build(scenario, graph)) {}
   static Fixture Ch3() { return Fixture(test::ReadFile(test::ScenarioPath("ch3-single-od"))); }
-  model::Forecast Forecast(int k, int n) const {
-    model::Forecast f;
-    f.first_step = k;
-    for (int j = 0; j < n; ++j) f.demand.push_back(model::NominalDemandAtStep(scenario, demand, k + j));
-    return f;
-  }
+  model::Forecast Forecast(int k, int n) const { return model::NominalForecast(scenario, demand, k, n); }
   network::Scenario scenario;
   network::NetworkGraph graph;
   model::VerticalModel model;
