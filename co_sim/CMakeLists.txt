@@ -2,6 +2,7 @@ add_library(bagflow_co_sim
   run_result.cc outputs.cc plots.cc compare.cc
   # engine sources (lead)
   engine.cc link_flow_plant.cc node_flow_plant.cc run.cc vertical_flow_plant.cc
+  assemble_node.cc assemble_link.cc assemble_vertical.cc
   sumo_plant.cc sumo_plant_measure.cc
 )
 bagflow_target_defaults(bagflow_co_sim)

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "co_sim/costs.h"
+#include "co_sim/assemble.h"
 #include "co_sim/engine.h"
 #include "co_sim/link_flow_plant.h"
 #include "co_sim/node_flow_plant.h"
@@ -22,11 +22,6 @@
 #include "model/link_model.h"
 #include "model/node_model.h"
 #include "model/vertical_model.h"
-#include "mpc/link_heuristics.h"
-#include "mpc/node_heuristics.h"
-#include "mpc/node_lp_mpc.h"
-#include "mpc/node_nlp_mpc.h"
-#include "mpc/vertical_lp_mpc.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -39,31 +34,8 @@ struct Assembly {
   std::unique_ptr<model::LinkModel> link_model;
   std::unique_ptr<model::VerticalModel> vertical_model;
   std::unique_ptr<Plant> plant;
-  std::unique_ptr<model::Controller> controller;
-  std::unique_ptr<model::Controller> fallback;
-  std::unique_ptr<StageCost> cost;
-  std::optional<int> horizon;
-  std::optional<int> ilp_iterations;
+  ControllerAssembly control;
 };
-
-bool IsNodeMpc(const std::string& name) { return name == "lp" || name == "ilp" || name == "nlp"; }
-
-// LP-MPC / ILP-MPC options (for `nlp`: of its starting LP-MPC): the scenario's controller section, then the
-// request's overrides; `lp` is always one LP solve per step.
-mpc::NodeLpMpcOptions NodeMpcOptions(const network::Scenario& s, const std::string& name,
-                                     const RunRequest& request) {
-  mpc::NodeLpMpcOptions o = mpc::NodeLpMpcOptions::FromSpec(s.controller);
-  if (request.horizon_steps) o.horizon_steps = *request.horizon_steps;
-  if (request.ilp_iterations) o.ilp_iterations = *request.ilp_iterations;
-  if (name == "lp") o.ilp_iterations = 1;
-  return o;
-}
-
-std::unique_ptr<model::Controller> NodeController(const std::string& name, const model::NodeModel& m) {
-  if (name == "soa") return std::make_unique<mpc::NodeSoaController>(m);
-  if (name == "static") return std::make_unique<mpc::NodeStaticController>(m);
-  return nullptr;
-}
 
 // `sumo_dir` empty: the flow plant; else the SUMO plant exporting there.
 void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
@@ -74,51 +46,21 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
   } else {
     a->plant = std::make_unique<SumoNodePlant>(*a->node_model, SumoPlantOptions{sumo_dir, request.seed});
   }
-  if (IsNodeMpc(controller)) {
-    const mpc::NodeLpMpcOptions o = NodeMpcOptions(s, controller, request);
-    if (controller == "nlp") {
-      mpc::NodeNlpMpcOptions nlp;
-      nlp.lp = o;
-      a->controller = std::make_unique<mpc::NodeNlpMpc>(*a->node_model, nlp);
-    } else {
-      a->controller = std::make_unique<mpc::NodeLpMpc>(*a->node_model, o);
-    }
-    a->horizon = o.horizon_steps;
-    a->ilp_iterations = o.ilp_iterations;
-  } else {
-    a->controller = NodeController(controller, *a->node_model);
-  }
-  a->fallback = NodeController("soa", *a->node_model);
-  a->cost = std::make_unique<NodeStageCost>(*a->node_model);
-}
-
-std::unique_ptr<model::Controller> LinkController(const std::string& name, const model::LinkModel& m) {
-  if (name == "soa") return std::make_unique<mpc::LinkSoaController>(m);
-  if (name == "static") return std::make_unique<mpc::LinkStaticController>(m);
-  return nullptr;
+  a->control = AssembleNodeControllers(s, *a->node_model, controller, request);
 }
 
 void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                  Assembly* a) {
+                  const RunRequest& request, Assembly* a) {
   a->link_model = std::make_unique<model::LinkModel>(model::LinkModel::Build(s, g));
   a->plant = std::make_unique<LinkFlowPlant>(*a->link_model);
-  a->controller = LinkController(controller, *a->link_model);
-  a->fallback = LinkController("soa", *a->link_model);
-  a->cost = std::make_unique<LinkStageCost>(*a->link_model);
+  a->control = AssembleLinkControllers(s, *a->link_model, controller, request);
 }
 
-// The vertical view (thesis ch. 3) has only `vlp`, and no SOA: the engine's last-resort fallback (after the
-// previous plan shifted) is VerticalHoldController, zero flows, always feasible there.
-void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g, const RunRequest& request,
-                      Assembly* a) {
+void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
+                      const RunRequest& request, Assembly* a) {
   a->vertical_model = std::make_unique<model::VerticalModel>(model::VerticalModel::Build(s, g));
   a->plant = std::make_unique<VerticalFlowPlant>(*a->vertical_model);
-  mpc::VerticalLpMpcOptions o = mpc::VerticalLpMpcOptions::FromSpec(s.controller);
-  if (request.horizon_steps) o.horizon_steps = *request.horizon_steps;
-  a->controller = std::make_unique<mpc::VerticalLpMpc>(*a->vertical_model, o);
-  a->horizon = o.horizon_steps;
-  a->fallback = std::make_unique<mpc::VerticalHoldController>(*a->vertical_model);
-  a->cost = std::make_unique<VerticalStageCost>(*a->vertical_model, o.weights);
+  a->control = AssembleVerticalControllers(s, *a->vertical_model, controller, request);
 }
 
 std::string DefaultRunDir(const network::Scenario& s, const std::string& plant, const std::string& controller,
@@ -143,11 +85,11 @@ std::string RunRequest::Validate() const {
 std::vector<std::string> ControllersForView(View view) {
   switch (view) {
     case View::kNode:
-      return {"soa", "static", "lp", "ilp", "nlp"};
+      return NodeControllerNames();
     case View::kLink:
-      return {"soa", "static"};
+      return LinkControllerNames();
     case View::kVertical:
-      return {"vlp"};
+      return VerticalControllerNames();
   }
   return {};
 }
@@ -181,18 +123,23 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   Assembly a;
   if (scenario.view == View::kNode)
     AssembleNode(scenario, graph, controller, request, plant == "sumo" ? dir + "/sumo" : "", &a);
-  if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, &a);
-  if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, request, &a);
-  BAGFLOW_ASSERT(a.plant && a.controller, "controller '{}' was listed but not assembled", controller);
+  if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, request, &a);
+  if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, controller, request, &a);
+  BAGFLOW_ASSERT(a.plant && a.control.controller, "controller '{}' was listed but not assembled", controller);
 
   EngineOptions options;
   options.seed = request.seed;
-  options.horizon_steps = a.horizon.value_or(1);
+  options.horizon_steps = a.control.horizon.value_or(1);
   options.progress = request.progress;
   const int num_steps = core::CeilSteps(scenario.time.duration_s, scenario.time.dt_s, 0).steps;
   options.disturbance = model::MakeDisturbance(scenario, demand, request.disturbance, num_steps);
-  EngineParts parts{&scenario,          &graph,           &demand,     a.plant.get(),
-                    a.controller.get(), a.fallback.get(), a.cost.get()};
+  EngineParts parts{&scenario,
+                    &graph,
+                    &demand,
+                    a.plant.get(),
+                    a.control.controller.get(),
+                    a.control.fallback.get(),
+                    a.control.cost.get()};
   RunResult result = RunEngine(parts, options);
 
   result.scenario = scenario.name;
@@ -200,8 +147,8 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   result.controller = controller;
   result.options.view = ToString(scenario.view);
   result.options.dt_s = scenario.time.dt_s;
-  result.options.horizon = a.horizon;
-  result.options.ilp_iterations = a.ilp_iterations;
+  result.options.horizon = a.control.horizon;
+  result.options.ilp_iterations = a.control.ilp_iterations;
   result.options.disturbance = request.disturbance;
   result.options.duration_s = scenario.time.duration_s;
   result.options.control_every_steps = scenario.controller.control_every_steps;

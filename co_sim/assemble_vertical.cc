@@ -1,0 +1,23 @@
+// The vertical view's controllers (thesis ch. 3): the vertical-queue LP-MPC `vlp`.
+#include "co_sim/assemble.h"
+#include "mpc/vertical_lp_mpc.h"
+
+namespace bagflow::co_sim {
+
+std::vector<std::string> VerticalControllerNames() { return {"vlp"}; }
+
+// The vertical view has no SOA: the engine's last-resort fallback (after the previous plan shifted) is
+// VerticalHoldController, zero flows, always feasible there.
+ControllerAssembly AssembleVerticalControllers(const network::Scenario& s, const model::VerticalModel& m,
+                                               const std::string& /*controller*/, const RunRequest& request) {
+  ControllerAssembly a;
+  mpc::VerticalLpMpcOptions o = mpc::VerticalLpMpcOptions::FromSpec(s.controller);
+  if (request.horizon_steps) o.horizon_steps = *request.horizon_steps;
+  a.controller = std::make_unique<mpc::VerticalLpMpc>(m, o);
+  a.horizon = o.horizon_steps;
+  a.fallback = std::make_unique<mpc::VerticalHoldController>(m);
+  a.cost = std::make_unique<VerticalStageCost>(m, o.weights);
+  return a;
+}
+
+}  // namespace bagflow::co_sim
