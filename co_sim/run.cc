@@ -152,7 +152,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   result.options.disturbance = request.disturbance;
   result.options.duration_s = scenario.time.duration_s;
   result.options.control_every_steps = scenario.controller.control_every_steps;
-  const auto* sumo = dynamic_cast<const SumoNodePlant*>(a.plant.get());
+  const auto* sumo = dynamic_cast<const SumoPlantBase*>(a.plant.get());
   if (sumo != nullptr) ApplySumoKpis(*sumo, &result);
 
   WriteRunDirectory(result, dir);

@@ -23,45 +23,10 @@ using sumo_bridge::CommandStatus;
 
 constexpr double kEps = 1e-9;
 
-sumo_bridge::ExportResult ExportFor(const model::NodeModel& model, const SumoPlantOptions& options) {
-  sumo_bridge::ExportOptions o;
-  o.output_dir = options.work_dir;
-  o.station_exit_priority = options.station_exit_priority;
-  std::filesystem::create_directories(options.work_dir);
-  return sumo_bridge::ExportSumo(model.scenario(), model.graph(), o);
-}
-
-sumo_bridge::SumoSession StartSession(const sumo_bridge::ExportResult& exported, int seed) {
-  sumo_bridge::SumoSessionOptions o;
-  o.config_path = exported.config_path;
-  o.seed = seed;
-  return sumo_bridge::SumoSession::Start(o);
-}
-
-sumo_bridge::GridlockOptions DetectorOptions(const network::Scenario& s) {
-  sumo_bridge::GridlockOptions o;
-  o.timeout_s = s.plant.gridlock_s;
-  return o;
-}
-
 }  // namespace
 
 SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptions& options)
-    : model_(model),
-      scenario_(model.scenario()),
-      graph_(model.graph()),
-      exported_(ExportFor(model, options)),
-      session_(StartSession(exported_, options.seed)),
-      detector_(DetectorOptions(model.scenario())) {
-  fleet_ = std::make_unique<sumo_bridge::SumoFleet>(session_, scenario_, exported_);
-  if (!fleet_->StepUntilSpawned(options.spawn_limit_s)) {
-    throw core::RuntimeError(
-        fmt::format("SUMO plant: the fleet of {} carts did not spawn within {} s of SUMO time",
-                    fleet_->size(), options.spawn_limit_s));
-  }
-  t0_s_ = session_.time_s();
-  substeps_ = std::max(1, static_cast<int>(std::lround(model.dt_s() / session_.step_length_s())));
-  const int num_links = static_cast<int>(graph_.links().size());
+    : SumoPlantBase(model.scenario(), model.graph(), model.demand(), model.dt_s(), options), model_(model) {
   const int num_stations = static_cast<int>(scenario_.stations.size());
   const int num_dest = static_cast<int>(graph_.destinations().size());
   carts_.resize(fleet_->size());
@@ -70,22 +35,12 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
   for (int st = 0; st < num_stations; ++st) {
     in_link_.push_back(graph_.LinkIndex(scenario_.stations[st].id + ".in"));
     out_link_.push_back(graph_.LinkIndex(scenario_.stations[st].id + ".out"));
-    server_free_in_.emplace_back(std::max(1, scenario_.stations[st].servers), 0.0);
-    server_free_out_.emplace_back(std::max(1, scenario_.stations[st].servers), 0.0);
   }
   ebs_state_.assign(num_stations, std::vector<int>(num_dest, -1));
   for (int i = 0; i < static_cast<int>(model.states().size()); ++i) {
     const model::NodeState& st = model.states()[i];
     if (st.kind == NodeStateKind::kEbsQueue) ebs_state_[st.station][st.destination] = i;
   }
-  edge_length_.assign(num_links, 0.0);
-  for (const sumo_bridge::ExportedEdge& e : exported_.edges) {
-    if (const int l = graph_.LinkIndex(e.id); l >= 0) edge_length_[l] = e.length_m;
-  }
-  closed_.assign(num_links, false);
-  capacity_factor_.assign(num_links, 1.0);
-  outage_.assign(num_stations, false);
-  track_entries_.assign(scenario_.tracks.size(), 0);
   const int num_inputs = static_cast<int>(model.inputs().size());
   dispatch_credit_.assign(num_inputs, 0.0);
   route_credit_.assign(num_inputs, 0.0);
@@ -98,43 +53,6 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
     exported_route_[i] = std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
   }
   u_ = Eigen::VectorXd::Zero(num_inputs);
-  const int num_pairs = model.demand().size();
-  waiting_.assign(num_pairs, {});
-  demand_integral_.assign(num_pairs, 0.0);
-  released_.assign(num_pairs, 0);
-  // Bags waiting at t = 0: the whole bags of the initial amounts (the fraction counts towards the demand).
-  const Eigen::VectorXd initial = model::InitialBags(scenario_, model.demand());
-  ReleaseBags(initial / model.dt_s());
-  for (BagRecord& b : bags_) b.arrival_s = 0.0;
-}
-
-SumoNodePlant::~SumoNodePlant() {
-  fleet_.reset();
-  session_.Close();
-}
-
-double SumoNodePlant::Now() const { return std::round((session_.time_s() - t0_s_) * 1e6) / 1e6; }
-
-// Rates → single bags (SPEC §7.2): the per-pair integral of the demand releases a bag each time it passes a
-// whole number (within 1e-9), at the time within the step it does so.
-void SumoNodePlant::ReleaseBags(const Eigen::VectorXd& demand_bags_per_s) {
-  const double dt = model_.dt_s();
-  const double t_k = step_ * dt;
-  for (int i = 0; i < demand_bags_per_s.size(); ++i) {
-    const double q = std::max(0.0, demand_bags_per_s[i]);
-    const double before = demand_integral_[i];
-    demand_integral_[i] += q * dt;
-    while (released_[i] + 1 <= demand_integral_[i] + kEps) {
-      const int n = ++released_[i];
-      const double at = q > 0.0 ? std::clamp(t_k + (n - before) / q, t_k, t_k + dt) : t_k;
-      BagRecord bag;
-      bag.id = static_cast<int>(bags_.size());
-      bag.demand_pair = i;
-      bag.arrival_s = std::round(at * 1e6) / 1e6;
-      waiting_[i].push_back(bag.id);
-      bags_.push_back(bag);
-    }
-  }
 }
 
 PlantStep SumoNodePlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
@@ -153,17 +71,11 @@ PlantStep SumoNodePlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
 }
 
 void SumoNodePlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
-  const sumo_bridge::StepEvents events = fleet_->Step();
+  const sumo_bridge::StepEvents events = StepFleet(moved);
   HandleEvents(events, step);
   RefreshStationLoad();
   FinishHandling(step);
   RouteDecisions(step);
-  gridlock_ = detector_.Update(*fleet_);
-  for (int c = 0; c < fleet_->size(); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
-    const bool on_network = cs.place == CartPlace::kOnTrack || cs.place == CartPlace::kBetween;
-    if (on_network && cs.speed_mps >= 0.1) (*moved)[c] = true;
-  }
 }
 
 // SPEC §7.4: per dispatch input a deficit counter gains u·Δt carts; its whole part is commanded and the
@@ -203,10 +115,8 @@ int SumoNodePlant::RealiseDispatch(int input, int count) {
     if (from_ebs ? (cart.phase != Phase::kEbs || cart.dest != in.destination) : cart.phase != Phase::kStack)
       continue;
     if (loading) {
-      if (pair < 0 || waiting_[pair].empty()) break;
-      cart.bag = waiting_[pair].front();
-      waiting_[pair].erase(waiting_[pair].begin());
-      bags_[cart.bag].cart = fleet_->carts()[c].id;
+      cart.bag = TakeBag(pair, c);
+      if (cart.bag < 0) break;
     }
     cart.dest = in.destination;
     cart.from_ebs = from_ebs;
@@ -216,17 +126,11 @@ int SumoNodePlant::RealiseDispatch(int input, int count) {
   return done;
 }
 
-// `servers` carts at a time per station and direction, first come first served.
 void SumoNodePlant::StartHandling(int cart, int station, bool out) {
-  std::vector<double>& free = out ? server_free_out_[station] : server_free_in_[station];
-  auto server = std::min_element(free.begin(), free.end());
-  const network::Station& st = scenario_.stations[station];
-  const double start = std::max(Now(), *server);
-  *server = start + (out ? st.out_time_s : st.in_time_s);
   Cart& c = carts_[cart];
   c.phase = out ? Phase::kOutHandling : Phase::kInHandling;
   c.station = station;
-  c.ready_s = *server;
+  c.ready_s = ReserveServer(station, out);
 }
 
 void SumoNodePlant::FinishHandling(PlantStep* step) {
@@ -249,9 +153,7 @@ void SumoNodePlant::FinishHandling(PlantStep* step) {
     }
     if (cart.bag >= 0) {
       if (kind == StationKind::kUnloading && graph_.destinations()[cart.dest].station == cart.station) {
-        bags_[cart.bag].delivery_s = now;
-        step->delivered_bags[cart.dest] += 1.0;
-        delivered_ += 1.0;
+        Deliver(cart.bag, cart.dest, step);
         cart.bag = -1;
       } else {
         core::Log(core::LogLevel::kWarning, "SUMO plant: {} with bag {} parked at '{}', not its destination",
@@ -333,15 +235,9 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
     StartHandling(c, st, /*out=*/false);
   }
   for (const sumo_bridge::TrackEvent& e : events.entered) {
-    const int track = scenario_.TrackIndex(e.track);
-    if (track < 0 || e.parking) continue;
-    ++track_entries_[track];
     const int c = fleet_->CartIndex(e.cart);
-    const bool loaded = c >= 0 && carts_[c].bag >= 0;
-    (loaded ? step->cart_m_loaded : step->cart_m_empty) += scenario_.tracks[track].length_m;
+    CountEntry(e, c >= 0 && carts_[c].bag >= 0, step);
   }
-  for (const std::string& lost : events.lost_carts)
-    core::Log(core::LogLevel::kWarning, "SUMO plant: cart '{}' lost at t = {} s", lost, Now());
 }
 
 // SPEC §7.4: a cart on a link with a choice gets its next link when it nears the link's end (within what it
@@ -474,15 +370,5 @@ void SumoNodePlant::RefreshStationLoad() {
 bool SumoNodePlant::Admits(int station) const {
   return station_load_.empty() || station_load_[station] + 1 <= scenario_.stations[station].capacity_carts;
 }
-
-void SumoNodePlant::SetTrackCapacityFactor(int track, double factor) {
-  capacity_factor_[graph_.LinkIndex(scenario_.tracks[track].id)] = factor;  // SUMO's lanes keep their room
-}
-
-void SumoNodePlant::SetTrackClosed(int track, bool closed) {
-  closed_[graph_.LinkIndex(scenario_.tracks[track].id)] = closed;
-}
-
-void SumoNodePlant::SetStationOutage(int station, bool out) { outage_[station] = out; }
 
 }  // namespace bagflow::co_sim

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The SUMO plant of the node view (SPEC §7, docs/sumo-plant.md): the scenario exported to SUMO, the fleet
+/// The SUMO plants' shared part and the SUMO plant of the node view (SPEC §7, docs/sumo-plant.md): the scenario exported to SUMO, the fleet
 /// driven in-process through libsumo (sumo_bridge/), and the station logic of SPEC §7.2 on top — single bags
 /// released from the realised demand, bag queues, loading with load time and servers, EBS storage, unloading,
 /// per-bag records. Observe() maps the fleet into the node model's Observation (SPEC §7.3) and Step()
@@ -15,11 +15,13 @@
 
 #include "co_sim/plant.h"
 #include "co_sim/run_result.h"
+#include "model/demand.h"
 #include "model/node_model.h"
 #include "sumo_bridge/export.h"
 #include "sumo_bridge/fleet.h"
 #include "sumo_bridge/gridlock.h"
 #include "sumo_bridge/sumo_session.h"
+#include "sumo_bridge/traversal.h"
 
 namespace bagflow::co_sim {
 
@@ -40,46 +42,111 @@ struct BagRecord {
   std::optional<double> load_s, ebs_in_s, ebs_out_s, delivery_s;
 };
 
-class SumoNodePlant : public Plant {
+/// What both SUMO plants (node view: SumoNodePlant; link view: SumoLinkPlant, co_sim/sumo_link_plant.h)
+/// share: the export, the session and the fleet (spawned before t = 0), single bags released from the
+/// realised demand and their records, station handling on `servers` servers, the gridlock detector, the
+/// traversal records (SPEC §7.5) and the faults' flags. libsumo is a process-wide singleton: at most one
+/// SUMO plant exists at a time.
+class SumoPlantBase : public Plant {
  public:
-  /// Exports the scenario, starts SUMO and spawns the fleet (before t = 0). `model` must outlive the plant.
-  /// Throws core::RuntimeError when SUMO fails or the fleet does not spawn within the limit.
-  SumoNodePlant(const model::NodeModel& model, const SumoPlantOptions& options);
-  ~SumoNodePlant() override;
+  ~SumoPlantBase() override;
 
-  network::View view() const override { return network::View::kNode; }
   std::string kind() const override { return "sumo"; }
-  model::Observation Observe() const override;
-  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) override;
-
+  double bags_arrived() const override { return static_cast<double>(bags_.size()); }
+  double bags_delivered() const override { return delivered_; }
   void SetTrackCapacityFactor(int track, double factor) override;
   void SetTrackClosed(int track, bool closed) override;
   void SetStationOutage(int station, bool out) override;
 
-  std::vector<std::string> RecordColumns() const override;
-  PlantSnapshot Snapshot() const override;
-
-  double bags_arrived() const override { return static_cast<double>(bags_.size()); }
-  double bags_delivered() const override { return delivered_; }
-
-  /// Bag conservation: arrived = waiting + on carts (moving or handled) + stored (in the EBS) + delivered.
+  /// Bag conservation: arrived = waiting + on carts (moving or handled) + stored (in an EBS) + delivered.
   int BagsWaiting() const;
-  int BagsOnCarts() const;
-  int BagsStored() const;
+  virtual int BagsOnCarts() const = 0;
+  virtual int BagsStored() const = 0;
   /// Bags arrived per NetworkGraph destination (integers; for the KPIs).
   std::vector<int> BagsArrivedByDestination() const;
 
+  const network::Scenario& scenario() const { return scenario_; }
+  const network::NetworkGraph& graph() const { return graph_; }
+  const model::DemandIndex& demand() const { return demand_; }
   const std::vector<BagRecord>& bags() const { return bags_; }
   const sumo_bridge::SumoFleet& fleet() const { return *fleet_; }
+  const sumo_bridge::ExportResult& exported() const { return exported_; }
   int command_refusals() const { return command_refusals_; }  ///< dispatch / resume / park refused by SUMO
   /// Carts that entered `track` (scenario index) since t = 0.
   int TrackEntries(int track) const { return track_entries_[track]; }
   const sumo_bridge::GridlockReport& last_gridlock() const { return gridlock_; }
   double sumo_step_s() const { return session_.step_length_s(); }
+  const std::vector<sumo_bridge::Traversal>& traversals() const { return traversals_.traversals(); }
+  /// Carts the Observation could not place; 0 in a healthy run.
+  int unmapped_carts() const { return unmapped_; }
+
+ protected:
+  /// Exports the scenario, starts SUMO and spawns the fleet (before t = 0), releases the initial bags.
+  /// Throws core::RuntimeError when SUMO fails or the fleet does not spawn within the limit.
+  SumoPlantBase(const network::Scenario& scenario, const network::NetworkGraph& graph,
+                const model::DemandIndex& demand, double dt_s, const SumoPlantOptions& options);
+
+  double Now() const;  ///< model time: SUMO time − spawn time, rounded to 1e-6 s
+  double dt_s() const { return dt_s_; }
+  /// Rates → single bags (SPEC §7.2) for the current step.
+  void ReleaseBags(const Eigen::VectorXd& demand_bags_per_s);
+  /// The oldest waiting bag of a demand pair, taken off its queue and given to `cart`; -1 when none.
+  int TakeBag(int pair, int cart);
+  /// `servers` carts at a time per station and direction, first come first served; returns when the
+  /// handling of a cart arriving now ends.
+  double ReserveServer(int station, bool out);
+  /// One SUMO step: the fleet, the traversal records, the gridlock detector; marks the carts that moved.
+  sumo_bridge::StepEvents StepFleet(std::vector<bool>* moved);
+  /// Counts a track entry and the cart-metres travelled (`loaded` carts apart).
+  void CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step);
+  void Deliver(int bag, int destination, PlantStep* step);
+
+  const network::Scenario& scenario_;
+  const network::NetworkGraph& graph_;
+  const model::DemandIndex& demand_;
+  double dt_s_;
+  sumo_bridge::ExportResult exported_;
+  sumo_bridge::SumoSession session_;
+  std::unique_ptr<sumo_bridge::SumoFleet> fleet_;
+  sumo_bridge::GridlockDetector detector_;
+  sumo_bridge::GridlockReport gridlock_;
+  sumo_bridge::TraversalRecorder traversals_;
+  double t0_s_ = 0.0;  ///< SUMO time at model t = 0 (after spawning)
+  int step_ = 0;
+  int substeps_ = 1;
+
+  std::vector<BagRecord> bags_;
+  std::vector<std::vector<int>> waiting_;  ///< per demand pair: bag indices, oldest first
+  std::vector<double> demand_integral_;    ///< per demand pair: bags released in exact arithmetic
+  std::vector<int> released_;              ///< per demand pair
+  std::vector<std::vector<double>> server_free_in_, server_free_out_;  ///< per station, per server
+  std::vector<bool> closed_;                                           ///< per link
+  std::vector<bool> outage_;                                           ///< per station
+  std::vector<double> capacity_factor_;                                ///< per link
+  std::vector<double> edge_length_;                                    ///< per link (0: not exported)
+  std::vector<int> track_entries_;                                     ///< per scenario track
+  double delivered_ = 0.0;
+  int command_refusals_ = 0;
+  mutable int unmapped_ = 0;
+};
+
+class SumoNodePlant : public SumoPlantBase {
+ public:
+  /// Exports the scenario, starts SUMO and spawns the fleet (before t = 0). `model` must outlive the plant.
+  /// Throws core::RuntimeError when SUMO fails or the fleet does not spawn within the limit.
+  SumoNodePlant(const model::NodeModel& model, const SumoPlantOptions& options);
+
+  network::View view() const override { return network::View::kNode; }
+  model::Observation Observe() const override;
+  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) override;
+  std::vector<std::string> RecordColumns() const override;
+  PlantSnapshot Snapshot() const override;
+
+  int BagsOnCarts() const override;
+  int BagsStored() const override;
+
   /// A station's carts as the Observation counts them (stack or EBS + carts on its in- and out-spur).
   int StationCarts(int station) const;
-  /// Carts on a link the model has no pair for (not in the Observation); 0 in a healthy run.
-  int unmapped_carts() const { return unmapped_; }
   const model::NodeModel& model() const { return model_; }
 
  private:
@@ -98,8 +165,6 @@ class SumoNodePlant : public Plant {
     bool held = false;         ///< holding at the end of decided_link: every successor closed or full
   };
 
-  double Now() const;
-  void ReleaseBags(const Eigen::VectorXd& demand_bags_per_s);
   void DispatchDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
   int RealiseDispatch(int input, int count);
   void StartHandling(int cart, int station, bool out);
@@ -118,35 +183,11 @@ class SumoNodePlant : public Plant {
   void MapMovingCart(int index, model::Observation* o) const;
 
   const model::NodeModel& model_;
-  const network::Scenario& scenario_;
-  const network::NetworkGraph& graph_;
-  sumo_bridge::ExportResult exported_;
-  sumo_bridge::SumoSession session_;
-  std::unique_ptr<sumo_bridge::SumoFleet> fleet_;
-  sumo_bridge::GridlockDetector detector_;
-  sumo_bridge::GridlockReport gridlock_;
-  double t0_s_ = 0.0;  ///< SUMO time at model t = 0 (after spawning)
-  int step_ = 0;
-  int substeps_ = 1;
-
   std::vector<Cart> carts_;
-  std::vector<BagRecord> bags_;
-  std::vector<std::vector<int>> waiting_;  ///< per demand pair: bag indices, oldest first
-  std::vector<double> demand_integral_;    ///< per demand pair: bags released in exact arithmetic
-  std::vector<int> released_;              ///< per demand pair
-  std::vector<double> dispatch_credit_;    ///< per input (dispatches): the deficit counter, carts
-  std::vector<bool> exported_route_;       ///< per input: a route SUMO has (dispatches: true)
-  std::vector<double> route_credit_;       ///< per input (routes): the smooth round-robin credit
-  Eigen::VectorXd u_;                      ///< the inputs of the current step
-  std::vector<std::vector<double>> server_free_in_, server_free_out_;  ///< per station, per server
-  std::vector<bool> closed_;                                           ///< per link
-  std::vector<bool> outage_;                                           ///< per station
-  std::vector<double> capacity_factor_;
-  std::vector<double> edge_length_;  ///< per link (spurs from the export)
-  std::vector<int> track_entries_;   ///< per scenario track
-  double delivered_ = 0.0;
-  int command_refusals_ = 0;
-  mutable int unmapped_ = 0;
+  std::vector<double> dispatch_credit_;  ///< per input (dispatches): the deficit counter, carts
+  std::vector<bool> exported_route_;     ///< per input: a route SUMO has (dispatches: true)
+  std::vector<double> route_credit_;     ///< per input (routes): the smooth round-robin credit
+  Eigen::VectorXd u_;                    ///< the inputs of the current step
   std::vector<int> in_link_, out_link_;      ///< per station: its virtual links (-1 when none)
   std::vector<std::vector<int>> ebs_state_;  ///< [station][destination]: the EBS queue state, or -1
   /// Per station: its carts in the Observation + carts committed to its in-spur not yet on it (admission).
@@ -155,11 +196,11 @@ class SumoNodePlant : public Plant {
 
 /// Fills the SUMO-only KPIs of `result` (teleports, collisions, refused route changes, bag system time,
 /// fleet violations seen by the fleet check) and makes the bag counts the plant's integers.
-void ApplySumoKpis(const SumoNodePlant& plant, RunResult* result);
+void ApplySumoKpis(const SumoPlantBase& plant, RunResult* result);
 
 /// bags.csv: one row per bag (docs/sumo-plant.md). Throws core::RuntimeError when it cannot be written.
-void WriteBagsCsv(const SumoNodePlant& plant, const std::string& path);
+void WriteBagsCsv(const SumoPlantBase& plant, const std::string& path);
 /// The same text.
-std::string BagsCsv(const SumoNodePlant& plant);
+std::string BagsCsv(const SumoPlantBase& plant);
 
 }  // namespace bagflow::co_sim

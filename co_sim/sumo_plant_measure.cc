@@ -158,12 +158,6 @@ PlantSnapshot SumoNodePlant::Snapshot() const {
   return snap;
 }
 
-int SumoNodePlant::BagsWaiting() const {
-  int n = 0;
-  for (const auto& w : waiting_) n += static_cast<int>(w.size());
-  return n;
-}
-
 int SumoNodePlant::BagsOnCarts() const {
   return static_cast<int>(std::count_if(carts_.begin(), carts_.end(),
                                         [](const Cart& c) { return c.bag >= 0 && c.phase != Phase::kEbs; }));
@@ -172,70 +166,6 @@ int SumoNodePlant::BagsOnCarts() const {
 int SumoNodePlant::BagsStored() const {
   return static_cast<int>(std::count_if(carts_.begin(), carts_.end(),
                                         [](const Cart& c) { return c.bag >= 0 && c.phase == Phase::kEbs; }));
-}
-
-std::vector<int> SumoNodePlant::BagsArrivedByDestination() const {
-  std::vector<int> n(graph_.destinations().size(), 0);
-  for (const BagRecord& b : bags_) ++n[model_.demand().pairs()[b.demand_pair].destination];
-  return n;
-}
-
-void ApplySumoKpis(const SumoNodePlant& plant, RunResult* result) {
-  const sumo_bridge::SumoFleet& fleet = plant.fleet();
-  Kpi& k = result->kpi;
-  k.teleports = fleet.teleports();
-  k.collisions = fleet.collisions();
-  k.route_changes_refused = fleet.refused_route_changes() + plant.command_refusals();
-  k.fleet_violations = std::max(k.fleet_violations, fleet.fleet_violations());
-  std::vector<double> times;
-  for (const BagRecord& b : plant.bags()) {
-    if (b.delivery_s) times.push_back(*b.delivery_s - b.arrival_s);
-  }
-  k.system_time_s = ComputeStats(times);
-  result->options.sumo_step_s = plant.sumo_step_s();
-  // Bags are integers on SUMO: totals are the bags released, undelivered the rest.
-  const std::vector<int> arrived = plant.BagsArrivedByDestination();
-  k.bags_total = k.bags_undelivered = 0.0;
-  for (DestinationKpi& d : result->per_destination) {
-    const int z = plant.model().graph().DestinationIndex(d.id);
-    d.bags_total = z >= 0 ? arrived[z] : 0.0;
-    d.bags_undelivered = std::max(0.0, d.bags_total - d.bags_on_time - d.bags_early - d.bags_late);
-    d.on_time_share = d.bags_total > 0.0 ? std::min(1.0, d.bags_on_time / d.bags_total) : 0.0;
-    k.bags_total += d.bags_total;
-    k.bags_undelivered += d.bags_undelivered;
-  }
-  k.on_time_share = k.bags_total > 0.0 ? std::min(1.0, k.bags_on_time / k.bags_total) : 0.0;
-  k.loss_share =
-      k.bags_total > 0.0 ? std::clamp((k.bags_late + k.bags_undelivered) / k.bags_total, 0.0, 1.0) : 0.0;
-  if (k.gridlock && !plant.last_gridlock().track.empty()) {
-    k.gridlock_where =
-        fmt::format("{}; SUMO: most halting on track '{}' ({} carts)", k.gridlock_where.value_or(""),
-                    plant.last_gridlock().track, plant.last_gridlock().halting_on_track);
-  }
-}
-
-std::string BagsCsv(const SumoNodePlant& plant) {
-  const network::Scenario& s = plant.model().scenario();
-  const model::DemandIndex& demand = plant.model().demand();
-  auto opt = [](const std::optional<double>& v) { return v ? CsvNumber(*v) : std::string(); };
-  std::string out =
-      "bag,origin,destination,arrival_s,cart,load_s,ebs_in_s,ebs_out_s,delivery_s,system_time_s\n";
-  for (const BagRecord& b : plant.bags()) {
-    const model::DemandPair& p = demand.pairs()[b.demand_pair];
-    const std::optional<double> system =
-        b.delivery_s ? std::optional<double>(*b.delivery_s - b.arrival_s) : std::nullopt;
-    out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", b.id, CsvField(s.stations[p.origin_station].id),
-                    CsvField(s.stations[p.destination_station].id), CsvNumber(b.arrival_s), CsvField(b.cart),
-                    opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s), opt(b.delivery_s), opt(system));
-  }
-  return out;
-}
-
-void WriteBagsCsv(const SumoNodePlant& plant, const std::string& path) {
-  std::ofstream file(path, std::ios::binary);
-  file << BagsCsv(plant);
-  if (!file) throw core::RuntimeError(fmt::format("cannot write '{}'", path));
 }
 
 }  // namespace bagflow::co_sim

@@ -1,0 +1,240 @@
+// What both SUMO plants share (co_sim/sumo_plant.h, SumoPlantBase): start, bags, handling servers, the
+// per-SUMO-step bookkeeping, the faults' flags, the SUMO KPIs and bags.csv.
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "co_sim/outputs.h"
+#include "co_sim/sumo_plant.h"
+#include "core/error.h"
+#include "core/log.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+using sumo_bridge::CartPlace;
+
+constexpr double kEps = 1e-9;
+
+sumo_bridge::ExportResult ExportFor(const network::Scenario& scenario, const network::NetworkGraph& graph,
+                                    const SumoPlantOptions& options) {
+  sumo_bridge::ExportOptions o;
+  o.output_dir = options.work_dir;
+  o.station_exit_priority = options.station_exit_priority;
+  std::filesystem::create_directories(options.work_dir);
+  return sumo_bridge::ExportSumo(scenario, graph, o);
+}
+
+sumo_bridge::SumoSession StartSession(const sumo_bridge::ExportResult& exported, int seed) {
+  sumo_bridge::SumoSessionOptions o;
+  o.config_path = exported.config_path;
+  o.seed = seed;
+  return sumo_bridge::SumoSession::Start(o);
+}
+
+sumo_bridge::GridlockOptions DetectorOptions(const network::Scenario& s) {
+  sumo_bridge::GridlockOptions o;
+  o.timeout_s = s.plant.gridlock_s;
+  return o;
+}
+
+}  // namespace
+
+SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::NetworkGraph& graph,
+                             const model::DemandIndex& demand, double dt_s, const SumoPlantOptions& options)
+    : scenario_(scenario),
+      graph_(graph),
+      demand_(demand),
+      dt_s_(dt_s),
+      exported_(ExportFor(scenario, graph, options)),
+      session_(StartSession(exported_, options.seed)),
+      detector_(DetectorOptions(scenario)) {
+  fleet_ = std::make_unique<sumo_bridge::SumoFleet>(session_, scenario_, exported_);
+  if (!fleet_->StepUntilSpawned(options.spawn_limit_s)) {
+    throw core::RuntimeError(
+        fmt::format("SUMO plant: the fleet of {} carts did not spawn within {} s of SUMO time",
+                    fleet_->size(), options.spawn_limit_s));
+  }
+  t0_s_ = session_.time_s();
+  substeps_ = std::max(1, static_cast<int>(std::lround(dt_s / session_.step_length_s())));
+  const int num_links = static_cast<int>(graph_.links().size());
+  const int num_stations = static_cast<int>(scenario_.stations.size());
+  for (int st = 0; st < num_stations; ++st) {
+    server_free_in_.emplace_back(std::max(1, scenario_.stations[st].servers), 0.0);
+    server_free_out_.emplace_back(std::max(1, scenario_.stations[st].servers), 0.0);
+  }
+  edge_length_.assign(num_links, 0.0);
+  for (const sumo_bridge::ExportedEdge& e : exported_.edges) {
+    if (const int l = graph_.LinkIndex(e.id); l >= 0) edge_length_[l] = e.length_m;
+  }
+  closed_.assign(num_links, false);
+  capacity_factor_.assign(num_links, 1.0);
+  outage_.assign(num_stations, false);
+  track_entries_.assign(scenario_.tracks.size(), 0);
+  const int num_pairs = demand_.size();
+  waiting_.assign(num_pairs, {});
+  demand_integral_.assign(num_pairs, 0.0);
+  released_.assign(num_pairs, 0);
+  // Bags waiting at t = 0: the whole bags of the initial amounts (the fraction counts towards the demand).
+  const Eigen::VectorXd initial = model::InitialBags(scenario_, demand_);
+  ReleaseBags(initial / dt_s_);
+  for (BagRecord& b : bags_) b.arrival_s = 0.0;
+}
+
+SumoPlantBase::~SumoPlantBase() {
+  fleet_.reset();
+  session_.Close();
+}
+
+double SumoPlantBase::Now() const { return std::round((session_.time_s() - t0_s_) * 1e6) / 1e6; }
+
+// Rates → single bags (SPEC §7.2): the per-pair integral of the demand releases a bag each time it passes a
+// whole number (within 1e-9), at the time within the step it does so.
+void SumoPlantBase::ReleaseBags(const Eigen::VectorXd& demand_bags_per_s) {
+  const double t_k = step_ * dt_s_;
+  for (int i = 0; i < demand_bags_per_s.size(); ++i) {
+    const double q = std::max(0.0, demand_bags_per_s[i]);
+    const double before = demand_integral_[i];
+    demand_integral_[i] += q * dt_s_;
+    while (released_[i] + 1 <= demand_integral_[i] + kEps) {
+      const int n = ++released_[i];
+      const double at = q > 0.0 ? std::clamp(t_k + (n - before) / q, t_k, t_k + dt_s_) : t_k;
+      BagRecord bag;
+      bag.id = static_cast<int>(bags_.size());
+      bag.demand_pair = i;
+      bag.arrival_s = std::round(at * 1e6) / 1e6;
+      waiting_[i].push_back(bag.id);
+      bags_.push_back(bag);
+    }
+  }
+}
+
+int SumoPlantBase::TakeBag(int pair, int cart) {
+  if (pair < 0 || waiting_[pair].empty()) return -1;
+  const int bag = waiting_[pair].front();
+  waiting_[pair].erase(waiting_[pair].begin());
+  bags_[bag].cart = fleet_->carts()[cart].id;
+  return bag;
+}
+
+double SumoPlantBase::ReserveServer(int station, bool out) {
+  std::vector<double>& free = out ? server_free_out_[station] : server_free_in_[station];
+  auto server = std::min_element(free.begin(), free.end());
+  const network::Station& st = scenario_.stations[station];
+  const double start = std::max(Now(), *server);
+  *server = start + (out ? st.out_time_s : st.in_time_s);
+  return *server;
+}
+
+sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
+  sumo_bridge::StepEvents events = fleet_->Step();
+  // TRAVERSAL-HOOK traversals_.Update(events, *fleet_);
+  gridlock_ = detector_.Update(*fleet_);
+  for (int c = 0; c < fleet_->size(); ++c) {
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const bool on_network = cs.place == CartPlace::kOnTrack || cs.place == CartPlace::kBetween;
+    if (on_network && cs.speed_mps >= 0.1) (*moved)[c] = true;
+  }
+  for (const std::string& lost : events.lost_carts)
+    core::Log(core::LogLevel::kWarning, "SUMO plant: cart '{}' lost at t = {} s", lost, Now());
+  return events;
+}
+
+void SumoPlantBase::CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step) {
+  const int track = scenario_.TrackIndex(e.track);
+  if (track < 0 || e.parking) return;
+  ++track_entries_[track];
+  (loaded ? step->cart_m_loaded : step->cart_m_empty) += scenario_.tracks[track].length_m;
+}
+
+void SumoPlantBase::Deliver(int bag, int destination, PlantStep* step) {
+  bags_[bag].delivery_s = Now();
+  step->delivered_bags[destination] += 1.0;
+  delivered_ += 1.0;
+}
+
+int SumoPlantBase::BagsWaiting() const {
+  int n = 0;
+  for (const auto& w : waiting_) n += static_cast<int>(w.size());
+  return n;
+}
+
+std::vector<int> SumoPlantBase::BagsArrivedByDestination() const {
+  std::vector<int> n(graph_.destinations().size(), 0);
+  for (const BagRecord& b : bags_) ++n[demand_.pairs()[b.demand_pair].destination];
+  return n;
+}
+
+void SumoPlantBase::SetTrackCapacityFactor(int track, double factor) {
+  capacity_factor_[graph_.LinkIndex(scenario_.tracks[track].id)] = factor;  // SUMO's lanes keep their room
+}
+
+void SumoPlantBase::SetTrackClosed(int track, bool closed) {
+  closed_[graph_.LinkIndex(scenario_.tracks[track].id)] = closed;
+}
+
+void SumoPlantBase::SetStationOutage(int station, bool out) { outage_[station] = out; }
+
+void ApplySumoKpis(const SumoPlantBase& plant, RunResult* result) {
+  const sumo_bridge::SumoFleet& fleet = plant.fleet();
+  Kpi& k = result->kpi;
+  k.teleports = fleet.teleports();
+  k.collisions = fleet.collisions();
+  k.route_changes_refused = fleet.refused_route_changes() + plant.command_refusals();
+  k.fleet_violations = std::max(k.fleet_violations, fleet.fleet_violations());
+  std::vector<double> times;
+  for (const BagRecord& b : plant.bags()) {
+    if (b.delivery_s) times.push_back(*b.delivery_s - b.arrival_s);
+  }
+  k.system_time_s = ComputeStats(times);
+  result->options.sumo_step_s = plant.sumo_step_s();
+  // Bags are integers on SUMO: totals are the bags released, undelivered the rest.
+  const std::vector<int> arrived = plant.BagsArrivedByDestination();
+  k.bags_total = k.bags_undelivered = 0.0;
+  for (DestinationKpi& d : result->per_destination) {
+    const int z = plant.graph().DestinationIndex(d.id);
+    d.bags_total = z >= 0 ? arrived[z] : 0.0;
+    d.bags_undelivered = std::max(0.0, d.bags_total - d.bags_on_time - d.bags_early - d.bags_late);
+    d.on_time_share = d.bags_total > 0.0 ? std::min(1.0, d.bags_on_time / d.bags_total) : 0.0;
+    k.bags_total += d.bags_total;
+    k.bags_undelivered += d.bags_undelivered;
+  }
+  k.on_time_share = k.bags_total > 0.0 ? std::min(1.0, k.bags_on_time / k.bags_total) : 0.0;
+  k.loss_share =
+      k.bags_total > 0.0 ? std::clamp((k.bags_late + k.bags_undelivered) / k.bags_total, 0.0, 1.0) : 0.0;
+  if (k.gridlock && !plant.last_gridlock().track.empty()) {
+    k.gridlock_where =
+        fmt::format("{}; SUMO: most halting on track '{}' ({} carts)", k.gridlock_where.value_or(""),
+                    plant.last_gridlock().track, plant.last_gridlock().halting_on_track);
+  }
+}
+
+std::string BagsCsv(const SumoPlantBase& plant) {
+  const network::Scenario& s = plant.scenario();
+  const model::DemandIndex& demand = plant.demand();
+  auto opt = [](const std::optional<double>& v) { return v ? CsvNumber(*v) : std::string(); };
+  std::string out =
+      "bag,origin,destination,arrival_s,cart,load_s,ebs_in_s,ebs_out_s,delivery_s,system_time_s\n";
+  for (const BagRecord& b : plant.bags()) {
+    const model::DemandPair& p = demand.pairs()[b.demand_pair];
+    const std::optional<double> system =
+        b.delivery_s ? std::optional<double>(*b.delivery_s - b.arrival_s) : std::nullopt;
+    out +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", b.id, CsvField(s.stations[p.origin_station].id),
+                    CsvField(s.stations[p.destination_station].id), CsvNumber(b.arrival_s), CsvField(b.cart),
+                    opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s), opt(b.delivery_s), opt(system));
+  }
+  return out;
+}
+
+void WriteBagsCsv(const SumoPlantBase& plant, const std::string& path) {
+  std::ofstream file(path, std::ios::binary);
+  file << BagsCsv(plant);
+  if (!file) throw core::RuntimeError(fmt::format("cannot write '{}'", path));
+}
+
+}  // namespace bagflow::co_sim
