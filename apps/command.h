@@ -20,5 +20,8 @@ void RegisterReachCommand(CLI::App& app, CommandResult& result);
 void RegisterReportCommand(CLI::App& app, CommandResult& result);
 void RegisterCompareCommand(CLI::App& app, CommandResult& result);
 void RegisterSynthFeedbackCommand(CLI::App& app, CommandResult& result);
+void RegisterSynthL2Command(CLI::App& app, CommandResult& result);
+void RegisterTwoLevelStudyCommand(CLI::App& app, CommandResult& result);
+void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

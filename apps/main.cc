@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   apps::RegisterReportCommand(app, result);
   apps::RegisterCompareCommand(app, result);
   apps::RegisterSynthFeedbackCommand(app, result);
+  apps::RegisterSynthL2Command(app, result);
+  apps::RegisterTwoLevelStudyCommand(app, result);
+  apps::RegisterTravelTimeCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {

@@ -9,6 +9,22 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
+# SDPA (C10's SDP solver): Debian's libsdpa-dev ships only a static libsdpa.a and its headers, with no CMake
+# or pkg-config file; it needs MUMPS (sequential), LAPACK and BLAS, which we take as shared libraries. The
+# imported target SDPA::sdpa carries all of it; only solvers/ links it.
+find_library(SDPA_LIBRARY NAMES libsdpa.a sdpa REQUIRED)
+find_path(SDPA_INCLUDE_DIR sdpa_call.h REQUIRED)
+find_library(SDPA_DMUMPS_LIBRARY NAMES dmumps_seq REQUIRED)
+find_library(SDPA_MUMPS_COMMON_LIBRARY NAMES mumps_common_seq REQUIRED)
+find_package(LAPACK REQUIRED)
+if(NOT TARGET SDPA::sdpa)
+  add_library(SDPA::sdpa STATIC IMPORTED)
+  set_target_properties(SDPA::sdpa PROPERTIES
+    IMPORTED_LOCATION "${SDPA_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${SDPA_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${SDPA_DMUMPS_LIBRARY};${SDPA_MUMPS_COMMON_LIBRARY};${LAPACK_LIBRARIES};pthread")
+endif()
+
 # SUMO: Debian's sumo 1.15 package ships libsumocpp.so and the headers but no CMake config, so we look for a
 # config first (newer SUMO builds install one) and otherwise define the same imported target ourselves.
 find_package(SUMO CONFIG QUIET PATHS /usr/share/sumo/cmake)

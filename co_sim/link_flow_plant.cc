@@ -28,8 +28,19 @@ PlantStep LinkFlowPlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
   return step;
 }
 
-std::vector<std::string> LinkFlowPlant::RecordColumns() const {
-  const network::Scenario& s = model_.scenario();
+std::vector<std::string> LinkFlowPlant::RecordColumns() const { return LinkRecordColumns(model_.scenario()); }
+
+PlantSnapshot LinkFlowPlant::Snapshot() const {
+  PlantSnapshot snap =
+      LinkViewSnapshot(model_, plant_.Queues(), plant_.waiting_bags(), model::LinkOccupancyOf(model_, plant_.Observe()));
+  const model::LinkBalance b = plant_.Balance();
+  snap.carts_total = b.cds_carts + b.source_carts + b.loaded_carts + b.in_transit_carts;
+  // Empties queued on source links wait for bags and stored carts are parked: neither has somewhere to go.
+  snap.carts_to_move = b.in_transit_carts + b.loaded_carts - snap.ebs_carts;
+  return snap;
+}
+
+std::vector<std::string> LinkRecordColumns(const network::Scenario& s) {
   std::vector<std::string> columns;
   for (int o : s.StationsOfKind(StationKind::kLoading))
     columns.push_back(fmt::format("bag[{}]", s.stations[o].id));
@@ -44,16 +55,16 @@ std::vector<std::string> LinkFlowPlant::RecordColumns() const {
 }
 
 // bag[LS]: bags on the origin link and waiting before it; stack[LS]: empties on its source link; stack[CDS];
-// ebs[EBS]: carts stored on the EBS link; track[id]: carts on each link, queued and in transit.
-PlantSnapshot LinkFlowPlant::Snapshot() const {
-  const network::Scenario& s = model_.scenario();
-  const auto& links = model_.graph().links();
-  const Eigen::VectorXd x = plant_.Queues();
+// ebs[EBS]: carts stored on the EBS link; track[id]: carts queued on each link.
+PlantSnapshot LinkViewSnapshot(const model::LinkModel& model, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& waiting_bags, const std::vector<double>& occupancy) {
+  const network::Scenario& s = model.scenario();
+  const auto& links = model.graph().links();
   std::vector<double> per_link(links.size(), 0.0);
-  for (int q = 0; q < model_.num_queue_states(); ++q) per_link[model_.states()[q].link] += x[q];
+  for (int q = 0; q < model.num_queue_states(); ++q) per_link[model.states()[q].link] += x[q];
   std::vector<double> bags(s.stations.size(), 0.0);
-  for (int p = 0; p < model_.num_disturbances(); ++p) {
-    bags[model_.demand().pairs()[p].origin_station] += plant_.waiting_bags()[p];
+  for (int p = 0; p < model.num_disturbances() && p < waiting_bags.size(); ++p) {
+    bags[model.demand().pairs()[p].origin_station] += waiting_bags[p];
   }
   PlantSnapshot snap;
   const auto station_link = [&](int st, bool source) {
@@ -74,19 +85,14 @@ PlantSnapshot LinkFlowPlant::Snapshot() const {
     snap.values.push_back(per_link[station_link(e, false)]);
     snap.ebs_carts += per_link[station_link(e, false)];
   }
-  const std::vector<double> occupancy = model::LinkOccupancyOf(model_, plant_.Observe());
   for (int l = 0; l < static_cast<int>(links.size()); ++l) {
     snap.values.push_back(occupancy[l]);
     const bool storage = links[l].role == LinkRole::kStorage || links[l].role == LinkRole::kDepot ||
                          links[l].role == LinkRole::kOrigin;
     if (!storage && occupancy[l] > snap.max_track_carts)
       snap.max_track_carts = occupancy[l], snap.max_track = links[l].id;
-    if (occupancy[l] > model_.LinkCapacityCarts(l) + 1e-9) ++snap.tracks_over_capacity;
+    if (occupancy[l] > model.LinkCapacityCarts(l) + 1e-9) ++snap.tracks_over_capacity;
   }
-  const model::LinkBalance b = plant_.Balance();
-  snap.carts_total = b.cds_carts + b.source_carts + b.loaded_carts + b.in_transit_carts;
-  // Empties queued on source links wait for bags and stored carts are parked: neither has somewhere to go.
-  snap.carts_to_move = b.in_transit_carts + b.loaded_carts - snap.ebs_carts;
   return snap;
 }
 

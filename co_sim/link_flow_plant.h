@@ -36,4 +36,13 @@ class LinkFlowPlant : public Plant {
   model::LinkPlant plant_;
 };
 
+/// The link view's timeseries.csv columns (both link-view plants): bag[LS], stack[LS], stack[CDS], ebs[EBS],
+/// track[id].
+std::vector<std::string> LinkRecordColumns(const network::Scenario& scenario);
+/// Their values from the queues x, the bags held before the origin links (per demand pair; may be empty) and
+/// the carts on each link queued and in transit (model::LinkOccupancyOf). carts_total and carts_to_move
+/// are the caller's.
+PlantSnapshot LinkViewSnapshot(const model::LinkModel& model, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& waiting_bags, const std::vector<double>& occupancy);
+
 }  // namespace bagflow::co_sim

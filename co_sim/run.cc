@@ -13,6 +13,7 @@
 #include "co_sim/node_flow_plant.h"
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
+#include "co_sim/sumo_link_plant.h"
 #include "co_sim/sumo_plant.h"
 #include "co_sim/vertical_flow_plant.h"
 #include "core/error.h"
@@ -50,9 +51,13 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
 }
 
 void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                  const RunRequest& request, Assembly* a) {
+                  const RunRequest& request, const std::string& sumo_dir, Assembly* a) {
   a->link_model = std::make_unique<model::LinkModel>(model::LinkModel::Build(s, g));
-  a->plant = std::make_unique<LinkFlowPlant>(*a->link_model);
+  if (sumo_dir.empty()) {
+    a->plant = std::make_unique<LinkFlowPlant>(*a->link_model);
+  } else {
+    a->plant = std::make_unique<SumoLinkPlant>(*a->link_model, SumoPlantOptions{sumo_dir, request.seed});
+  }
   a->control = AssembleLinkControllers(s, *a->link_model, controller, request);
 }
 
@@ -108,12 +113,12 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
                     controller, ToString(scenario.view), scenario.name,
                     available.empty() ? "none yet" : fmt::format("{}", fmt::join(available, ", "))));
   }
-  if (plant == "sumo" && scenario.view != View::kNode) {
+  if (plant == "sumo" && scenario.view == View::kVertical) {
     throw core::InputError(
         scenario.source_path,
-        fmt::format("the SUMO plant is implemented for the node view only (scenario '{}' is "
-                    "in the {} view); use --plant flow",
-                    scenario.name, ToString(scenario.view)));
+        fmt::format("the SUMO plant needs the node or link view (scenario '{}' is in the vertical view, "
+                    "a model of queues without a track layout); use --plant flow",
+                    scenario.name));
   }
   const std::string dir = request.out_dir.empty()
                               ? DefaultRunDir(scenario, plant, controller, request.disturbance)
@@ -121,9 +126,9 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
   const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
   Assembly a;
-  if (scenario.view == View::kNode)
-    AssembleNode(scenario, graph, controller, request, plant == "sumo" ? dir + "/sumo" : "", &a);
-  if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, request, &a);
+  const std::string sumo_dir = plant == "sumo" ? dir + "/sumo" : "";
+  if (scenario.view == View::kNode) AssembleNode(scenario, graph, controller, request, sumo_dir, &a);
+  if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, request, sumo_dir, &a);
   if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, controller, request, &a);
   BAGFLOW_ASSERT(a.plant && a.control.controller, "controller '{}' was listed but not assembled", controller);
 
@@ -156,7 +161,10 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   if (sumo != nullptr) ApplySumoKpis(*sumo, &result);
 
   WriteRunDirectory(result, dir);
-  if (sumo != nullptr) WriteBagsCsv(*sumo, dir + "/bags.csv");
+  if (sumo != nullptr) {
+    WriteBagsCsv(*sumo, dir + "/bags.csv");
+    sumo_bridge::WriteTraversalsCsv(sumo->traversals(), dir + "/traversals.csv");
+  }
   if (request.plots) {
     try {
       MakePlots(dir);

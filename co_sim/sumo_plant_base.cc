@@ -132,7 +132,7 @@ double SumoPlantBase::ReserveServer(int station, bool out) {
 
 sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
   sumo_bridge::StepEvents events = fleet_->Step();
-  // TRAVERSAL-HOOK traversals_.Update(events, *fleet_);
+  traversals_.Update(events, *fleet_);
   gridlock_ = detector_.Update(*fleet_);
   for (int c = 0; c < fleet_->size(); ++c) {
     const sumo_bridge::CartState& cs = fleet_->carts()[c];

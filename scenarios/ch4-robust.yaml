@@ -5,6 +5,8 @@
 # relation (the end of a link is the start of each successor); 27's empties join origin link 1 at its downstream
 # node (J2), 28's at J14. In SUMO the origin links are bag conveyors, not edges: an empty cart on 27 takes a bag
 # at the loading point and continues onto 2 (28 onto 12).
+# servers (SUMO plant only; the flow models have no servers): every station, the CDS included, lets 2 carts
+# leave its parking area at a time (with 1 the CDS could not feed both loading stations on SUMO).
 # capacity_carts: 48 on every link is the thesis' x_max; the EBS (150) and CDS (300) hold their carts in
 # storage (SUMO parking areas), given as the stations' capacities.
 name: ch4-robust
@@ -85,7 +87,7 @@ stations:
   - {id: US1, kind: unloading, link: "18", capacity_carts: 48, unload_time_s: 1, servers: 2, window_s: [300, 900]}
   - {id: US2, kind: unloading, link: "23", capacity_carts: 48, unload_time_s: 1, servers: 2, window_s: [450, 1050]}
   - {id: EBS, kind: storage, link: "15", capacity_carts: 150}
-  - {id: CDS, kind: depot, link: "26", capacity_carts: 300}
+  - {id: CDS, kind: depot, link: "26", capacity_carts: 300, servers: 2}
 
 demand:                     # 354 bags
   rates:

@@ -1,1 +1,2 @@
 bagflow_add_test(solvers_test SOURCES lp_backend_test.cc lp_warm_start_test.cc nlp_backend_test.cc LIBS bagflow_solvers)
+bagflow_add_test(sdp_backend_test SOURCES sdp_backend_test.cc LIBS bagflow_solvers)

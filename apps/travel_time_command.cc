@@ -1,0 +1,65 @@
+// `bagflow travel-time SCENARIO [--out DIR] [--seed N] [--bins N] [--controller C]` (SPEC §7.5,
+// docs/travel-time.md): runs the scenario on the SUMO plant under a stress ramp and compares the measured
+// track traversal times with free flow and the thesis' queue-dependent travel time. The study lives in
+// co_sim/travel_time.h; this file maps the command line onto it.
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "apps/command.h"
+#include "co_sim/travel_time.h"
+#include "core/error.h"
+#include "network/scenario_loader.h"
+
+namespace bagflow::apps {
+
+void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
+  struct Args {
+    std::string scenario;
+    co_sim::TravelTimeRequest request;
+    bool no_plots = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "travel-time",
+      "validate travel-time models against SUMO: run a stress ramp on the SUMO plant and compare measured "
+      "track traversal times with free flow and the thesis' k_l by occupancy; prints the error table");
+  cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (a view the SUMO plant has)")->required();
+  cmd->add_option("--out", args->request.out_dir,
+                  "output directory: travel_time.csv, plots, and the SUMO run in DIR/run "
+                  "(default: runs/<scenario>-travel-time)");
+  cmd->add_option("--seed", args->request.seed, "seed of the SUMO run")->capture_default_str();
+  cmd->add_option("--bins", args->request.bins, "occupancy bins on [0, 1]")->capture_default_str();
+  cmd->add_option("--controller", args->request.controller, "controller on the SUMO plant")
+      ->capture_default_str();
+  cmd->add_option("--ramp-s", args->request.ramp.ramp_s,
+                  "length of the demand ramp in s (0: the scenario's duration)")
+      ->capture_default_str();
+  cmd->add_option("--hold-s", args->request.ramp.hold_s, "time at the peak demand after the ramp, in s")
+      ->capture_default_str();
+  cmd->add_option("--peak-factor", args->request.ramp.peak_factor,
+                  "peak demand per pair as a multiple of its highest rate in the scenario")
+      ->capture_default_str();
+  cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
+  cmd->callback([args, &result] {
+    co_sim::TravelTimeRequest request = args->request;
+    request.plots = !args->no_plots;
+    request.progress = isatty(fileno(stderr)) != 0;
+    if (const std::string error = request.Validate(); !error.empty()) {
+      throw core::InputError("bagflow travel-time", error);
+    }
+    const network::Scenario scenario = network::LoadScenario(args->scenario);
+    const co_sim::TravelTimeResult study = co_sim::RunTravelTimeStudy(scenario, request);
+    fmt::print("{}\n", study.table);
+    for (const std::string& file : study.files) fmt::print("{}\n", file);
+    fmt::print("run directory: {}\n", study.run_dir);
+    std::fflush(stdout);
+    result.exit_code = 0;
+  });
+}
+
+}  // namespace bagflow::apps

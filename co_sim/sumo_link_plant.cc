@@ -1,0 +1,456 @@
+#include "co_sim/sumo_link_plant.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "co_sim/link_flow_plant.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "model/link_plant.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+using model::LinkInputKind;
+using network::LinkRole;
+using sumo_bridge::CartPlace;
+using sumo_bridge::CommandStatus;
+
+constexpr double kEps = 1e-9;
+
+}  // namespace
+
+SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptions& options)
+    : SumoPlantBase(model.scenario(), model.graph(), model.demand(), model.dt_s(), options), model_(model) {
+  const int num_links = static_cast<int>(graph_.links().size());
+  const int num_stations = static_cast<int>(scenario_.stations.size());
+  const int num_dest = static_cast<int>(graph_.destinations().size());
+  station_of_link_.assign(num_links, -1);
+  parking_link_.assign(num_stations, -1);
+  for (const sumo_bridge::ExportedParkingArea& a : exported_.parking_areas) {
+    const int l = graph_.LinkIndex(a.edge_id);
+    parking_link_[a.station] = l;
+    if (l >= 0) station_of_link_[l] = a.station;
+  }
+  for (int st = 0; st < num_stations; ++st) {
+    if (scenario_.stations[st].kind == network::StationKind::kStorage) ebs_station_ = st;
+    if (scenario_.stations[st].kind == network::StationKind::kDepot) cds_station_ = st;
+  }
+  carts_.resize(fleet_->size());
+  for (int c = 0; c < fleet_->size(); ++c) {
+    carts_[c].station = scenario_.StationIndex(fleet_->carts()[c].station);
+    carts_[c].link = carts_[c].station >= 0 ? parking_link_[carts_[c].station] : -1;
+  }
+  const int num_inputs = model.num_inputs();
+  credit_.assign(num_inputs, 0.0);
+  gated_.assign(num_inputs, false);
+  has_connection_.assign(num_inputs, false);
+  routes_from_.assign(num_links, std::vector<std::vector<int>>(num_dest + 1));
+  const auto& links = graph_.links();
+  for (int i = 0; i < num_inputs; ++i) {
+    const model::LinkInput& in = model.inputs()[i];
+    const LinkRole from_role = links[in.from_link].role;
+    gated_[i] = in.kind != LinkInputKind::kRoute || from_role == LinkRole::kOrigin ||
+                from_role == LinkRole::kStorage;
+    // A loaded cart leaves a loading station from its stack on the source link: SUMO's connection is the
+    // source link's (e.g. ch4 27 → 2), the origin link being a bag conveyor.
+    int from = in.from_link;
+    if (from_role == LinkRole::kOrigin) from = parking_link_[links[in.from_link].station];
+    if (from >= 0) {
+      const sumo_bridge::ExportedConnection con{links[from].id, links[in.to_link].id};
+      has_connection_[i] = std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
+    }
+    if (!gated_[i]) routes_from_[in.from_link][in.destination + 1].push_back(i);
+  }
+  u_ = Eigen::VectorXd::Zero(num_inputs);
+}
+
+PlantStep SumoLinkPlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
+  BAGFLOW_ASSERT(inputs.size() == model_.num_inputs(), "input size {}", inputs.size());
+  PlantStep step;
+  step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
+  step.realised_inputs = Eigen::VectorXd::Zero(inputs.size());
+  u_ = inputs;
+  ReleaseBags(demand_bags_per_s);
+  GateDecisions(inputs, &step);
+  std::vector<bool> moved(carts_.size(), false);
+  for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
+  step.moved_carts = static_cast<double>(std::count(moved.begin(), moved.end(), true));
+  ++step_;
+  return step;
+}
+
+void SumoLinkPlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
+  const sumo_bridge::StepEvents events = StepFleet(moved);
+  HandleEvents(events, step);
+  FinishHandling(step);
+  RouteDecisions(step);
+}
+
+// SPEC §7.4 at the stations: per gated input a deficit counter gains u·Δt carts; its whole part is commanded
+// and the fraction carried. What cannot be realised (no cart, no bag) is counted unavailable, not carried;
+// a flow into a closed link or out of a station in outage is blocked.
+void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step) {
+  const double dt = dt_s();
+  const double u_max = scenario_.controller.u_max_carts_per_s;
+  const auto& links = graph_.links();
+  for (int i = 0; i < inputs.size(); ++i) {
+    if (!gated_[i]) continue;
+    credit_[i] += std::clamp(inputs[i], 0.0, u_max) * dt;
+    const int n = static_cast<int>(std::floor(credit_[i] + kEps));
+    if (n <= 0) continue;
+    credit_[i] = std::max(0.0, credit_[i] - n);
+    const model::LinkInput& in = model_.inputs()[i];
+    const int station = in.kind == LinkInputKind::kDispatch ? cds_station_ : links[in.from_link].station;
+    if (closed_[in.to_link] || (station >= 0 && outage_[station]) || !has_connection_[i]) {
+      step->blocked_carts += n;
+      continue;
+    }
+    // Admission: the link the input feeds holds at most its capacity, counting every cart already on it
+    // (parked, handled or moving); the rest is blocked, as on the flow plant. Without it, empties sent to a
+    // full loading station queued on its source link in front of the full parking area, and the loaded
+    // carts could not leave it (ch4 static: 119 bags waiting at LS2 next to 48 idle empties).
+    const int room = static_cast<int>(std::floor(model_.LinkCapacityCarts(in.to_link) + kEps)) -
+                     CartsOnLink(in.to_link);
+    const int admitted = std::clamp(room, 0, n);
+    step->blocked_carts += n - admitted;
+    const int done = admitted > 0 ? RealiseGated(i, admitted) : 0;
+    step->unavailable_carts += admitted - done;
+    step->realised_inputs[i] += done / dt;
+  }
+}
+
+// Takes up to `count` parked carts the input moves (lowest cart index first): empties from the CDS to a
+// source link; at a loading station an empty with the oldest bag of its pair; stored carts of the EBS for
+// the input's destination; loaded carts at an unloading station. Each is on the input's link from now on.
+int SumoLinkPlant::RealiseGated(int input, int count) {
+  const model::LinkInput& in = model_.inputs()[input];
+  const auto& links = graph_.links();
+  const bool dispatch = in.kind == LinkInputKind::kDispatch;
+  const bool unload = in.kind == LinkInputKind::kUnload;
+  const bool loading = in.kind == LinkInputKind::kRoute && links[in.from_link].role == LinkRole::kOrigin;
+  const int station = dispatch ? cds_station_ : links[in.from_link].station;
+  const int pair = loading ? demand_.Find(station, graph_.destinations()[in.destination].station) : -1;
+  const int wanted_dest = dispatch || loading ? -1 : in.destination;
+  int done = 0;
+  for (int c = 0; c < static_cast<int>(carts_.size()) && done < count; ++c) {
+    Cart& cart = carts_[c];
+    if (cart.phase != Phase::kParked || cart.station != station || cart.dest != wanted_dest) continue;
+    if (loading) {
+      cart.bag = TakeBag(pair, c);
+      if (cart.bag < 0) break;
+    }
+    cart.phase = unload ? Phase::kInHandling : Phase::kOutHandling;
+    cart.ready_s = ReserveServer(station, /*out=*/!unload);
+    cart.dest = unload || dispatch ? -1 : in.destination;
+    cart.link = in.to_link;
+    cart.entry_input = input;
+    cart.entry_step = step_;
+    ++done;
+  }
+  return done;
+}
+
+void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step) {
+  const double now = Now();
+  for (const sumo_bridge::ParkingEvent& e : events.parked) {
+    const int c = fleet_->CartIndex(e.cart);
+    const int st = scenario_.StationIndex(e.station);
+    if (c < 0 || st < 0) continue;
+    Cart& cart = carts_[c];
+    cart.phase = Phase::kParked;  // in the station's queue: x_s, x_CDS, x_{EBS,d} or x_{d,d}
+    cart.station = st;
+    cart.link = parking_link_[st];
+    cart.entry_input = -1;
+    cart.decided_link = cart.next_link = -1;
+    cart.next_applied = true;
+    if (st == ebs_station_ && cart.bag >= 0) bags_[cart.bag].ebs_in_s = now;
+  }
+  const auto& inputs = model_.inputs();
+  for (const sumo_bridge::TrackEvent& e : events.entered) {
+    const int c = fleet_->CartIndex(e.cart);
+    if (c < 0) continue;
+    Cart& cart = carts_[c];
+    CountEntry(e, cart.bag >= 0, step);
+    const int link = graph_.LinkIndex(e.track);
+    if (e.parking || link < 0 || link == cart.link) continue;
+    // Onto the next link: the route input from the cart's link (realised where the successor was chosen).
+    int input = -1;
+    for (int i = 0; i < model_.num_inputs() && input < 0; ++i) {
+      const model::LinkInput& in = inputs[i];
+      if (in.kind == LinkInputKind::kRoute && in.from_link == cart.link && in.to_link == link &&
+          in.destination == cart.dest)
+        input = i;
+    }
+    if (input < 0) {
+      core::Log(core::LogLevel::kDebug, "SUMO plant: {} entered '{}' from '{}' without a model input", e.cart,
+                e.track, cart.link >= 0 ? graph_.links()[cart.link].id : "?");
+    }
+    cart.link = link;
+    cart.entry_input = input;
+    cart.entry_step = step_;
+  }
+}
+
+// Handled carts leave in the order their handling ended (then by cart index), `servers` of a station at a
+// time: in cart-index order, the CDS's low-numbered carts bound for one loading station took every
+// departure and the carts for the other waited in their handling indefinitely.
+void SumoLinkPlant::FinishHandling(PlantStep* step) {
+  const double now = Now();
+  std::vector<int> ready;
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    Cart& cart = carts_[c];
+    if (cart.ready_s > now + kEps || cart.station < 0 || outage_[cart.station]) continue;
+    if (cart.phase == Phase::kInHandling) {  // unloaded: the bag is delivered, the empty leaves for the CDS
+      if (cart.bag >= 0) {
+        Deliver(cart.bag, demand_.pairs()[bags_[cart.bag].demand_pair].destination, step);
+        cart.bag = -1;
+      }
+      fleet_->SetDestinationTag(fleet_->carts()[c].id, "");
+      cart.phase = Phase::kOutHandling;
+    }
+    if (cart.phase == Phase::kOutHandling) ready.push_back(c);
+  }
+  std::stable_sort(ready.begin(), ready.end(),
+                   [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
+  for (int c : ready) {
+    Cart& cart = carts_[c];
+    if (DepartingFrom(cart.station) < std::max(1, scenario_.stations[cart.station].servers) && Depart(c))
+      cart.phase = Phase::kDeparting;
+  }
+}
+
+// Carts of `station` that left its parking area and are not yet off its link.
+int SumoLinkPlant::DepartingFrom(int station) const {
+  int n = 0;
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    if (carts_[c].phase != Phase::kDeparting || carts_[c].station != station) continue;
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    if (cs.place != CartPlace::kOnTrack || graph_.LinkIndex(cs.track) == parking_link_[station]) ++n;
+  }
+  return n;
+}
+
+// A handled cart leaves its parking area: from the EBS by Resume (its route continues; the successor the
+// release chose is set next), else by Dispatch onto the input's link, parking at the next station it serves.
+// False: retry later.
+bool SumoLinkPlant::Depart(int c) {
+  Cart& cart = carts_[c];
+  const std::string& id = fleet_->carts()[c].id;
+  const auto& links = graph_.links();
+  const model::LinkInput& in = model_.inputs()[cart.entry_input >= 0 ? cart.entry_input : 0];
+  BAGFLOW_ASSERT(cart.entry_input >= 0, "cart {} leaves station {} without an input", id, cart.station);
+  if (cart.station == ebs_station_) {
+    const sumo_bridge::CommandResult r = fleet_->Resume(id);
+    if (r.status == CommandStatus::kRefused) {
+      ++command_refusals_;
+      return false;
+    }
+    if (r.ok()) {
+      if (cart.bag >= 0) bags_[cart.bag].ebs_out_s = Now();
+      cart.decided_link = parking_link_[ebs_station_];
+      cart.next_link = in.to_link;
+      cart.next_applied = false;
+      return true;
+    }  // rejected (no route beyond the EBS): dispatch it instead
+  }
+  std::string park_at;
+  if (in.kind == LinkInputKind::kDispatch) park_at = scenario_.stations[links[in.to_link].station].id;
+  if (in.kind == LinkInputKind::kUnload) park_at = scenario_.stations[cds_station_].id;
+  if (in.kind == LinkInputKind::kRoute)
+    park_at = scenario_.stations[graph_.destinations()[in.destination].station].id;
+  const sumo_bridge::CommandResult r = fleet_->Dispatch(id, {links[in.to_link].id}, park_at);
+  if (!r.ok()) {
+    if (r.status == CommandStatus::kRefused) ++command_refusals_;
+    core::Log(core::LogLevel::kDebug, "SUMO plant: dispatch retried: {}", r.message);
+    return false;
+  }
+  if (cart.bag >= 0) {
+    if (cart.station == ebs_station_) {
+      bags_[cart.bag].ebs_out_s = Now();
+    } else {
+      bags_[cart.bag].load_s = Now();
+    }
+    fleet_->SetDestinationTag(id, graph_.destinations()[cart.dest].id);
+    cart.ebs_check_link = in.to_link;  // once on a track (SUMO parks only carts on a lane)
+  }
+  cart.decided_link = cart.next_link = -1;
+  cart.next_applied = true;
+  return true;
+}
+
+// SPEC §7.4 at the diverges: a cart on a link with a choice gets its next link when it nears the link's end
+// (within what it covers in a model step plus its braking distance); refused changes are retried every SUMO
+// step. A cart released from the EBS gets the successor its release chose.
+void SumoLinkPlant::RouteDecisions(PlantStep* step) {
+  const double dt = dt_s();
+  const double decel = scenario_.carts.decel_mps2;
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    Cart& cart = carts_[c];
+    if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    if (cs.place != CartPlace::kOnTrack) continue;
+    const int link = graph_.LinkIndex(cs.track);
+    if (link < 0) continue;
+    if (cart.phase == Phase::kDeparting && link != parking_link_[cart.station]) cart.phase = Phase::kMoving;
+    if (cart.ebs_check_link >= 0) {
+      ParkAtEbsWhenPassing(c, cart.ebs_check_link);
+      cart.ebs_check_link = -1;
+    }
+    if (link != cart.decided_link && link == cart.link) {
+      const std::vector<int>& leaving = routes_from_[link][cart.dest + 1];
+      if (leaving.empty()) continue;
+      const double v = cs.speed_mps;
+      if (edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      cart.decided_link = link;
+      cart.next_link = ChooseSuccessor(link, cart.dest, step);
+      cart.next_applied = cart.next_link < 0;
+    }
+    if (cart.next_applied || link != cart.decided_link) continue;
+    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(cs.id, graph_.links()[cart.next_link].id);
+    if (r.status == CommandStatus::kRefused) continue;  // retried next SUMO step
+    cart.next_applied = true;
+    if (!r.ok()) {
+      core::Log(core::LogLevel::kWarning, "SUMO plant: {}", r.message);
+      continue;
+    }
+    ParkAtEbsWhenPassing(c, cart.next_link);
+  }
+}
+
+// Smooth weighted round robin over the open successors with the plan's first-step route inputs as weights
+// (the realised shares follow them without drift); with no flow commanded, the shortest route. -1 when every
+// successor is closed (the cart keeps SUMO's route).
+int SumoLinkPlant::ChooseSuccessor(int link, int dest, PlantStep* step) {
+  const auto& inputs = model_.inputs();
+  std::vector<int> open;
+  double total = 0.0;
+  for (int i : routes_from_[link][dest + 1]) {
+    if (!has_connection_[i] || closed_[inputs[i].to_link]) continue;
+    open.push_back(i);
+    total += std::max(0.0, u_[i]);
+  }
+  if (open.empty()) return -1;
+  int pick = open.front();
+  if (total > kEps) {
+    for (int i : open) credit_[i] += std::max(0.0, u_[i]) / total;
+    for (int i : open) {
+      if (credit_[i] > credit_[pick] + kEps) pick = i;
+    }
+    credit_[pick] -= 1.0;
+  } else if (dest >= 0) {
+    const std::vector<int> route = graph_.ShortestRoute(link, dest);
+    for (int i : open) {
+      if (route.size() > 1 && inputs[i].to_link == route[1]) pick = i;
+    }
+  }
+  step->realised_inputs[pick] += 1.0 / dt_s();
+  return inputs[pick].to_link;
+}
+
+// Every cart that enters the EBS link is stored there (its outflow is the controller's): after each route
+// change, a loaded cart whose way to its destination passes the EBS link gets a parking stop there. The way
+// is the graph's shortest route from `next_link`, which is SUMO's on networks without ties in length.
+void SumoLinkPlant::ParkAtEbsWhenPassing(int c, int next_link) {
+  Cart& cart = carts_[c];
+  if (ebs_station_ < 0 || cart.bag < 0 || cart.dest < 0) return;
+  const int ebs_link = parking_link_[ebs_station_];
+  const std::vector<int> route = graph_.ShortestRoute(next_link, cart.dest);
+  if (next_link != ebs_link && std::find(route.begin(), route.end(), ebs_link) == route.end()) return;
+  const sumo_bridge::CommandResult park = fleet_->Park(fleet_->carts()[c].id, scenario_.stations[ebs_station_].id);
+  if (park.ok()) return;
+  if (park.status == CommandStatus::kRefused) ++command_refusals_;
+  core::Log(core::LogLevel::kWarning, "SUMO plant: {}", park.message);
+}
+
+int SumoLinkPlant::CartsOnLink(int link) const {
+  return static_cast<int>(
+      std::count_if(carts_.begin(), carts_.end(), [link](const Cart& c) { return c.link == link; }));
+}
+
+int SumoLinkPlant::QueueStateOf(const Cart& cart) const {
+  return cart.link >= 0 ? model_.StateIndex(cart.link, cart.dest) : -1;
+}
+
+// SPEC §7.3 for the link view: a cart that entered its link during step e by input i is in the delay state
+// u(k − j)[i], j = k − e, while j ≤ t_y (it joins the queue x(e + t_y + 1), as in (4.52)); after that, and
+// whenever parked at a station, it is in its link's queue. Waiting bags are the origin links' queues.
+model::Observation SumoLinkPlant::Observe() const {
+  const double dt = dt_s();
+  model::Observation o;
+  o.view = network::View::kLink;
+  o.step = step_;
+  o.time_s = step_ * dt;
+  o.state = Eigen::VectorXd::Zero(model_.num_queue_states());
+  o.past_inputs.assign(model_.delay_depth(), Eigen::VectorXd::Zero(model_.num_inputs()));
+  // The origin link (a conveyor) holds its capacity in bags, oldest first; later bags wait before it, as on
+  // the flow plant, and are not in the state.
+  std::vector<int> room(graph_.links().size(), 0);
+  for (int p = 0; p < demand_.size(); ++p) {
+    const int l = model_.states()[model_.DemandState(p)].link;
+    room[l] = static_cast<int>(std::floor(model_.LinkCapacityCarts(l) + kEps));
+  }
+  for (int b : WaitingInArrivalOrder()) {
+    const int state = model_.DemandState(bags_[b].demand_pair);
+    const int l = model_.states()[state].link;
+    if (room[l] <= 0) continue;
+    --room[l];
+    o.state[state] += 1.0;
+  }
+  unmapped_ = 0;
+  for (const Cart& cart : carts_) {
+    if (cart.phase != Phase::kParked && cart.entry_input >= 0) {
+      const int j = step_ - cart.entry_step;
+      if (j >= 1 && j <= model_.inputs()[cart.entry_input].delay_steps) {
+        o.past_inputs[j - 1][cart.entry_input] += 1.0 / dt;
+        continue;
+      }
+    }
+    const int state = QueueStateOf(cart);
+    if (state >= 0) {
+      o.state[state] += 1.0;
+    } else {
+      ++unmapped_;
+    }
+  }
+  return o;
+}
+
+std::vector<int> SumoLinkPlant::WaitingInArrivalOrder() const {
+  std::vector<int> all;
+  for (const std::vector<int>& w : waiting_) all.insert(all.end(), w.begin(), w.end());
+  std::sort(all.begin(), all.end());  // bag ids are in order of release
+  return all;
+}
+
+std::vector<std::string> SumoLinkPlant::RecordColumns() const { return LinkRecordColumns(scenario_); }
+
+PlantSnapshot SumoLinkPlant::Snapshot() const {
+  const model::Observation o = Observe();
+  // Bags waiting before the origin links: those the conveyor has no room for (one state per demand pair).
+  Eigen::VectorXd before(demand_.size());
+  for (int p = 0; p < demand_.size(); ++p)
+    before[p] = static_cast<double>(waiting_[p].size()) - o.state[model_.DemandState(p)];
+  PlantSnapshot snap = LinkViewSnapshot(model_, o.state, before, model::LinkOccupancyOf(model_, o));
+  const sumo_bridge::FleetCounts counts = fleet_->Counts();
+  const int places = counts.pending + counts.parked + counts.on_track + counts.between;
+  snap.carts_total = places != counts.fleet ? places : counts.known_to_sumo + counts.sumo_pending;
+  snap.carts_to_move = counts.on_track + counts.between;
+  return snap;
+}
+
+int SumoLinkPlant::BagsOnCarts() const {
+  return static_cast<int>(std::count_if(carts_.begin(), carts_.end(), [&](const Cart& c) {
+    return c.bag >= 0 && !(c.phase == Phase::kParked && c.station == ebs_station_);
+  }));
+}
+
+int SumoLinkPlant::BagsStored() const {
+  return static_cast<int>(std::count_if(carts_.begin(), carts_.end(), [&](const Cart& c) {
+    return c.bag >= 0 && c.phase == Phase::kParked && c.station == ebs_station_;
+  }));
+}
+
+}  // namespace bagflow::co_sim

@@ -1,0 +1,87 @@
+#pragma once
+/// \file
+/// The SUMO plant of the link view (SPEC §7, docs/sumo-plant.md, "Link view"): the link-density model's
+/// network (thesis ch. 4) exported to SUMO with the stations on their links — loading stations' stacks on
+/// their source links (the origin links are bag conveyors, no edges), unloading stations on their
+/// destination links, the EBS on its storage link, the depot (CDS) on its link — and the fleet driven
+/// through libsumo (SumoPlantBase).
+///
+/// Observe() maps the fleet into the link model's Observation: queues x of (4.29)–(4.41) and the delay
+/// states u(k − j) of (4.52), rebuilt from each cart's entry into its link. Step() realises the first step
+/// of a plan: the flows out of the stations' links (loading onto the origin link's successors, dispatching
+/// empties from the CDS, releasing stored carts from the EBS, unloading) by deficit counters, and the
+/// shares at every diverge by smooth weighted round robin. Flows along a link with one successor are
+/// SUMO's own.
+
+#include <vector>
+
+#include "co_sim/sumo_plant.h"
+#include "model/link_model.h"
+
+namespace bagflow::co_sim {
+
+class SumoLinkPlant : public SumoPlantBase {
+ public:
+  /// Exports the scenario, starts SUMO and spawns the fleet (before t = 0). `model` must outlive the plant.
+  /// Throws core::RuntimeError when SUMO fails or the fleet does not spawn within the limit.
+  SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptions& options);
+
+  network::View view() const override { return network::View::kLink; }
+  model::Observation Observe() const override;
+  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) override;
+  std::vector<std::string> RecordColumns() const override;
+  PlantSnapshot Snapshot() const override;
+
+  int BagsOnCarts() const override;
+  int BagsStored() const override;
+  const model::LinkModel& model() const { return model_; }
+
+ private:
+  enum class Phase { kParked, kOutHandling, kDeparting, kMoving, kInHandling };
+  struct Cart {
+    Phase phase = Phase::kParked;
+    int station = -1;  ///< parked / handling / departing: the station
+    int dest = -1;     ///< NetworkGraph destination of a loaded cart; -1 when empty
+    int bag = -1;      ///< index into bags_, or -1
+    double ready_s = 0.0;
+    /// The model link the cart is on and how it got there: the input that moved it onto `link` during
+    /// step `entry_step` (-1: none known — it counts as queued). A cart being loaded, released or unloaded
+    /// is already on the link the input sends it to.
+    int link = -1;
+    int entry_input = -1;
+    int entry_step = 0;
+    int decided_link = -1;     ///< the link whose successor was last chosen
+    int next_link = -1;        ///< the successor chosen for decided_link
+    bool next_applied = true;  ///< SetNextTrack done (else retried every SUMO step)
+    int ebs_check_link = -1;   ///< dispatched loaded onto this link: check for the EBS once on a track
+  };
+
+  void GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
+  int RealiseGated(int input, int count);
+  void SubStep(PlantStep* step, std::vector<bool>* moved);
+  void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
+  void FinishHandling(PlantStep* step);
+  bool Depart(int cart);
+  int DepartingFrom(int station) const;
+  void RouteDecisions(PlantStep* step);
+  int ChooseSuccessor(int link, int dest, PlantStep* step);
+  void ParkAtEbsWhenPassing(int cart, int next_link);
+  int QueueStateOf(const Cart& cart) const;
+  int CartsOnLink(int link) const;  ///< carts whose model link is `link` (parked, handled or moving)
+  std::vector<int> WaitingInArrivalOrder() const;
+
+  const model::LinkModel& model_;
+  std::vector<Cart> carts_;
+  std::vector<double> credit_;       ///< per input: deficit counter (gated) or round-robin credit (routes)
+  std::vector<bool> gated_;          ///< per input: realised at a station (else a share at a diverge)
+  std::vector<bool> has_connection_;  ///< per input: SUMO has the connection
+  std::vector<int> station_of_link_;  ///< per link: the station on it (its stack / storage), or -1
+  /// Per (link, destination + 1): the route inputs leaving the link for that destination.
+  std::vector<std::vector<std::vector<int>>> routes_from_;
+  std::vector<int> parking_link_;  ///< per station: the link its parking area is on, or -1
+  int ebs_station_ = -1;
+  int cds_station_ = -1;
+  Eigen::VectorXd u_;
+};
+
+}  // namespace bagflow::co_sim

@@ -1,0 +1,586 @@
+#include "co_sim/travel_time.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "co_sim/outputs.h"
+#include "co_sim/run.h"
+#include "core/error.h"
+#include "core/process.h"
+#include "core/steps.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+constexpr int kModels = kTravelTimeModelCount;
+constexpr char kScriptFile[] = "travel_time.gp";
+constexpr char kPlotLogFile[] = "travel_time_plots.log";
+constexpr char kMeansPng[] = "travel_time.png";
+constexpr char kScatterPng[] = "travel_time_scatter.png";
+
+int ModelIndex(TravelTimeModel model) { return static_cast<int>(model); }
+
+// ---------------------------------------------------------------------------------------------------------
+// The stress ramp.
+
+// The highest rate of each (origin, destination) pair, in the scenario's order of first appearance.
+std::vector<std::pair<std::pair<std::string, std::string>, double>> PeakRates(const network::Scenario& s) {
+  std::vector<std::pair<std::pair<std::string, std::string>, double>> peaks;
+  for (const network::OdDemand& od : s.demand.nominal) {
+    double rate = 0.0;
+    for (const network::RateSegment& seg : od.segments) rate = std::max(rate, seg.bags_per_s);
+    const std::pair<std::string, std::string> pair{od.origin, od.destination};
+    const auto it = std::find_if(peaks.begin(), peaks.end(), [&](const auto& p) { return p.first == pair; });
+    if (it == peaks.end()) {
+      peaks.push_back({pair, rate});
+    } else {
+      it->second = std::max(it->second, rate);
+    }
+  }
+  return peaks;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Reading traversals.csv.
+
+int Column(const std::vector<std::string>& header, const std::string& name, const std::string& where) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) throw core::InputError(where, fmt::format("no column '{}'", name));
+  return static_cast<int>(it - header.begin());
+}
+
+double ParseNumber(const std::string& field, const std::string& where, std::size_t line, const char* name) {
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(field, &used);
+    if (used == field.size() && std::isfinite(value)) return value;
+  } catch (const std::exception&) {
+  }
+  throw core::InputError(where, fmt::format("line {}: {} '{}' is not a number", line, name, field));
+}
+
+int ParseCount(const std::string& field, const std::string& where, std::size_t line, const char* name) {
+  const double value = ParseNumber(field, where, line, name);
+  if (value < 0 || value != std::floor(value)) {
+    throw core::InputError(where,
+                           fmt::format("line {}: {} '{}' must be a whole number >= 0", line, name, field));
+  }
+  return static_cast<int>(value);
+}
+
+bool ParseFlag(const std::string& field, const std::string& where, std::size_t line, const char* name) {
+  if (field == "0" || field == "1") return field == "1";
+  throw core::InputError(where, fmt::format("line {}: {} '{}' must be 0 or 1", line, name, field));
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The analysis.
+
+// The traversals of one group, gathered before the errors are computed.
+struct Bucket {
+  std::vector<double> measured;
+  std::vector<double> predicted[kModels];
+  int held = 0;
+};
+
+void AddToBucket(Bucket& b, double measured_s, const double (&predicted)[kModels], bool held) {
+  b.measured.push_back(measured_s);
+  for (int m = 0; m < kModels; ++m) b.predicted[m].push_back(predicted[m]);
+  if (held) ++b.held;
+}
+
+// One row per model for a bucket.
+void AppendRows(const Bucket& b, TravelTimeRow base, std::vector<TravelTimeRow>* rows) {
+  if (b.measured.empty()) return;
+  base.held = b.held;
+  for (TravelTimeModel model : kTravelTimeModels) {
+    TravelTimeRow row = base;
+    row.model = model;
+    row.errors = ComputeErrors(b.measured, b.predicted[ModelIndex(model)]);
+    rows->push_back(row);
+  }
+}
+
+// The buckets of one group: by bin, all, by track.
+struct Group {
+  std::vector<Bucket> by_bin;
+  Bucket all;
+  std::vector<Bucket> by_track;
+};
+
+void AppendGroupRows(const network::Scenario& s, const std::string& name, const Group& g, int bins,
+                     std::vector<TravelTimeRow>* rows) {
+  const double jam_density_per_m = 1.0 / s.carts.SpaceM();
+  TravelTimeRow base;
+  base.group = name;
+  for (int bin = 0; bin < bins; ++bin) {
+    base.bin = bin;
+    base.occupancy_lo = static_cast<double>(bin) / bins;
+    base.occupancy_hi = static_cast<double>(bin + 1) / bins;
+    base.density_lo_per_m = base.occupancy_lo * jam_density_per_m;
+    base.density_hi_per_m = base.occupancy_hi * jam_density_per_m;
+    AppendRows(g.by_bin[bin], base, rows);
+  }
+  base.bin = -1;
+  base.occupancy_lo = 0.0;
+  base.occupancy_hi = 1.0;
+  base.density_lo_per_m = 0.0;
+  base.density_hi_per_m = jam_density_per_m;
+  AppendRows(g.all, base, rows);
+  for (std::size_t t = 0; t < s.tracks.size(); ++t) {
+    base.track = s.tracks[t].id;
+    AppendRows(g.by_track[t], base, rows);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The table and the plots.
+
+std::string Cell(const ErrorStats& e) {
+  return fmt::format("{:5.2f} {:5.2f} {:+6.2f}", e.mae_s, e.rmse_s, e.bias_s);
+}
+
+// The rows of `group` with `track` "" (all tracks), keyed by bin, models in order.
+std::map<int, std::vector<const TravelTimeRow*>> RowsByBin(const TravelTimeAnalysis& a,
+                                                           const std::string& group) {
+  std::map<int, std::vector<const TravelTimeRow*>> by_bin;
+  for (const TravelTimeRow& r : a.rows) {
+    if (r.group == group && r.track.empty()) by_bin[r.bin].push_back(&r);
+  }
+  return by_bin;
+}
+
+std::string GpString(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '\\' || c == '"') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// The gnuplot script: data blocks for the bin means and the single traversals, then the two figures.
+std::string PlotScript(const TravelTimeAnalysis& a, const std::string& title) {
+  std::string gp;
+  gp += "$bins << EOD\n# occupancy_mid measured free_flow thesis thesis_discharge thesis_fitted count\n";
+  for (const auto& [bin, rows] : RowsByBin(a, "network")) {
+    if (bin < 0) continue;
+    const TravelTimeRow& r = *rows.front();
+    gp += fmt::format("{} {}", CsvNumber(0.5 * (r.occupancy_lo + r.occupancy_hi)),
+                      CsvNumber(r.errors.measured_mean_s));
+    for (const TravelTimeRow* m : rows) gp += fmt::format(" {}", CsvNumber(m->errors.predicted_mean_s));
+    gp += fmt::format(" {}\n", r.errors.count);
+  }
+  gp += "EOD\n$points << EOD\n# occupancy measured free_flow thesis thesis_discharge thesis_fitted\n";
+  for (const TravelTimeAnalysis::Point& p : a.points) {
+    gp += fmt::format("{} {}", CsvNumber(p.occupancy), CsvNumber(p.measured_s));
+    for (const double predicted : p.predicted_s) gp += fmt::format(" {}", CsvNumber(predicted));
+    gp += "\n";
+  }
+  gp += "EOD\n";
+  gp += "set terminal pngcairo size 1100,600 noenhanced font 'sans,10'\nset grid\nset key top left\n";
+  gp += fmt::format("set output '{}'\n", kMeansPng);
+  gp += "set title " + GpString(title + ": traversal time by occupancy at entry (network tracks)") + "\n";
+  gp += "set xlabel 'occupancy at entry: other carts on the track x l_DCV / s_l'\n";
+  gp += "set ylabel 'traversal time [s] (log scale)'\nset xrange [0:1]\nset logscale y\nset yrange [*:*]\n";
+  gp +=
+      "plot $points using 1:2 with points pt 7 ps 0.3 lc rgb '#bdbdbd' title 'measured (each traversal)', "
+      "\\\n"
+      "     $bins using 1:2 with linespoints lw 2 pt 7 lc rgb 'black' title 'measured (bin mean)', \\\n"
+      "     $bins using 1:3 with linespoints lw 2 dt 2 lc rgb '#1565c0' title 'free flow s/v', \\\n"
+      "     $bins using 1:4 with linespoints lw 2 lc rgb '#c62828' title 'thesis k_l Dt', \\\n"
+      "     $bins using 1:5 with linespoints lw 2 lc rgb '#2e7d32' title 'thesis + x_l/u_max', \\\n"
+      "     $bins using 1:6 with linespoints lw 2 lc rgb '#ef6c00' title 'thesis + x_l/mu (fitted)'\n";
+  gp += fmt::format("set output '{}'\n", kScatterPng);
+  gp +=
+      "set title " + GpString(title + ": predicted against measured traversal time (network tracks)") + "\n";
+  gp +=
+      "set xlabel 'measured [s] (log scale)'\nset ylabel 'predicted [s] (log scale)'\nset logscale xy\n"
+      "set xrange [*:*]\nset yrange [*:*]\n";
+  gp +=
+      "plot $points using 2:3 with points pt 7 ps 0.4 lc rgb '#1565c0' title 'free flow', \\\n"
+      "     $points using 2:4 with points pt 7 ps 0.4 lc rgb '#c62828' title 'thesis', \\\n"
+      "     $points using 2:5 with points pt 7 ps 0.4 lc rgb '#2e7d32' title 'thesis + x_l/u_max', \\\n"
+      "     $points using 2:6 with points pt 7 ps 0.4 lc rgb '#ef6c00' title 'thesis + x_l/mu (fitted)', \\\n"
+      "     x with lines lc rgb 'black' title 'predicted = measured'\n";
+  return gp;
+}
+
+std::vector<std::string> DrawPlots(const TravelTimeAnalysis& a, const std::string& title,
+                                   const std::string& dir, const std::string& gnuplot) {
+  if (a.points.empty()) return {};
+  const std::filesystem::path d(dir);
+  {
+    std::ofstream script(d / kScriptFile, std::ios::binary | std::ios::trunc);
+    script << PlotScript(a, title);
+    if (!script) throw core::RuntimeError(fmt::format("cannot write '{}'", (d / kScriptFile).string()));
+  }
+  core::ProcessOptions process;
+  process.argv = {gnuplot, "-e", "cd " + GpString(d.string()), (d / kScriptFile).string()};
+  process.output_path = (d / kPlotLogFile).string();
+  const core::ProcessResult result = core::RunProcess(process);
+  if (!result.ok()) {
+    throw core::RuntimeError(fmt::format("gnuplot failed (exit code {}) on {}; see {}", result.exit_code,
+                                         (d / kScriptFile).string(), process.output_path));
+  }
+  std::vector<std::string> pngs;
+  for (const char* png : {kMeansPng, kScatterPng}) {
+    if (!std::filesystem::is_regular_file(d / png)) {
+      throw core::RuntimeError(
+          fmt::format("gnuplot wrote no {}; see {}", (d / png).string(), process.output_path));
+    }
+    pngs.push_back((d / png).string());
+  }
+  return pngs;
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw core::RuntimeError(fmt::format("{}: cannot be written", path));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+
+std::string StressRamp::Validate() const {
+  if (!(ramp_s >= 0)) return fmt::format("ramp_s {} must be >= 0 (0: the scenario's duration)", ramp_s);
+  if (!(hold_s >= 0)) return fmt::format("hold_s {} must be >= 0", hold_s);
+  if (!(peak_factor > 0)) return fmt::format("peak_factor {} must be > 0", peak_factor);
+  if (pieces < 1) return fmt::format("pieces {} must be >= 1", pieces);
+  return "";
+}
+
+network::Scenario StressScenario(const network::Scenario& base, const StressRamp& ramp) {
+  if (const std::string error = ramp.Validate(); !error.empty()) throw core::InputError("stress ramp", error);
+  const auto peaks = PeakRates(base);
+  if (peaks.empty()) {
+    throw core::InputError(base.source_path,
+                           fmt::format("scenario '{}' has no demand rates to ramp up", base.name));
+  }
+  network::Scenario s = base;
+  s.name = base.name + "-stress";
+  const double ramp_s = ramp.ramp_s > 0 ? ramp.ramp_s : base.time.duration_s;
+  s.time.duration_s = ramp_s + ramp.hold_s;
+  s.demand.nominal.clear();
+  s.demand.manifest.clear();
+  s.demand.manifest_path.clear();
+  s.demand.disturbance = {};
+  s.faults.clear();
+  const double piece_s = ramp_s / ramp.pieces;
+  for (const auto& [pair, rate] : peaks) {
+    network::OdDemand od;
+    od.origin = pair.first;
+    od.destination = pair.second;
+    const double peak = ramp.peak_factor * rate;
+    for (int i = 0; i < ramp.pieces; ++i) {
+      od.segments.push_back({i * piece_s, (i + 1) * piece_s, peak * (i + 1) / ramp.pieces});
+    }
+    if (ramp.hold_s > 0) od.segments.push_back({ramp_s, s.time.duration_s, peak});
+    s.demand.nominal.push_back(std::move(od));
+  }
+  // Every bag is wanted from t = 0 to beyond the end: no early bag is parked in the EBS, none is late.
+  for (network::Station& st : s.stations) {
+    if (st.window) st.window = network::TimeWindow{0.0, s.time.duration_s + 1.0};
+  }
+  return s;
+}
+
+std::vector<TraversalSample> ParseTraversalsCsv(const std::string& text, const std::string& where) {
+  const std::vector<std::vector<std::string>> records = ParseCsv(text, where);
+  if (records.empty()) throw core::InputError(where, "empty: no header row");
+  const std::vector<std::string>& h = records.front();
+  const int cart = Column(h, "cart", where), track = Column(h, "track", where);
+  const int entry = Column(h, "entry_s", where), travel = Column(h, "travel_s", where);
+  const int on = Column(h, "carts_on_track", where), halting = Column(h, "halting_on_track", where);
+  const int from = Column(h, "from_parking", where), to = Column(h, "to_parking", where);
+  const int held = Column(h, "held", where);
+  std::vector<TraversalSample> samples;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const std::vector<std::string>& r = records[i];
+    const std::size_t line = i + 1;
+    if (r.size() != h.size()) {
+      throw core::InputError(where,
+                             fmt::format("line {}: {} fields, the header has {}", line, r.size(), h.size()));
+    }
+    TraversalSample t;
+    t.cart = r[cart];
+    t.track = r[track];
+    t.entry_s = ParseNumber(r[entry], where, line, "entry_s");
+    if (!r[travel].empty()) t.travel_s = ParseNumber(r[travel], where, line, "travel_s");
+    t.carts_on_track = ParseCount(r[on], where, line, "carts_on_track");
+    t.halting_on_track = ParseCount(r[halting], where, line, "halting_on_track");
+    t.from_parking = ParseFlag(r[from], where, line, "from_parking");
+    t.to_parking = ParseFlag(r[to], where, line, "to_parking");
+    t.held = ParseFlag(r[held], where, line, "held");
+    samples.push_back(std::move(t));
+  }
+  return samples;
+}
+
+const char* ToString(TravelTimeModel model) {
+  switch (model) {
+    case TravelTimeModel::kFreeFlow:
+      return "free_flow";
+    case TravelTimeModel::kThesis:
+      return "thesis";
+    case TravelTimeModel::kThesisDischarge:
+      return "thesis_discharge";
+    case TravelTimeModel::kThesisFitted:
+      return "thesis_fitted";
+  }
+  return "?";
+}
+
+TrackPhysics PhysicsOf(const network::Scenario& scenario, int track) {
+  BAGFLOW_ASSERT(track >= 0 && track < static_cast<int>(scenario.tracks.size()), "track index {}", track);
+  const network::Track& t = scenario.tracks[track];
+  TrackPhysics p;
+  p.length_m = t.length_m;
+  p.speed_mps = scenario.TrackSpeedMps(t);
+  p.space_m = scenario.carts.SpaceM();
+  p.dt_s = scenario.time.dt_s;
+  p.discharge_carts_per_s = scenario.controller.u_max_carts_per_s;
+  return p;
+}
+
+int ThesisTravelSteps(const TrackPhysics& track, int queued_carts) {
+  // (2.15): the free part of the track, s_l − x_l·l_DCV, covered at v; a queue filling the track leaves none.
+  const double free_m = std::max(0.0, track.length_m - queued_carts * track.space_m);
+  return core::CeilSteps(free_m / track.speed_mps, track.dt_s, 1).steps;
+}
+
+double PredictTravelS(TravelTimeModel model, const TrackPhysics& track, int queued_carts) {
+  switch (model) {
+    case TravelTimeModel::kFreeFlow:
+      return track.length_m / track.speed_mps;
+    case TravelTimeModel::kThesis:
+      return ThesisTravelSteps(track, queued_carts) * track.dt_s;
+    case TravelTimeModel::kThesisDischarge:
+      return ThesisTravelSteps(track, queued_carts) * track.dt_s + queued_carts / track.discharge_carts_per_s;
+    case TravelTimeModel::kThesisFitted:
+      return ThesisTravelSteps(track, queued_carts) * track.dt_s +
+             (track.fitted_discharge_carts_per_s > 0 ? queued_carts / track.fitted_discharge_carts_per_s
+                                                     : 0.0);
+  }
+  return 0.0;
+}
+
+double FitDischargeRate(const network::Scenario& scenario, const std::vector<TraversalSample>& samples) {
+  // min over c of Σ (t − k_l·Δt − c·x)²: c = Σ x·(t − k_l·Δt) / Σ x², μ̂ = 1 / c.
+  double xr = 0.0, xx = 0.0;
+  for (const TraversalSample& t : samples) {
+    const int track = scenario.TrackIndex(t.track);
+    if (track < 0 || !t.travel_s || t.from_parking || t.to_parking || t.halting_on_track == 0) continue;
+    const TrackPhysics physics = PhysicsOf(scenario, track);
+    const double rest_s = *t.travel_s - ThesisTravelSteps(physics, t.halting_on_track) * physics.dt_s;
+    xr += t.halting_on_track * rest_s;
+    xx += static_cast<double>(t.halting_on_track) * t.halting_on_track;
+  }
+  return xx > 0 && xr > 0 ? xx / xr : 0.0;
+}
+
+ErrorStats ComputeErrors(const std::vector<double>& measured, const std::vector<double>& predicted) {
+  BAGFLOW_ASSERT(measured.size() == predicted.size(), "{} measured, {} predicted", measured.size(),
+                 predicted.size());
+  ErrorStats e;
+  e.count = static_cast<int>(measured.size());
+  if (e.count == 0) return e;
+  double squares = 0.0;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    const double error = predicted[i] - measured[i];
+    e.measured_mean_s += measured[i];
+    e.predicted_mean_s += predicted[i];
+    e.mae_s += std::abs(error);
+    e.bias_s += error;
+    squares += error * error;
+  }
+  e.measured_mean_s /= e.count;
+  e.predicted_mean_s /= e.count;
+  e.mae_s /= e.count;
+  e.bias_s /= e.count;
+  e.rmse_s = std::sqrt(squares / e.count);
+  return e;
+}
+
+double Occupancy(const TrackPhysics& track, int carts_on_track) {
+  return std::clamp(carts_on_track * track.space_m / track.length_m, 0.0, 1.0);
+}
+
+int OccupancyBin(double occupancy, int bins) {
+  BAGFLOW_ASSERT(bins >= 1, "bins {}", bins);
+  return std::clamp(static_cast<int>(std::floor(occupancy * bins)), 0, bins - 1);
+}
+
+TravelTimeAnalysis AnalyseTraversals(const network::Scenario& scenario,
+                                     const std::vector<TraversalSample>& samples, int bins) {
+  BAGFLOW_ASSERT(bins >= 1, "bins {}", bins);
+  TravelTimeAnalysis a;
+  a.bins = bins;
+  a.traversals = static_cast<int>(samples.size());
+  a.u_max_carts_per_s = scenario.controller.u_max_carts_per_s;
+  a.fitted_discharge_carts_per_s = FitDischargeRate(scenario, samples);
+  Group groups[2];  // network, parking
+  for (Group& g : groups) {
+    g.by_bin.resize(bins);
+    g.by_track.resize(scenario.tracks.size());
+  }
+  for (const TraversalSample& t : samples) {
+    const int track = scenario.TrackIndex(t.track);
+    if (track < 0) {
+      ++a.off_tracks;
+      continue;
+    }
+    if (!t.travel_s) {
+      ++a.censored;
+      continue;
+    }
+    TrackPhysics physics = PhysicsOf(scenario, track);
+    physics.fitted_discharge_carts_per_s = a.fitted_discharge_carts_per_s;
+    double predicted[kModels];
+    for (TravelTimeModel m : kTravelTimeModels)
+      predicted[ModelIndex(m)] = PredictTravelS(m, physics, t.halting_on_track);
+    const double occupancy = Occupancy(physics, t.carts_on_track);
+    const bool parking = t.from_parking || t.to_parking;
+    Group& g = groups[parking ? 1 : 0];
+    ++(parking ? a.parking : a.network);
+    AddToBucket(g.by_bin[OccupancyBin(occupancy, bins)], *t.travel_s, predicted, t.held);
+    AddToBucket(g.all, *t.travel_s, predicted, t.held);
+    AddToBucket(g.by_track[track], *t.travel_s, predicted, t.held);
+    if (!parking) {
+      TravelTimeAnalysis::Point p;
+      p.occupancy = occupancy;
+      p.measured_s = *t.travel_s;
+      std::copy(std::begin(predicted), std::end(predicted), std::begin(p.predicted_s));
+      a.points.push_back(p);
+    }
+  }
+  AppendGroupRows(scenario, "network", groups[0], bins, &a.rows);
+  AppendGroupRows(scenario, "parking", groups[1], bins, &a.rows);
+  return a;
+}
+
+std::string TravelTimeTable(const TravelTimeAnalysis& a, const std::string& title) {
+  std::string t = fmt::format(
+      "{}\n{} traversals: {} on network tracks, {} from/to parking (apart), {} censored (still on a track at "
+      "the end), {} on stations' spurs (left out)\n",
+      title, a.traversals, a.network, a.parking, a.censored, a.off_tracks);
+  t += fmt::format(
+      "models: free flow s/v; thesis k_l*dt (x_l = carts halting at entry); thesis + x_l / u_max (u_max = {} "
+      "carts/s); thesis + x_l / mu (mu = {} carts/s, least-squares fit to these traversals)\n",
+      core::FormatNumber(a.u_max_carts_per_s),
+      a.fitted_discharge_carts_per_s > 0 ? fmt::format("{:.3g}", a.fitted_discharge_carts_per_s)
+                                         : std::string("none: no queue met"));
+  t += "error = predicted - measured [s]; per model: MAE RMSE bias\n";
+  const std::string header = fmt::format(
+      "{:<13} {:>11} {:>5} {:>4} {:>6} | {:^18} | {:^18} | {:^18} | {:^18}\n", "occupancy", "carts/m", "n",
+      "held", "meas s", "free flow", "thesis", "thesis + x/u_max", "thesis + x/mu fit");
+  for (const char* group : {"network", "parking"}) {
+    const auto by_bin = RowsByBin(a, group);
+    if (by_bin.empty()) continue;
+    t += fmt::format("\n{} tracks{}\n", group,
+                     std::string(group) == "parking" ? " (entered from or left into a parking area)" : "");
+    t += header;
+    std::vector<int> order;  // the bins, then all occupancies (bin -1) last
+    for (const auto& entry : by_bin) {
+      if (entry.first >= 0) order.push_back(entry.first);
+    }
+    if (by_bin.count(-1)) order.push_back(-1);
+    for (const int bin : order) {
+      const std::vector<const TravelTimeRow*>& rows = by_bin.at(bin);
+      const TravelTimeRow& r = *rows.front();
+      const std::string occupancy = bin < 0 ? std::string("all")
+                                            : fmt::format("[{:.2f}, {:.2f}{}", r.occupancy_lo, r.occupancy_hi,
+                                                          bin == a.bins - 1 ? "]" : ")");
+      const std::string density = fmt::format("{:.3f}-{:.3f}", r.density_lo_per_m, r.density_hi_per_m);
+      t += fmt::format("{:<13} {:>11} {:>5} {:>4} {:>6.2f}", occupancy, density, r.errors.count, r.held,
+                       r.errors.measured_mean_s);
+      for (const TravelTimeRow* m : rows) t += " | " + Cell(m->errors);
+      t += "\n";
+    }
+  }
+  return t;
+}
+
+std::string TravelTimeCsv(const TravelTimeAnalysis& a) {
+  std::string csv =
+      "group,track,bin,occupancy_lo,occupancy_hi,density_lo_per_m,density_hi_per_m,traversals,held,model,"
+      "measured_mean_s,predicted_mean_s,mae_s,rmse_s,bias_s\n";
+  for (const TravelTimeRow& r : a.rows) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.group, CsvField(r.track),
+                       r.bin < 0 ? std::string() : std::to_string(r.bin), CsvNumber(r.occupancy_lo),
+                       CsvNumber(r.occupancy_hi), CsvNumber(r.density_lo_per_m),
+                       CsvNumber(r.density_hi_per_m), r.errors.count, r.held, ToString(r.model),
+                       CsvNumber(r.errors.measured_mean_s), CsvNumber(r.errors.predicted_mean_s),
+                       CsvNumber(r.errors.mae_s), CsvNumber(r.errors.rmse_s), CsvNumber(r.errors.bias_s));
+  }
+  return csv;
+}
+
+std::string TravelTimeRequest::Validate() const {
+  if (controller.empty()) return "--controller must not be empty";
+  if (bins < 1 || bins > 100) return fmt::format("--bins {} must be in [1, 100]", bins);
+  if (seed < 0) return fmt::format("--seed {} must be >= 0", seed);
+  if (const std::string error = ramp.Validate(); !error.empty()) return error;
+  return "";
+}
+
+TravelTimeResult RunTravelTimeStudy(const network::Scenario& scenario, const TravelTimeRequest& request) {
+  if (const std::string error = request.Validate(); !error.empty()) {
+    throw core::InputError("bagflow travel-time", error);
+  }
+  TravelTimeResult result;
+  result.out_dir =
+      request.out_dir.empty() ? fmt::format("runs/{}-travel-time", scenario.name) : request.out_dir;
+  const network::Scenario stress = StressScenario(scenario, request.ramp);
+
+  RunRequest run;
+  run.plant = "sumo";
+  run.controller = request.controller;
+  run.out_dir = (std::filesystem::path(result.out_dir) / "run").string();
+  run.seed = request.seed;
+  run.plots = request.plots;
+  run.progress = request.progress;
+  const RunResult ran = RunScenario(stress, run, &result.run_dir);
+
+  const std::filesystem::path traversals = std::filesystem::path(result.run_dir) / kTraversalsFile;
+  std::ifstream in(traversals, std::ios::binary);
+  if (!in) {
+    throw core::RuntimeError(
+        fmt::format("the SUMO run wrote no {} (expected {})", kTraversalsFile, traversals.string()));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  result.analysis =
+      AnalyseTraversals(stress, ParseTraversalsCsv(text.str(), traversals.string()), request.bins);
+
+  const std::string title =
+      fmt::format("{} on SUMO, {} controller, seed {}, demand ramped to {} x peak over {} s", scenario.name,
+                  request.controller, request.seed, core::FormatNumber(request.ramp.peak_factor),
+                  core::FormatNumber(stress.time.duration_s - request.ramp.hold_s));
+  result.table = TravelTimeTable(result.analysis, title);
+  if (ran.kpi.gridlock) {
+    result.table += fmt::format("\nthe run ended in gridlock at t = {} s ({})\n",
+                                core::FormatNumber(ran.kpi.gridlock_t_s.value_or(0.0)),
+                                ran.kpi.gridlock_where.value_or(""));
+  }
+  const std::string csv = (std::filesystem::path(result.out_dir) / kTravelTimeFile).string();
+  WriteText(csv, TravelTimeCsv(result.analysis));
+  result.files.push_back(csv);
+  if (request.plots) {
+    for (const std::string& png : DrawPlots(result.analysis, title, result.out_dir, request.gnuplot)) {
+      result.files.push_back(png);
+    }
+  }
+  return result;
+}
+
+}  // namespace bagflow::co_sim

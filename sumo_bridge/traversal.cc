@@ -1,0 +1,118 @@
+#include "sumo_bridge/traversal.h"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace bagflow::sumo_bridge {
+namespace {
+
+// Carts on each track after the step, and of those the halting ones.
+struct LaneCount {
+  int carts = 0;
+  int halting = 0;
+};
+
+std::map<std::string, LaneCount> CountLanes(const SumoFleet& fleet) {
+  std::map<std::string, LaneCount> lanes;
+  for (const CartState& c : fleet.carts()) {
+    if (c.place != CartPlace::kOnTrack) continue;
+    LaneCount& lane = lanes[c.track];
+    ++lane.carts;
+    if (c.speed_mps < fleet.options().halting_speed_mps) ++lane.halting;
+  }
+  return lanes;
+}
+
+// As co_sim's CsvNumber (docs/outputs.md): 10 significant digits, shortest form, never the locale.
+std::string Number(double value) { return fmt::format("{:.10g}", value); }
+
+// Cart and track ids are free text in the scenario: quoted per RFC 4180 when needed.
+std::string Field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
+}  // namespace
+
+void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet) {
+  if (static_cast<int>(open_.size()) < fleet.size()) open_.resize(fleet.size(), -1);
+  // Exits first: a cart seen on a new track this step left its previous one in the same step.
+  for (const TrackEvent& e : events.left) {
+    const int cart = fleet.CartIndex(e.cart);
+    if (cart < 0 || open_[cart] < 0) continue;  // entered before the recorder started
+    Traversal& t = traversals_[open_[cart]];
+    BAGFLOW_ASSERT(t.track == e.track, "cart '{}' left track '{}' but was recorded on '{}'", e.cart, e.track,
+                   t.track);
+    t.exit_s = e.time_s;
+    t.to_parking = e.parking;
+    open_[cart] = -1;
+  }
+  if (!events.entered.empty()) {
+    const std::map<std::string, LaneCount> lanes = CountLanes(fleet);
+    for (const TrackEvent& e : events.entered) {
+      const int cart = fleet.CartIndex(e.cart);
+      BAGFLOW_ASSERT(cart >= 0, "entry of unknown cart '{}' on track '{}'", e.cart, e.track);
+      BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", e.cart,
+                     e.track, traversals_[open_[cart]].track);
+      const CartState& self = fleet.carts()[cart];
+      const auto lane = lanes.find(e.track);
+      Traversal t;
+      t.cart = e.cart;
+      t.track = e.track;
+      t.entry_s = e.time_s;
+      t.from_parking = e.parking;
+      if (lane != lanes.end()) {
+        // The counts are after the step and include the entering cart itself: the others are wanted.
+        const bool self_on = self.place == CartPlace::kOnTrack && self.track == e.track;
+        const bool self_halting = self_on && self.speed_mps < fleet.options().halting_speed_mps;
+        t.carts_on_track_at_entry = lane->second.carts - (self_on ? 1 : 0);
+        t.halting_on_track_at_entry = lane->second.halting - (self_halting ? 1 : 0);
+      }
+      open_[cart] = static_cast<int>(traversals_.size());
+      traversals_.push_back(std::move(t));
+    }
+  }
+  for (int cart = 0; cart < static_cast<int>(open_.size()); ++cart) {
+    if (open_[cart] < 0) continue;
+    const CartState& c = fleet.carts()[cart];
+    Traversal& t = traversals_[open_[cart]];
+    if (c.holding && c.place == CartPlace::kOnTrack && c.track == t.track) t.held = true;
+  }
+}
+
+int TraversalRecorder::open_traversals() const {
+  return static_cast<int>(std::count_if(open_.begin(), open_.end(), [](int i) { return i >= 0; }));
+}
+
+std::string TraversalsCsv(const std::vector<Traversal>& traversals) {
+  std::string text =
+      "cart,track,entry_s,exit_s,travel_s,carts_on_track,halting_on_track,from_parking,to_parking,held\n";
+  for (const Traversal& t : traversals) {
+    const std::optional<double> travel = t.travel_s();
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", Field(t.cart), Field(t.track), Number(t.entry_s),
+                        t.exit_s ? Number(*t.exit_s) : "", travel ? Number(*travel) : "",
+                        t.carts_on_track_at_entry, t.halting_on_track_at_entry, t.from_parking ? 1 : 0,
+                        t.to_parking ? 1 : 0, t.held ? 1 : 0);
+  }
+  return text;
+}
+
+void WriteTraversalsCsv(const std::vector<Traversal>& traversals, const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw core::RuntimeError(fmt::format("{}: cannot open for writing", path));
+  out << TraversalsCsv(traversals);
+  out.close();
+  if (!out) throw core::RuntimeError(fmt::format("{}: write failed", path));
+}
+
+}  // namespace bagflow::sumo_bridge

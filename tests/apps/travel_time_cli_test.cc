@@ -1,0 +1,63 @@
+// `bagflow travel-time` at the command line: bad input exits 2 with a message naming it, before any SUMO run.
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/process.h"
+#include "tests/common/test_util.h"
+
+namespace bagflow {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct TravelTimeCliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+TravelTimeCliRun TravelTimeCli(const std::vector<std::string>& args) {
+  const std::string dir = test::FreshTempDir();
+  core::ProcessOptions options;
+  options.argv = {BAGFLOW_CLI, "travel-time"};
+  options.argv.insert(options.argv.end(), args.begin(), args.end());
+  options.argv.insert(options.argv.end(), {"--out", dir + "/out"});
+  options.output_path = dir + "/cli.log";
+  const core::ProcessResult r = core::RunProcess(options);
+  return {r.exit_code, test::ReadFile(options.output_path)};
+}
+
+TEST(TravelTimeCli, MissingScenarioArgumentIsBadInput) {
+  const TravelTimeCliRun r = TravelTimeCli({});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("SCENARIO"));
+}
+
+TEST(TravelTimeCli, BadNumbersAreBadInput) {
+  const std::string ch2 = test::ScenarioPath("ch2-integrated");
+  TravelTimeCliRun r = TravelTimeCli({ch2, "--bins", "0"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--bins 0 must be in [1, 100]"));
+  r = TravelTimeCli({ch2, "--peak-factor", "-1"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("peak_factor -1 must be > 0"));
+  r = TravelTimeCli({ch2, "--bins", "many"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(TravelTimeCli, UnknownScenarioOrControllerIsBadInput) {
+  TravelTimeCliRun r = TravelTimeCli({test::ScenarioPath("no-such-scenario")});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no-such-scenario"));
+  r = TravelTimeCli({test::ScenarioPath("ch2-integrated"), "--controller", "nosuch"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("controller 'nosuch' is not available"));
+  // The vertical view has no SUMO plant (and no static controller): refused, never run.
+  r = TravelTimeCli({test::ScenarioPath("ch3-single-od")});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace bagflow
