@@ -1,5 +1,6 @@
 // `bagflow compare SCENARIO --plant flow --controllers soa,lp,ilp --horizons 2,4,6,8 [--ilp-iterations 2,4,6]
-// [--disturbance d1,d2] [--seed N] --out DIR` (SPEC §9, C18): a thin layer over co_sim::RunCompare.
+// [--disturbance d1,d2] [--seed N] --out DIR` (SPEC §9, C18): a thin layer over co_sim::RunCompare. The link
+// view with several disturbances prints Table 4.61's layout instead of Table 2.2's.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -15,7 +16,8 @@ namespace bagflow::apps {
 void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand(
       "compare",
-      "run several controllers on the same plant and demand; print a Table 2.2 and write compare.csv");
+      "run several controllers on the same plant and demand; print a Table 2.2 (link view with several "
+      "disturbances: a Table 4.61) and write compare.csv");
   struct Args {
     std::string scenario;
     co_sim::CompareRequest request;
@@ -24,7 +26,8 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file")->required();
   cmd->add_option("--plant", args->request.plant, "flow or sumo (default: flow)");
   cmd->add_option("--controllers", args->request.controllers,
-                  "comma-separated controllers, e.g. soa,lp,ilp,nlp (vertical view: vlp)")
+                  "comma-separated controllers, e.g. soa,lp,ilp,nlp (vertical view: vlp; link view: "
+                  "mpc,tb-mpc,tb-mpc-opt)")
       ->delimiter(',')
       ->required();
   cmd->add_option("--horizons", args->request.horizons,
@@ -43,7 +46,9 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   cmd->callback([args, &result] {
     const network::Scenario scenario = network::LoadScenario(args->scenario);
     const std::vector<co_sim::CompareRow> rows = co_sim::RunCompare(scenario, args->request);
-    fmt::print("{}\ncompare.csv: {}/compare.csv\n", co_sim::CompareTable(rows), args->request.out_dir);
+    const bool robust = co_sim::UsesRobustnessTable(scenario, args->request);
+    fmt::print("{}\ncompare.csv: {}/compare.csv\n",
+               robust ? co_sim::RobustnessTable(rows) : co_sim::CompareTable(rows), args->request.out_dir);
     std::fflush(stdout);
     result.exit_code = 0;
   });

@@ -9,11 +9,13 @@ namespace bagflow::bench {
 void RegisterPlantBenches(BenchList& benches);
 void RegisterLpMpcBenches(BenchList& benches);
 void RegisterSynthFeedbackBenches(BenchList& benches);
+void RegisterTbMpcBenches(BenchList& benches);
 
 inline void RegisterAll(BenchList& benches) {
   RegisterPlantBenches(benches);
   RegisterLpMpcBenches(benches);
   RegisterSynthFeedbackBenches(benches);
+  RegisterTbMpcBenches(benches);
 }
 
 }  // namespace bagflow::bench

@@ -1,19 +1,28 @@
 #include "co_sim/compare.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "co_sim/outputs.h"
+#include "co_sim/plots.h"
 #include "core/error.h"
+#include "core/log.h"
+#include "core/steps.h"
+#include "model/demand.h"
+#include "network/network_graph.h"
 
 namespace bagflow::co_sim {
 namespace {
 
-// The MPCs: node-view lp, ilp and nlp, and the vertical-view vlp (one LP solve per step, like lp).
+// The MPCs: node-view lp, ilp and nlp, the vertical-view vlp and the link-view mpc, tb-mpc, tb-mpc-opt.
 bool HasHorizon(const std::string& controller) {
-  return controller == "lp" || controller == "ilp" || controller == "nlp" || controller == "vlp";
+  return controller == "lp" || controller == "ilp" || controller == "nlp" || controller == "vlp" ||
+         controller == "mpc" || controller == "tb-mpc" || controller == "tb-mpc-opt";
 }
 bool HasIterations(const std::string& controller) { return controller == "ilp"; }
 
@@ -50,16 +59,143 @@ std::vector<std::string> CsvRecord(const CompareRow& row) {
                                 std::to_string(r.kpi.fallbacks),
                                 row.run_dir};
   for (const DestinationKpi& d : r.per_destination) f.push_back(CsvNumber(d.on_time_share));
+  f.push_back(Optional(row.normalised_demand));
+  f.push_back(Optional(row.cost_normalised));
   return f;
 }
 
 std::string CsvLine(const std::vector<std::string>& fields) {
   std::string line;
-  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + CsvField(fields[i]);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i > 0) line += ',';
+    line += CsvField(fields[i]);
+  }
   return line + "\n";
 }
 
+// A controller's name as the thesis' Table 4.61 writes it.
+std::string Display(const std::string& controller) {
+  if (controller == "mpc") return "MPC";
+  if (controller == "tb-mpc") return "TB-MPC";
+  if (controller == "tb-mpc-opt") return "Optim. TB-MPC";
+  return controller;
+}
+
+std::string DisturbanceTitle(const std::string& disturbance) {
+  return disturbance == "nominal" ? "nominal demand" : "disturbed demand, scenario " + disturbance;
+}
+
+// Fig. 4.65: the reference controller under nominal demand, then every controller under scenario V (or the
+// last disturbance given when V is not), one panel each, into DIR/unloading_flows_<disturbance>.png.
+void DrawUnloadingFlows(const std::vector<CompareRow>& rows, const std::string& out_dir) {
+  std::string disturbance;
+  for (const CompareRow& row : rows) {
+    if (row.disturbance != "nominal") disturbance = row.disturbance;
+  }
+  for (const CompareRow& row : rows) {
+    if (row.disturbance == "V") disturbance = "V";
+  }
+  if (disturbance.empty()) return;
+  const std::string reference = ReferenceController(rows);
+  std::vector<FlowPanel> panels;
+  for (const CompareRow& row : rows) {
+    if (row.disturbance == "nominal" && row.controller == reference && panels.empty())
+      panels.push_back({row.run_dir, Display(row.controller) + ": " + DisturbanceTitle(row.disturbance)});
+  }
+  std::vector<std::string> seen;
+  for (const CompareRow& row : rows) {
+    if (row.disturbance != disturbance) continue;
+    if (std::find(seen.begin(), seen.end(), row.controller) != seen.end()) continue;
+    seen.push_back(row.controller);
+    panels.push_back({row.run_dir, Display(row.controller) + ": " + DisturbanceTitle(disturbance)});
+  }
+  const std::string png =
+      (std::filesystem::path(out_dir) / ("unloading_flows_" + disturbance + ".png")).string();
+  try {
+    MakeUnloadingFlowFigure(png, panels);
+  } catch (const std::runtime_error& e) {  // the figure is an extra: the runs and compare.csv stand
+    core::Log(core::LogLevel::kWarning, "unloading-flow figure not drawn: {}", e.what());
+  }
+}
+
 }  // namespace
+
+std::string ReferenceController(const std::vector<CompareRow>& rows) {
+  for (const CompareRow& row : rows) {
+    if (row.controller == "mpc") return "mpc";
+  }
+  return rows.empty() ? std::string() : rows.front().controller;
+}
+
+void FillNormalisedColumns(const network::Scenario& scenario, std::vector<CompareRow>* rows) {
+  const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
+  const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
+  const int steps = core::CeilSteps(scenario.time.duration_s, scenario.time.dt_s, 0).steps;
+  double nominal = model::InitialBags(scenario, demand).sum();
+  for (int k = 0; k < steps; ++k)
+    nominal += scenario.time.dt_s * model::NominalDemandAtStep(scenario, demand, k).sum();
+  const std::string reference = ReferenceController(*rows);
+  for (CompareRow& row : *rows) {
+    if (nominal > 0.0) row.normalised_demand = row.result.kpi.bags_total / nominal;
+    // The reference row of the same disturbance, with the same horizon when it has one.
+    const CompareRow* ref = nullptr;
+    for (const CompareRow& r : *rows) {
+      if (r.controller != reference || r.disturbance != row.disturbance) continue;
+      if (ref == nullptr || (r.horizon == row.horizon && ref->horizon != row.horizon)) ref = &r;
+    }
+    if (ref == nullptr) continue;
+    const auto& mine = row.result.kpi.closed_loop_cost;
+    const auto& theirs = ref->result.kpi.closed_loop_cost;
+    if (mine && theirs && *theirs != 0.0) row.cost_normalised = *mine / *theirs;
+  }
+}
+
+bool UsesRobustnessTable(const network::Scenario& scenario, const CompareRequest& request) {
+  return scenario.view == network::View::kLink && request.disturbances.size() > 1;
+}
+
+std::string RobustnessTable(const std::vector<CompareRow>& rows) {
+  std::vector<std::string> controllers, disturbances;
+  auto add = [](std::vector<std::string>& list, const std::string& v) {
+    if (std::find(list.begin(), list.end(), v) == list.end()) list.push_back(v);
+  };
+  for (const CompareRow& row : rows) {
+    add(controllers, row.controller);
+    add(disturbances, row.disturbance);
+  }
+  auto find = [&](const std::string& controller, const std::string& disturbance) -> const CompareRow* {
+    for (const CompareRow& row : rows) {
+      if (row.controller == controller && row.disturbance == disturbance) return &row;
+    }
+    return nullptr;
+  };
+  std::string t = fmt::format("{:<13} {:>12}  {:<28}", "scenario", "norm. demand", "criterion");
+  for (const std::string& c : controllers) t += fmt::format(" {:>14}", Display(c));
+  t += "\n";
+  for (const std::string& d : disturbances) {
+    double demand = std::numeric_limits<double>::quiet_NaN();
+    for (const std::string& c : controllers) {
+      if (const CompareRow* r = find(c, d); r && r->normalised_demand) demand = *r->normalised_demand;
+    }
+    const std::string name = d == "nominal" ? "Nominal" : "Scenario " + d;
+    auto line = [&](const std::string& first, const std::string& demand_text, const std::string& criterion,
+                    auto value) {
+      t += fmt::format("{:<13} {:>12}  {:<28}", first, demand_text, criterion);
+      for (const std::string& c : controllers) {
+        const CompareRow* r = find(c, d);
+        t += fmt::format(" {:>14}", r ? value(*r) : std::string("-"));
+      }
+      t += "\n";
+    };
+    line(name, std::isnan(demand) ? "-" : fmt::format("{:.2f}", demand), "loss [%]",
+         [](const CompareRow& r) { return fmt::format("{:.2f}", 100.0 * r.result.kpi.loss_share); });
+    line("", "", "norm. closed-loop cost [-]", [](const CompareRow& r) {
+      return r.cost_normalised ? fmt::format("{:.2f}", *r.cost_normalised) : std::string("-");
+    });
+    line("", "", "fallbacks", [](const CompareRow& r) { return std::to_string(r.result.kpi.fallbacks); });
+  }
+  return t;
+}
 
 std::string CompareRequest::Validate() const {
   if (plant != "flow" && plant != "sumo") return fmt::format("--plant '{}' must be flow or sumo", plant);
@@ -123,6 +259,8 @@ std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const Comp
     run.plots = request.plots;
     row.result = RunScenario(scenario, run, nullptr);
   }
+  FillNormalisedColumns(scenario, &rows);
+  if (scenario.view == network::View::kLink) DrawUnloadingFlows(rows, request.out_dir);
   const std::string path = (std::filesystem::path(request.out_dir) / "compare.csv").string();
   std::filesystem::create_directories(request.out_dir);
   std::ofstream out(path, std::ios::binary);
@@ -150,6 +288,8 @@ std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destin
                                 "fallbacks",
                                 "run_dir"};
   for (const std::string& d : destinations) h.push_back("on_time_share_" + d);
+  h.push_back("normalised_demand");  // extension (docs/outputs.md)
+  h.push_back("closed_loop_cost_normalised");
   return h;
 }
 

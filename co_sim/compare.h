@@ -2,7 +2,8 @@
 /// \file
 /// `bagflow compare` as a library (SPEC §9, C18): runs one scenario with several controllers, horizons,
 /// ILP iteration counts and disturbances on the same plant and demand, each in DIR/<row name>/ via
-/// RunScenario, and tabulates them as the thesis' Table 2.2 and as compare.csv.
+/// RunScenario, and tabulates them as the thesis' Table 2.2 (or, for the link view with several
+/// disturbances, Table 4.61) and as compare.csv; for the link view it draws Fig. 4.65's unloading flows.
 
 #include <optional>
 #include <string>
@@ -36,6 +37,10 @@ struct CompareRow {
   std::string disturbance;
   std::string run_dir;
   RunResult result;
+  /// Table 4.61's columns, filled by FillNormalisedColumns: (bags of the run) / (nominal bags), and the
+  /// closed-loop cost over the reference controller's for the same disturbance (and horizon).
+  std::optional<double> normalised_demand;
+  std::optional<double> cost_normalised;
 };
 
 /// The rows RunCompare would run, in order (controllers as given; per MPC, horizons then iterations), without
@@ -46,12 +51,26 @@ std::vector<CompareRow> CompareRows(const network::Scenario& scenario, const Com
 /// DIR/compare.csv.
 std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const CompareRequest& request);
 
-/// compare.csv's header: SPEC §9's columns, then on_time_share_<dest> per destination id given.
+/// The controller the costs are normalised by: `mpc` when it is among the rows, else the first row's.
+std::string ReferenceController(const std::vector<CompareRow>& rows);
+/// Fills normalised_demand (bags_total over the scenario's nominal bags: initial + nominal demand over the
+/// run) and cost_normalised (over ReferenceController's cost for the same disturbance, and the same horizon
+/// when the reference has a row with it).
+void FillNormalisedColumns(const network::Scenario& scenario, std::vector<CompareRow>* rows);
+
+/// compare.csv's header: SPEC §9's columns, then on_time_share_<dest> per destination id given, then the
+/// extension normalised_demand, closed_loop_cost_normalised (docs/outputs.md).
 std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destinations);
 /// The text of compare.csv (RFC 4180, null as an empty field).
 std::string CompareCsv(const std::vector<CompareRow>& rows);
 /// A table shaped like Table 2.2: N_p, scheme, iterations, min / mean / max controller ms per step,
 /// closed-loop cost, on-time share per destination.
 std::string CompareTable(const std::vector<CompareRow>& rows);
+/// A table shaped like Table 4.61: per disturbance its normalised demand, then loss [%], closed-loop cost
+/// normalised by the reference controller's, and fallbacks, one column per controller (the first horizon
+/// of each).
+std::string RobustnessTable(const std::vector<CompareRow>& rows);
+/// Table 4.61's layout applies: link view and more than one disturbance.
+bool UsesRobustnessTable(const network::Scenario& scenario, const CompareRequest& request);
 
 }  // namespace bagflow::co_sim

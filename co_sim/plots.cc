@@ -297,7 +297,88 @@ void RunGnuplot(const std::filesystem::path& dir, const PlotOptions& options) {
   }
 }
 
+// gnuplot's colours for the stations of a panel, and the lighter shades of their windows.
+constexpr const char* kStationColours[] = {"#1565c0", "#c62828", "#2e7d32", "#6a1b9a", "#ef6c00"};
+constexpr const char* kStationShades[] = {"#bbdefb", "#ffcdd2", "#c8e6c9", "#e1bee7", "#ffe0b2"};
+
+std::string FlowPanelCommands(const FlowPanel& panel, const RunResult& run) {
+  const std::filesystem::path data = std::filesystem::absolute(panel.run_dir) / kTimeSeriesFile;
+  const std::optional<int> t = ColumnOf(run.timeseries, "t_s");
+  if (!t) throw core::InputError(panel.run_dir, "timeseries.csv has no column 't_s'");
+  std::string out = fmt::format("set title {}\n", GpString(panel.title));
+  std::vector<std::string> elements;
+  int object = 0;
+  for (std::size_t i = 0; i < run.per_destination.size(); ++i) {
+    const DestinationKpi& d = run.per_destination[i];
+    const std::optional<int> column = ColumnOf(run.timeseries, "inflow[" + d.id + "]");
+    if (!column) continue;
+    const std::size_t c = i % std::size(kStationColours);
+    if (std::isfinite(d.window_open_s) && std::isfinite(d.window_close_s)) {
+      // Each window a band in its station's shade, in its own vertical slice so that overlaps stay legible.
+      const double n = static_cast<double>(run.per_destination.size());
+      out += fmt::format(
+          "set object {} rect from {}, graph {} to {}, graph {} behind fc rgb {} fs solid 0.6 noborder\n",
+          ++object, GpNumber(d.window_open_s), GpNumber(i / n), GpNumber(d.window_close_s),
+          GpNumber((i + 1) / n), GpString(kStationShades[c]));
+    }
+    elements.push_back(
+        fmt::format("{} skip 1 using {}:{} with steps lw 2 lc rgb {} title {}", GpString(data.string()), *t,
+                    *column, GpString(kStationColours[c]),
+                    GpString(fmt::format("{} ({:.1f} % on time, {} late)", d.id, 100.0 * d.on_time_share,
+                                         Readable(d.bags_late + d.bags_undelivered)))));
+  }
+  if (elements.empty()) throw core::InputError(panel.run_dir, "timeseries.csv has no inflow[...] column");
+  out += "plot ";
+  for (std::size_t i = 0; i < elements.size(); ++i) out += (i > 0 ? ", \\\n     " : "") + elements[i];
+  out += "\n";
+  for (int o = 1; o <= object; ++o) out += fmt::format("unset object {}\n", o);
+  return out;
+}
+
 }  // namespace
+
+void MakeUnloadingFlowFigure(const std::string& png_path, const std::vector<FlowPanel>& panels,
+                             const PlotOptions& options) {
+  if (const std::string error = options.Validate(); !error.empty())
+    throw core::InputError("plot options", error);
+  if (panels.empty()) throw core::InputError(png_path, "no runs to plot");
+  const std::filesystem::path png = std::filesystem::absolute(png_path);
+  std::filesystem::path script_path = png, log_path = png;
+  script_path.replace_extension(".gp");
+  log_path.replace_extension(".log");
+  const int panel_px = std::max(200, options.height_px * 2 / 3);
+  std::string script = fmt::format(
+      "# Unloading flows per run, as the thesis' Fig. 4.65; written by `bagflow compare`.\n"
+      "set terminal pngcairo noenhanced size {},{} font 'sans,10'\nset output {}\n"
+      "set datafile separator comma\nset grid\nset tics out\nset key top right box\n"
+      "set xlabel {}\nset ylabel {}\nset yrange [0:*]\nset multiplot layout {},1\n",
+      options.width_px, panel_px * static_cast<int>(panels.size()), GpString(png.string()),
+      GpString("time t (s)"), GpString("inflow (bags/s)"), panels.size());
+  for (const FlowPanel& panel : panels) script += FlowPanelCommands(panel, ReadRunDirectory(panel.run_dir));
+  script += "unset multiplot\nset output\n";
+  std::filesystem::remove(png);
+  {
+    std::ofstream out(script_path, std::ios::binary | std::ios::trunc);
+    out << script;
+    out.close();
+    if (!out) throw core::RuntimeError(fmt::format("cannot write '{}'", script_path.string()));
+  }
+  core::ProcessOptions process;
+  process.argv = {options.gnuplot, script_path.string()};
+  process.output_path = log_path.string();
+  core::ProcessResult result;
+  try {
+    result = core::RunProcess(process);
+  } catch (const core::RuntimeError& e) {
+    throw core::RuntimeError(fmt::format("cannot run gnuplot ('{}') for {}: {}; log: {}", options.gnuplot,
+                                         png.string(), e.what(), log_path.string()));
+  }
+  std::error_code ec;
+  if (!result.ok() || std::filesystem::file_size(png, ec) == 0 || ec) {
+    throw core::RuntimeError(
+        fmt::format("gnuplot failed on {}; see {}", script_path.string(), log_path.string()));
+  }
+}
 
 std::string PlotOptions::Validate() const {
   if (gnuplot.empty()) return "gnuplot: the program must not be empty";

@@ -33,4 +33,17 @@ struct PlotOptions {
 /// are never touched.
 std::vector<std::string> MakePlots(const std::string& run_dir, const PlotOptions& options = {});
 
+/// One panel of MakeUnloadingFlowFigure: a run directory and the panel's title.
+struct FlowPanel {
+  std::string run_dir;
+  std::string title;  ///< e.g. "MPC: nominal demand"
+};
+
+/// The thesis' Fig. 4.65 for several runs: one panel per run, stacked, each with the inflow (bags/s) into
+/// every unloading station of the run over time and the stations' windows shaded. Writes `png_path` and,
+/// next to it, the gnuplot script (<stem>.gp) and gnuplot's log (<stem>.log). Throws core::InputError when a
+/// run directory is unreadable or `panels` is empty, core::RuntimeError when gnuplot fails (naming the log).
+void MakeUnloadingFlowFigure(const std::string& png_path, const std::vector<FlowPanel>& panels,
+                             const PlotOptions& options = {});
+
 }  // namespace bagflow::co_sim

@@ -1,6 +1,7 @@
 #include "co_sim/sumo_link_plant.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -68,6 +69,7 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
 }
 
 PlantStep SumoLinkPlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
+  const auto started = std::chrono::steady_clock::now();
   BAGFLOW_ASSERT(inputs.size() == model_.num_inputs(), "input size {}", inputs.size());
   PlantStep step;
   step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
@@ -79,6 +81,7 @@ PlantStep SumoLinkPlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
   for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
   step.moved_carts = static_cast<double>(std::count(moved.begin(), moved.end(), true));
   ++step_;
+  step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return step;
 }
 

@@ -1,6 +1,7 @@
 #include "co_sim/sumo_plant.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -56,6 +57,7 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
 }
 
 PlantStep SumoNodePlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
+  const auto started = std::chrono::steady_clock::now();
   BAGFLOW_ASSERT(inputs.size() == static_cast<int>(model_.inputs().size()), "input size {}", inputs.size());
   PlantStep step;
   step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
@@ -67,6 +69,7 @@ PlantStep SumoNodePlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
   for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
   step.moved_carts = static_cast<double>(std::count(moved.begin(), moved.end(), true));
   ++step_;
+  step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return step;
 }
 
@@ -135,14 +138,23 @@ void SumoNodePlant::StartHandling(int cart, int station, bool out) {
 
 void SumoNodePlant::FinishHandling(PlantStep* step) {
   const double now = Now();
+  // Handled carts leave in the order their handling ended (then by cart index), as on the link view's plant.
+  std::vector<int> ready;
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const Cart& cart = carts_[c];
+    if (cart.phase == Phase::kOutHandling && cart.ready_s <= now + kEps &&
+        !(cart.station >= 0 && outage_[cart.station]))
+      ready.push_back(c);
+  }
+  std::stable_sort(ready.begin(), ready.end(),
+                   [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
+  for (int c : ready) {
+    if (DepartingFrom(carts_[c].station) < Servers(carts_[c].station) && Depart(c, step))
+      carts_[c].phase = Phase::kDeparting;
+  }
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     Cart& cart = carts_[c];
     if (cart.ready_s > now + kEps || (cart.station >= 0 && outage_[cart.station])) continue;
-    if (cart.phase == Phase::kOutHandling) {
-      if (DepartingFrom(cart.station) < Servers(cart.station) && Depart(c, step))
-        cart.phase = Phase::kDeparting;
-      continue;
-    }
     if (cart.phase != Phase::kInHandling) continue;
     const StationKind kind = scenario_.stations[cart.station].kind;
     const std::string& id = fleet_->carts()[c].id;

@@ -76,6 +76,10 @@ class SumoPlantBase : public Plant {
   int TrackEntries(int track) const { return track_entries_[track]; }
   const sumo_bridge::GridlockReport& last_gridlock() const { return gridlock_; }
   double sumo_step_s() const { return session_.step_length_s(); }
+  /// Wall time inside SUMO's simulation steps, and inside Step() as a whole (SUMO + bridge + station logic),
+  /// since t = 0, in seconds: the bridge benchmark's figures (never in reproducible outputs).
+  double sumo_wall_s() const { return session_.step_wall_s() - spawn_wall_s_; }
+  double step_wall_s() const { return step_wall_s_; }
   const std::vector<sumo_bridge::Traversal>& traversals() const { return traversals_.traversals(); }
   /// Carts the Observation could not place; 0 in a healthy run.
   int unmapped_carts() const { return unmapped_; }
@@ -112,6 +116,8 @@ class SumoPlantBase : public Plant {
   sumo_bridge::GridlockReport gridlock_;
   sumo_bridge::TraversalRecorder traversals_;
   double t0_s_ = 0.0;  ///< SUMO time at model t = 0 (after spawning)
+  double spawn_wall_s_ = 0.0;  ///< SUMO's step wall time spent spawning the fleet
+  double step_wall_s_ = 0.0;   ///< wall time in Step()
   int step_ = 0;
   int substeps_ = 1;
 

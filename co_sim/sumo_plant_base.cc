@@ -60,6 +60,7 @@ SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::N
                     fleet_->size(), options.spawn_limit_s));
   }
   t0_s_ = session_.time_s();
+  spawn_wall_s_ = session_.step_wall_s();
   substeps_ = std::max(1, static_cast<int>(std::lround(dt_s / session_.step_length_s())));
   const int num_links = static_cast<int>(graph_.links().size());
   const int num_stations = static_cast<int>(scenario_.stations.size());

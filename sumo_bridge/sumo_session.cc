@@ -1,5 +1,6 @@
 #include "sumo_bridge/sumo_session.h"
 
+#include <chrono>
 #include <unistd.h>
 
 #include <algorithm>
@@ -177,8 +178,10 @@ void SumoSession::StepTo(double time_s) {
 
 void SumoSession::Advance(double target_s) {
   RequireOpen("Step");
+  const auto started = std::chrono::steady_clock::now();
   try {
     libsumo::Simulation::step(target_s);  // 0: one step
+    step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   } catch (const libsumo::FatalTraCIError& e) {
     Close();  // SUMO cannot continue
     throw core::RuntimeError(fmt::format("SUMO step at t = {} s: fatal error: {}", time_s_, e.what()));

@@ -76,6 +76,9 @@ class SumoSession {
   double time_s() const { return time_s_; }
   /// SUMO's step length, in seconds.
   double step_length_s() const { return step_length_s_; }
+  /// Wall time spent inside SUMO's own simulation steps since Start, in seconds (for the bridge benchmark;
+  /// never in reproducible outputs).
+  double step_wall_s() const { return step_wall_s_; }
 
   /// Ends the simulation; idempotent. Releases the process-wide guard.
   void Close();
@@ -101,6 +104,7 @@ class SumoSession {
   bool open_ = false;
   double time_s_ = 0.0;
   double step_length_s_ = 0.0;
+  double step_wall_s_ = 0.0;
 };
 
 }  // namespace bagflow::sumo_bridge

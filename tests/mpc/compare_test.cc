@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "co_sim/outputs.h"
+#include "co_sim/plots.h"
+#include "co_sim/run.h"
+#include "core/error.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
 
@@ -52,7 +55,9 @@ TEST(Compare, CsvHeaderIsExactlySpecSection9) {
                                              "fallbacks",
                                              "run_dir",
                                              "on_time_share_U1",
-                                             "on_time_share_U2"};
+                                             "on_time_share_U2",
+                                             "normalised_demand",
+                                             "closed_loop_cost_normalised"};
   EXPECT_EQ(csv[0], expected);
   EXPECT_EQ(csv[1][2], "soa");
   EXPECT_EQ(csv[1][3], "");  // no horizon
@@ -63,6 +68,79 @@ TEST(Compare, CsvHeaderIsExactlySpecSection9) {
   EXPECT_EQ(csv[2][4], "1");
   EXPECT_EQ(csv[2][16], r.out_dir + "/lp-np2");
   EXPECT_FALSE(test::ReadFile(r.out_dir + "/lp-np2/summary.json").empty());
+  // The extension: nominal demand is 1 of itself; costs over the first controller's (soa: no `mpc` row).
+  EXPECT_EQ(csv[1][19], "1");
+  EXPECT_EQ(csv[1][20], "1");
+  EXPECT_EQ(csv[2][20],
+            CsvNumber(*rows[1].result.kpi.closed_loop_cost / *rows[0].result.kpi.closed_loop_cost));
+}
+
+CompareRow FakeRow(const std::string& controller, const std::string& disturbance, double bags, double cost,
+                   double loss, int fallbacks) {
+  CompareRow row;
+  row.controller = controller;
+  row.disturbance = disturbance;
+  row.horizon = 25;
+  row.result.kpi.bags_total = bags;
+  row.result.kpi.closed_loop_cost = cost;
+  row.result.kpi.loss_share = loss;
+  row.result.kpi.fallbacks = fallbacks;
+  return row;
+}
+
+// Table 4.61's layout: per disturbance its normalised demand, loss [%] and the closed-loop cost over MPC's.
+TEST(Compare, RobustnessTableNormalisesByMpc) {
+  const network::Scenario s = network::LoadScenario(test::ScenarioPath("ch4-robust"));
+  std::vector<CompareRow> rows = {
+      FakeRow("tb-mpc", "nominal", 354, 90, 0, 0), FakeRow("mpc", "nominal", 354, 100, 0, 0),
+      FakeRow("tb-mpc", "V", 431.88, 150, 0.003, 2), FakeRow("mpc", "V", 431.88, 200, 0.0069, 0)};
+  FillNormalisedColumns(s, &rows);
+  EXPECT_EQ(ReferenceController(rows), "mpc");
+  EXPECT_NEAR(*rows[0].normalised_demand, 1.0, 1e-12);  // SPEC §10.3: 354 nominal bags
+  EXPECT_NEAR(*rows[2].normalised_demand, 1.22, 1e-12);
+  EXPECT_NEAR(*rows[0].cost_normalised, 0.9, 1e-12);
+  EXPECT_NEAR(*rows[1].cost_normalised, 1.0, 1e-12);
+  EXPECT_NEAR(*rows[2].cost_normalised, 0.75, 1e-12);
+  const std::string t = RobustnessTable(rows);
+  EXPECT_NE(t.find("Scenario V"), std::string::npos) << t;
+  EXPECT_NE(t.find("1.22"), std::string::npos) << t;
+  EXPECT_NE(t.find("0.69"), std::string::npos) << t;  // MPC's loss in %
+  EXPECT_NE(t.find("0.75"), std::string::npos) << t;
+  const std::string header = t.substr(0, t.find('\n'));
+  EXPECT_LT(header.find("TB-MPC"), header.rfind(" MPC")) << t;  // columns in the order given
+  CompareRequest r;
+  r.controllers = {"mpc"};
+  r.out_dir = "DIR";
+  EXPECT_FALSE(UsesRobustnessTable(s, r));
+  r.disturbances = {"nominal", "V"};
+  EXPECT_TRUE(UsesRobustnessTable(s, r));
+  EXPECT_EQ(CompareRows(s, r).back().name, "mpc-np25-V");
+}
+
+// Fig. 4.65's figure from link-view runs (SOA here: fast): one panel per run, every unloading station's
+// inflow, the windows shaded; the script is kept next to the PNG.
+TEST(Compare, UnloadingFlowFigureHasOnePanelPerRun) {
+  const network::Scenario s = network::LoadScenario(test::ScenarioPath("ch4-robust"));
+  const std::string dir = test::FreshTempDir();
+  std::vector<FlowPanel> panels;
+  for (const std::string disturbance : {"nominal", "V"}) {
+    RunRequest run;
+    run.plant = "flow";
+    run.controller = "soa";
+    run.disturbance = disturbance;
+    run.plots = false;
+    run.out_dir = dir + "/soa-" + disturbance;
+    RunScenario(s, run, nullptr);
+    panels.push_back({run.out_dir, "SOA: " + disturbance});
+  }
+  MakeUnloadingFlowFigure(dir + "/flows.png", panels);
+  EXPECT_FALSE(test::ReadFile(dir + "/flows.png").empty());
+  const std::string script = test::ReadFile(dir + "/flows.gp");
+  EXPECT_NE(script.find("set multiplot layout 2,1"), std::string::npos) << script;
+  EXPECT_NE(script.find("SOA: V"), std::string::npos);
+  EXPECT_NE(script.find("rect from 300, graph 0 to 900"), std::string::npos) << script;  // US1's window
+  EXPECT_NE(script.find("rect from 450, graph 0.5 to 1050"), std::string::npos) << script;
+  EXPECT_THROW(MakeUnloadingFlowFigure(dir + "/none.png", {}), core::InputError);
 }
 
 }  // namespace

@@ -1,0 +1,150 @@
+// The SUMO plant of the link view (co_sim/sumo_link_plant.h) on short ch4-robust runs. One SumoSession per
+// process at a time: every test builds and destroys its own plant.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "co_sim/run.h"
+#include "co_sim/sumo_link_plant.h"
+#include "model/demand.h"
+#include "model/link_model.h"
+#include "model/link_plant.h"
+#include "mpc/link_heuristics.h"
+#include "network/scenario_loader.h"
+#include "tests/co_sim/schema_check.h"
+#include "tests/common/test_util.h"
+
+namespace bagflow::co_sim {
+namespace {
+
+// ch4-robust cut to `seconds`.
+std::string Ch4Text(int seconds) {
+  return test::Replace(test::ReadFile(test::ScenarioPath("ch4-robust")), "duration_s: 1200",
+                       "duration_s: " + std::to_string(seconds));
+}
+
+struct Ch4 {
+  explicit Ch4(const std::string& text)
+      : scenario(network::LoadScenarioFromString(text, test::ScenarioPath("ch4-robust"))),
+        graph(network::NetworkGraph::Build(scenario)),
+        model(model::LinkModel::Build(scenario, graph)) {}
+  network::Scenario scenario;
+  network::NetworkGraph graph;
+  model::LinkModel model;
+};
+
+// Runs the static controller on the plant for `steps` steps, calling `check` after every step.
+template <typename Check>
+void RunStatic(const Ch4& ch4, SumoLinkPlant& plant, int steps, Check check) {
+  mpc::LinkStaticController controller(ch4.model);
+  for (int k = 0; k < steps; ++k) {
+    model::Forecast forecast;
+    forecast.first_step = k;
+    forecast.demand.push_back(model::NominalDemandAtStep(ch4.scenario, ch4.model.demand(), k));
+    const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
+    plant.Step(plan.inputs.front(), forecast.demand.front());
+    check(k);
+  }
+}
+
+// Carts in an observation: the queues of carts (not bags) and the delay states, Δt · u(k − j).
+double ObservedCarts(const model::LinkModel& m, const model::Observation& o) {
+  double carts = 0.0;
+  for (int q = 0; q < m.num_queue_states(); ++q) {
+    if (m.states()[q].kind != model::LinkStateKind::kBags) carts += o.state[q];
+  }
+  for (const Eigen::VectorXd& u : o.past_inputs) carts += m.dt_s() * u.sum();
+  return carts;
+}
+
+TEST(SumoLinkPlant, FleetConstantAndBagsConservedEveryStep) {
+  const Ch4 ch4(Ch4Text(400));
+  SumoLinkPlant plant(ch4.model, {test::FreshTempDir(), 1});
+  const int fleet = ch4.scenario.carts.fleet;
+  RunStatic(ch4, plant, 400, [&](int k) {
+    ASSERT_EQ(plant.Snapshot().carts_total, fleet) << "step " << k;
+    ASSERT_TRUE(plant.fleet().Counts().Consistent()) << "step " << k;
+    ASSERT_EQ(plant.bags_arrived(),
+              plant.BagsWaiting() + plant.BagsOnCarts() + plant.BagsStored() + plant.bags_delivered())
+        << "step " << k;
+    const model::Observation o = plant.Observe();
+    ASSERT_NEAR(ObservedCarts(ch4.model, o), fleet, 1e-9) << "step " << k;
+    ASSERT_EQ(plant.unmapped_carts(), 0) << "step " << k;
+    // Within the model's room everywhere (the MPCs treat an observed state above x_max as infeasible).
+    const std::vector<double> occupancy = model::LinkOccupancyOf(ch4.model, o);
+    for (int l = 0; l < static_cast<int>(occupancy.size()); ++l) {
+      ASSERT_LE(occupancy[l], ch4.model.LinkCapacityCarts(l) + 1e-9)
+          << "step " << k << ", link " << ch4.graph.links()[l].id;
+    }
+  });
+  EXPECT_GT(plant.bags_arrived(), 100.0);
+  EXPECT_GT(plant.bags_delivered(), 0.0);  // US1's window opens at 300 s
+  EXPECT_GT(plant.BagsStored() + plant.bags_delivered(), 0.0);
+  EXPECT_EQ(plant.fleet().collisions(), 0);
+  EXPECT_EQ(plant.fleet().teleports(), 0);
+}
+
+// The delay states rebuilt from the carts' entries: a cart dispatched from the CDS at step e is u(k − j) for
+// j = k − e ≤ t_y, so at step 1 the empty sent at step 0 is in past_inputs[0] and not queued yet; it joins the
+// source link's queue at step e + t_y + 1, as in (4.52).
+TEST(SumoLinkPlant, DispatchedCartsAreDelayStatesUntilTheirTravelTime) {
+  const Ch4 ch4(Ch4Text(20));
+  SumoLinkPlant plant(ch4.model, {test::FreshTempDir(), 1});
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(ch4.model.num_inputs());
+  const int q_in = ch4.model.input_names().Find("q_in[27]");
+  ASSERT_GE(q_in, 0);
+  u[q_in] = 1.0;  // one cart in the first step
+  const Eigen::VectorXd no_demand = Eigen::VectorXd::Zero(ch4.model.num_disturbances());
+  plant.Step(u, no_demand);
+  model::Observation o = plant.Observe();
+  EXPECT_DOUBLE_EQ(o.past_inputs[0][q_in], 1.0);
+  EXPECT_DOUBLE_EQ(o.state[ch4.model.cds_state()], ch4.scenario.carts.fleet - 1.0);
+  const int t_27 = ch4.model.inputs()[q_in].delay_steps;
+  u.setZero();
+  for (int k = 1; k < t_27; ++k) plant.Step(u, no_demand);
+  o = plant.Observe();
+  EXPECT_DOUBLE_EQ(o.past_inputs[t_27 - 1][q_in], 1.0);  // j = t_27: still in transit
+  plant.Step(u, no_demand);
+  o = plant.Observe();
+  const int source = ch4.model.StateIndex(ch4.graph.LinkIndex("27"), -1);
+  EXPECT_DOUBLE_EQ(o.state[source], 1.0);  // j = t_27 + 1: in the source link's queue
+}
+
+TEST(SumoLinkPlant, AClosedTrackGetsNoNewCarts) {
+  const Ch4 ch4(Ch4Text(300));
+  SumoLinkPlant plant(ch4.model, {test::FreshTempDir(), 1});
+  const int chord = ch4.scenario.TrackIndex("7");  // LS1's way into the EBS
+  plant.SetTrackClosed(chord, true);
+  RunStatic(ch4, plant, 300, [](int) {});
+  EXPECT_EQ(plant.TrackEntries(chord), 0);
+  EXPECT_GT(plant.TrackEntries(ch4.scenario.TrackIndex("3")), 0);
+}
+
+TEST(SumoLinkPlant, RunIsDeterministicAndSummaryValidates) {
+  const std::string dir = test::FreshTempDir();
+  const network::Scenario s = network::LoadScenarioFromString(Ch4Text(300), test::ScenarioPath("ch4-robust"));
+  std::string bags[2], series[2];
+  for (int run = 0; run < 2; ++run) {
+    RunRequest request;
+    request.plant = "sumo";
+    request.controller = "soa";
+    request.out_dir = dir + "/run" + std::to_string(run);
+    request.plots = false;
+    const RunResult r = RunScenario(s, request, nullptr);
+    EXPECT_EQ(r.plant, "sumo");
+    EXPECT_EQ(r.kpi.bags_total, r.kpi.bags_delivered + r.kpi.bags_undelivered);
+    ASSERT_TRUE(r.kpi.collisions.has_value());
+    EXPECT_EQ(*r.kpi.collisions, 0);
+    EXPECT_EQ(r.kpi.fleet_violations, 0);
+    EXPECT_FALSE(r.kpi.gridlock);
+    bags[run] = test::ReadFile(request.out_dir + "/bags.csv");
+    series[run] = test::ReadFile(request.out_dir + "/timeseries.csv");
+  }
+  EXPECT_EQ(bags[0], bags[1]);
+  EXPECT_EQ(series[0], series[1]);
+  const Validation v = ValidateAgainstSchema(test::ReadFile(dir + "/run0/summary.json"), dir, "summary");
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+}
+
+}  // namespace
+}  // namespace bagflow::co_sim
