@@ -23,6 +23,7 @@
 #include "model/link_model.h"
 #include "model/node_model.h"
 #include "model/vertical_model.h"
+#include "mpc/sumo_reroute.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -38,27 +39,37 @@ struct Assembly {
   ControllerAssembly control;
 };
 
-// `sumo_dir` empty: the flow plant; else the SUMO plant exporting there.
+constexpr const char* kSumoReroute = "sumo-reroute";
+
+SumoPlantOptions PlantOptions(const std::string& sumo_dir, const RunRequest& request, bool reroute) {
+  SumoPlantOptions o{sumo_dir, request.seed};
+  o.sumo_reroute = reroute;
+  return o;
+}
+
+// `sumo_dir` empty: the flow plant; else the SUMO plant exporting there (`reroute`: in sumo-reroute mode).
 void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                  const RunRequest& request, const std::string& sumo_dir, Assembly* a) {
+                  const RunRequest& request, const std::string& sumo_dir, bool reroute, Assembly* a) {
   a->node_model = std::make_unique<model::NodeModel>(model::NodeModel::Build(s, g));
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<NodeFlowPlant>(*a->node_model);
   } else {
-    a->plant = std::make_unique<SumoNodePlant>(*a->node_model, SumoPlantOptions{sumo_dir, request.seed});
+    a->plant = std::make_unique<SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
   }
   a->control = AssembleNodeControllers(s, *a->node_model, controller, request);
+  if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->node_model);
 }
 
 void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                  const RunRequest& request, const std::string& sumo_dir, Assembly* a) {
+                  const RunRequest& request, const std::string& sumo_dir, bool reroute, Assembly* a) {
   a->link_model = std::make_unique<model::LinkModel>(model::LinkModel::Build(s, g));
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<LinkFlowPlant>(*a->link_model);
   } else {
-    a->plant = std::make_unique<SumoLinkPlant>(*a->link_model, SumoPlantOptions{sumo_dir, request.seed});
+    a->plant = std::make_unique<SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
   }
   a->control = AssembleLinkControllers(s, *a->link_model, controller, request);
+  if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->link_model);
 }
 
 void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
@@ -89,10 +100,16 @@ std::string RunRequest::Validate() const {
 
 std::vector<std::string> ControllersForView(View view) {
   switch (view) {
-    case View::kNode:
-      return NodeControllerNames();
-    case View::kLink:
-      return LinkControllerNames();
+    case View::kNode: {
+      std::vector<std::string> names = NodeControllerNames();
+      names.push_back(kSumoReroute);
+      return names;
+    }
+    case View::kLink: {
+      std::vector<std::string> names = LinkControllerNames();
+      names.push_back(kSumoReroute);
+      return names;
+    }
     case View::kVertical:
       return VerticalControllerNames();
   }
@@ -120,6 +137,13 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
                     "a model of queues without a track layout); use --plant flow",
                     scenario.name));
   }
+  const bool reroute = controller == kSumoReroute;
+  if (reroute && plant != "sumo") {
+    throw core::InputError(
+        scenario.source_path,
+        fmt::format("controller '{}' is SUMO's own rerouting and needs --plant sumo (plant '{}')", controller,
+                    plant));
+  }
   const std::string dir = request.out_dir.empty()
                               ? DefaultRunDir(scenario, plant, controller, request.disturbance)
                               : request.out_dir;
@@ -127,8 +151,10 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
   Assembly a;
   const std::string sumo_dir = plant == "sumo" ? dir + "/sumo" : "";
-  if (scenario.view == View::kNode) AssembleNode(scenario, graph, controller, request, sumo_dir, &a);
-  if (scenario.view == View::kLink) AssembleLink(scenario, graph, controller, request, sumo_dir, &a);
+  // sumo-reroute: the static controller's stations, SUMO's routes (mpc/sumo_reroute.h).
+  const std::string assembled = reroute ? "static" : controller;
+  if (scenario.view == View::kNode) AssembleNode(scenario, graph, assembled, request, sumo_dir, reroute, &a);
+  if (scenario.view == View::kLink) AssembleLink(scenario, graph, assembled, request, sumo_dir, reroute, &a);
   if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, controller, request, &a);
   BAGFLOW_ASSERT(a.plant && a.control.controller, "controller '{}' was listed but not assembled", controller);
 

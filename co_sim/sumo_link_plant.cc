@@ -298,6 +298,7 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
     const int link = graph_.LinkIndex(cs.track);
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != parking_link_[cart.station]) cart.phase = Phase::kMoving;
+    if (sumo_reroute_) continue;  // SUMO routes the carts; they pass the EBS link without storing
     if (cart.ebs_check_link >= 0) {
       ParkAtEbsWhenPassing(c, cart.ebs_check_link);
       cart.ebs_check_link = -1;

@@ -266,6 +266,7 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
     const int link = graph_.LinkIndex(cs.track);
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != in_link_[cart.station]) cart.phase = Phase::kMoving;
+    if (sumo_reroute_) continue;  // SUMO routes the carts
     if (link != cart.decided_link || cart.held) {
       const int pair = model_.PairIndex(link, cart.dest);
       if (pair < 0 || model_.InputsLeaving(pair).empty()) continue;

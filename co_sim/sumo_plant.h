@@ -31,6 +31,11 @@ struct SumoPlantOptions {
   double spawn_limit_s = 600.0;  ///< SUMO time allowed to fill the stacks before t = 0
   /// Export: station out-spurs have the right of way at their junctions (sumo_bridge::ExportOptions).
   bool station_exit_priority = true;
+  /// The `sumo-reroute` baseline (docs/sumo-plant.md): SUMO's rerouting device routes every cart by current
+  /// travel times (period `reroute_period_s`); the plant makes no routing decision (no next tracks, no EBS
+  /// stops, no holds) and realises only the stations' dispatches.
+  bool sumo_reroute = false;
+  double reroute_period_s = 1.0;
 };
 
 /// One bag's life (bags.csv). Times are model times (s since t = 0); nullopt = did not happen.
@@ -120,6 +125,7 @@ class SumoPlantBase : public Plant {
   double step_wall_s_ = 0.0;   ///< wall time in Step()
   int step_ = 0;
   int substeps_ = 1;
+  bool sumo_reroute_ = false;  ///< SumoPlantOptions::sumo_reroute
 
   std::vector<BagRecord> bags_;
   std::vector<std::vector<int>> waiting_;  ///< per demand pair: bag indices, oldest first

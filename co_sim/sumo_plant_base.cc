@@ -29,10 +29,15 @@ sumo_bridge::ExportResult ExportFor(const network::Scenario& scenario, const net
   return sumo_bridge::ExportSumo(scenario, graph, o);
 }
 
-sumo_bridge::SumoSession StartSession(const sumo_bridge::ExportResult& exported, int seed) {
+sumo_bridge::SumoSession StartSession(const sumo_bridge::ExportResult& exported,
+                                      const SumoPlantOptions& options) {
   sumo_bridge::SumoSessionOptions o;
   o.config_path = exported.config_path;
-  o.seed = seed;
+  o.seed = options.seed;
+  if (options.sumo_reroute) {  // SUMO's own travel-time rerouting, every cart, every period
+    o.extra_args = {"--device.rerouting.probability", "1", "--device.rerouting.period",
+                    fmt::format("{}", options.reroute_period_s)};
+  }
   return sumo_bridge::SumoSession::Start(o);
 }
 
@@ -51,8 +56,9 @@ SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::N
       demand_(demand),
       dt_s_(dt_s),
       exported_(ExportFor(scenario, graph, options)),
-      session_(StartSession(exported_, options.seed)),
+      session_(StartSession(exported_, options)),
       detector_(DetectorOptions(scenario)) {
+  sumo_reroute_ = options.sumo_reroute;
   fleet_ = std::make_unique<sumo_bridge::SumoFleet>(session_, scenario_, exported_);
   if (!fleet_->StepUntilSpawned(options.spawn_limit_s)) {
     throw core::RuntimeError(

@@ -4,8 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "co_sim/run.h"
 #include "co_sim/sumo_link_plant.h"
+#include "core/error.h"
 #include "model/demand.h"
 #include "model/link_model.h"
 #include "model/link_plant.h"
@@ -144,6 +147,44 @@ TEST(SumoLinkPlant, RunIsDeterministicAndSummaryValidates) {
   EXPECT_EQ(series[0], series[1]);
   const Validation v = ValidateAgainstSchema(test::ReadFile(dir + "/run0/summary.json"), dir, "summary");
   EXPECT_EQ(v.exit_code, 0) << v.output;
+}
+
+}  // namespace
+}  // namespace bagflow::co_sim
+
+namespace bagflow::co_sim {
+namespace {
+
+// sumo-reroute: the static controller's stations, SUMO's rerouting device for the tracks. The plant makes
+// no route change of its own, so nothing of ours is refused; it needs the SUMO plant.
+TEST(SumoReroute, RunsOnSumoOnlyAndMakesNoRouteChangesOfItsOwn) {
+  const network::Scenario s = network::LoadScenarioFromString(Ch4Text(300), test::ScenarioPath("ch4-robust"));
+  RunRequest request;
+  request.plant = "sumo";
+  request.controller = "sumo-reroute";
+  request.out_dir = test::FreshTempDir();
+  request.plots = false;
+  const RunResult r = RunScenario(s, request, nullptr);
+  EXPECT_EQ(r.controller, "sumo-reroute");
+  EXPECT_EQ(r.kpi.bags_total, r.kpi.bags_delivered + r.kpi.bags_undelivered);
+  EXPECT_GT(r.kpi.bags_delivered, 0.0);
+  EXPECT_EQ(r.kpi.route_changes_refused.value_or(-1), 0);
+  EXPECT_EQ(r.kpi.collisions.value_or(-1), 0);
+  EXPECT_EQ(r.kpi.fleet_violations, 0);
+  // Carts pass the EBS link without storing: no bag has an EBS time (bags.csv column 7).
+  const std::string bags = test::ReadFile(request.out_dir + "/bags.csv");
+  std::istringstream lines(bags);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_GE(f.size(), 7u);
+    EXPECT_EQ(f[6], "") << line;
+  }
+  request.plant = "flow";
+  EXPECT_THROW(RunScenario(s, request, nullptr), core::InputError);
 }
 
 }  // namespace
