@@ -1,7 +1,6 @@
 #include "co_sim/sumo_link_plant.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -66,23 +65,6 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
     if (!gated_[i]) routes_from_[in.from_link][in.destination + 1].push_back(i);
   }
   u_ = Eigen::VectorXd::Zero(num_inputs);
-}
-
-PlantStep SumoLinkPlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
-  const auto started = std::chrono::steady_clock::now();
-  BAGFLOW_ASSERT(inputs.size() == model_.num_inputs(), "input size {}", inputs.size());
-  PlantStep step;
-  step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
-  step.realised_inputs = Eigen::VectorXd::Zero(inputs.size());
-  u_ = inputs;
-  ReleaseBags(demand_bags_per_s);
-  GateDecisions(inputs, &step);
-  std::vector<bool> moved(carts_.size(), false);
-  for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
-  step.moved_carts = static_cast<double>(std::count(moved.begin(), moved.end(), true));
-  ++step_;
-  step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return step;
 }
 
 void SumoLinkPlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
@@ -337,14 +319,9 @@ int SumoLinkPlant::ChooseSuccessor(int link, int dest, PlantStep* step) {
     total += std::max(0.0, u_[i]);
   }
   if (open.empty()) return -1;
-  int pick = open.front();
-  if (total > kEps) {
-    for (int i : open) credit_[i] += std::max(0.0, u_[i]) / total;
-    for (int i : open) {
-      if (credit_[i] > credit_[pick] + kEps) pick = i;
-    }
-    credit_[pick] -= 1.0;
-  } else if (dest >= 0) {
+  int pick = RoundRobin(open, &credit_);
+  if (pick < 0 && dest >= 0) {
+    pick = open.front();
     const std::vector<int> route = graph_.ShortestRoute(link, dest);
     for (int i : open) {
       if (route.size() > 1 && inputs[i].to_link == route[1]) pick = i;

@@ -28,7 +28,6 @@ class SumoLinkPlant : public SumoPlantBase {
 
   network::View view() const override { return network::View::kLink; }
   model::Observation Observe() const override;
-  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) override;
   std::vector<std::string> RecordColumns() const override;
   PlantSnapshot Snapshot() const override;
 
@@ -58,7 +57,8 @@ class SumoLinkPlant : public SumoPlantBase {
 
   void GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
   int RealiseGated(int input, int count);
-  void SubStep(PlantStep* step, std::vector<bool>* moved);
+  void Decide(const Eigen::VectorXd& inputs, PlantStep* step) override { GateDecisions(inputs, step); }
+  void SubStep(PlantStep* step, std::vector<bool>* moved) override;
   void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
   void FinishHandling(PlantStep* step);
   bool Depart(int cart);
@@ -81,7 +81,6 @@ class SumoLinkPlant : public SumoPlantBase {
   std::vector<int> parking_link_;  ///< per station: the link its parking area is on, or -1
   int ebs_station_ = -1;
   int cds_station_ = -1;
-  Eigen::VectorXd u_;
 };
 
 }  // namespace bagflow::co_sim

@@ -1,7 +1,6 @@
 #include "co_sim/sumo_plant.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -54,23 +53,6 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
     exported_route_[i] = std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
   }
   u_ = Eigen::VectorXd::Zero(num_inputs);
-}
-
-PlantStep SumoNodePlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
-  const auto started = std::chrono::steady_clock::now();
-  BAGFLOW_ASSERT(inputs.size() == static_cast<int>(model_.inputs().size()), "input size {}", inputs.size());
-  PlantStep step;
-  step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
-  step.realised_inputs = Eigen::VectorXd::Zero(inputs.size());
-  u_ = inputs;
-  ReleaseBags(demand_bags_per_s);
-  DispatchDecisions(inputs, &step);
-  std::vector<bool> moved(carts_.size(), false);
-  for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
-  step.moved_carts = static_cast<double>(std::count(moved.begin(), moved.end(), true));
-  ++step_;
-  step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return step;
 }
 
 void SumoNodePlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
@@ -342,14 +324,9 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step, bool* fu
   }
   *full = wanted_full || (full_input >= 0 && open.empty());
   if (open.empty()) return -1;
-  int pick = open.front();
-  if (total > kEps) {
-    for (int i : open) route_credit_[i] += std::max(0.0, u_[i]) / total;
-    for (int i : open) {
-      if (route_credit_[i] > route_credit_[pick] + kEps) pick = i;
-    }
-    route_credit_[pick] -= 1.0;
-  } else {
+  int pick = RoundRobin(open, &route_credit_);
+  if (pick < 0) {
+    pick = open.front();
     const std::vector<int> route = graph_.ShortestRoute(link, model_.link_dests()[pair].destination);
     for (int i : open) {
       if (route.size() > 1 && inputs[i].to_link == route[1]) pick = i;

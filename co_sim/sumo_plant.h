@@ -57,6 +57,9 @@ class SumoPlantBase : public Plant {
   ~SumoPlantBase() override;
 
   std::string kind() const override { return "sumo"; }
+  /// One model step: bags released, the view's station decisions (Decide), then Δt / SUMO step SUMO steps
+  /// of fleet, events and the view's per-SUMO-step logic (SubStep).
+  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) final;
   double bags_arrived() const override { return static_cast<double>(bags_.size()); }
   double bags_delivered() const override { return delivered_; }
   void SetTrackCapacityFactor(int track, double factor) override;
@@ -106,6 +109,13 @@ class SumoPlantBase : public Plant {
   double ReserveServer(int station, bool out);
   /// One SUMO step: the fleet, the traversal records, the gridlock detector; marks the carts that moved.
   sumo_bridge::StepEvents StepFleet(std::vector<bool>* moved);
+  /// The view's decisions at the start of a model step (dispatches, gates) and its work after each SUMO step.
+  virtual void Decide(const Eigen::VectorXd& inputs, PlantStep* step) = 0;
+  virtual void SubStep(PlantStep* step, std::vector<bool>* moved) = 0;
+  /// Smooth weighted round robin over the inputs `open` with the plan's inputs `u_` as weights: each call
+  /// adds u_i / Σu to every candidate's credit, picks the largest credit and takes 1 from it, so the realised
+  /// shares follow the flows without drift. -1 when the plan has no flow over them.
+  int RoundRobin(const std::vector<int>& open, std::vector<double>* credit) const;
   /// Counts a track entry and the cart-metres travelled (`loaded` carts apart).
   void CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step);
   void Deliver(int bag, int destination, PlantStep* step);
@@ -125,6 +135,7 @@ class SumoPlantBase : public Plant {
   double step_wall_s_ = 0.0;   ///< wall time in Step()
   int step_ = 0;
   int substeps_ = 1;
+  Eigen::VectorXd u_;  ///< the inputs of the current step
   bool sumo_reroute_ = false;  ///< SumoPlantOptions::sumo_reroute
 
   std::vector<BagRecord> bags_;
@@ -150,7 +161,6 @@ class SumoNodePlant : public SumoPlantBase {
 
   network::View view() const override { return network::View::kNode; }
   model::Observation Observe() const override;
-  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) override;
   std::vector<std::string> RecordColumns() const override;
   PlantSnapshot Snapshot() const override;
 
@@ -184,7 +194,8 @@ class SumoNodePlant : public SumoPlantBase {
   bool Depart(int cart, PlantStep* step);
   int DepartingFrom(int station) const;
   int Servers(int station) const;
-  void SubStep(PlantStep* step, std::vector<bool>* moved);
+  void Decide(const Eigen::VectorXd& inputs, PlantStep* step) override { DispatchDecisions(inputs, step); }
+  void SubStep(PlantStep* step, std::vector<bool>* moved) override;
   void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
   void RouteDecisions(PlantStep* step);
   /// `*full`: a station's in-spur was left out for lack of room while flow was commanded into it (or it was
@@ -199,7 +210,6 @@ class SumoNodePlant : public SumoPlantBase {
   std::vector<double> dispatch_credit_;  ///< per input (dispatches): the deficit counter, carts
   std::vector<bool> exported_route_;     ///< per input: a route SUMO has (dispatches: true)
   std::vector<double> route_credit_;     ///< per input (routes): the smooth round-robin credit
-  Eigen::VectorXd u_;                    ///< the inputs of the current step
   std::vector<int> in_link_, out_link_;      ///< per station: its virtual links (-1 when none)
   std::vector<std::vector<int>> ebs_state_;  ///< [station][destination]: the EBS queue state, or -1
   /// Per station: its carts in the Observation + carts committed to its in-spur not yet on it (admission).

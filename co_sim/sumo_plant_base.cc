@@ -2,6 +2,7 @@
 // per-SUMO-step bookkeeping, the faults' flags, the SUMO KPIs and bags.csv.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -118,6 +119,36 @@ void SumoPlantBase::ReleaseBags(const Eigen::VectorXd& demand_bags_per_s) {
       bags_.push_back(bag);
     }
   }
+}
+
+PlantStep SumoPlantBase::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
+  const auto started = std::chrono::steady_clock::now();
+  BAGFLOW_ASSERT(inputs.size() == u_.size(), "{} inputs for a plant of {}", inputs.size(), u_.size());
+  PlantStep step;
+  step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
+  step.realised_inputs = Eigen::VectorXd::Zero(inputs.size());
+  u_ = inputs;
+  ReleaseBags(demand_bags_per_s);
+  Decide(inputs, &step);
+  std::vector<bool> moved(fleet_->size(), false);
+  for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
+  step.moved_carts = static_cast<double>(std::count(moved.begin(), moved.end(), true));
+  ++step_;
+  step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return step;
+}
+
+int SumoPlantBase::RoundRobin(const std::vector<int>& open, std::vector<double>* credit) const {
+  double total = 0.0;
+  for (int i : open) total += std::max(0.0, u_[i]);
+  if (open.empty() || total <= kEps) return -1;
+  int pick = open.front();
+  for (int i : open) (*credit)[i] += std::max(0.0, u_[i]) / total;
+  for (int i : open) {
+    if ((*credit)[i] > (*credit)[pick] + kEps) pick = i;
+  }
+  (*credit)[pick] -= 1.0;
+  return pick;
 }
 
 int SumoPlantBase::TakeBag(int pair, int cart) {
