@@ -10,12 +10,14 @@ void RegisterPlantBenches(BenchList& benches);
 void RegisterLpMpcBenches(BenchList& benches);
 void RegisterSynthFeedbackBenches(BenchList& benches);
 void RegisterTbMpcBenches(BenchList& benches);
+void RegisterSumoBenches(BenchList& benches);
 
 inline void RegisterAll(BenchList& benches) {
   RegisterPlantBenches(benches);
   RegisterLpMpcBenches(benches);
   RegisterSynthFeedbackBenches(benches);
   RegisterTbMpcBenches(benches);
+  RegisterSumoBenches(benches);
 }
 
 }  // namespace bagflow::bench

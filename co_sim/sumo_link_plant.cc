@@ -64,7 +64,22 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
     }
     if (!gated_[i]) routes_from_[in.from_link][in.destination + 1].push_back(i);
   }
+  pair_index_.assign(num_links, std::vector<int>(num_dest + 1, -1));
+  int pairs = 0;
+  for (int l = 0; l < num_links; ++l) {
+    for (int d = 0; d <= num_dest; ++d) {
+      if (!routes_from_[l][d].empty()) pair_index_[l][d] = pairs++;
+    }
+  }
+  permits_.assign(pairs, -1.0);
+  permit_credit_.assign(pairs, 0.0);
+  hold_on_links_ = options.hold_on_links;
   u_ = Eigen::VectorXd::Zero(num_inputs);
+}
+
+void SumoLinkPlant::Decide(const Eigen::VectorXd& inputs, PlantStep* step) {
+  GateDecisions(inputs, step);
+  IssuePermits(inputs);
 }
 
 void SumoLinkPlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
@@ -272,7 +287,20 @@ bool SumoLinkPlant::Depart(int c) {
 void SumoLinkPlant::RouteDecisions(PlantStep* step) {
   const double dt = dt_s();
   const double decel = scenario_.carts.decel_mps2;
+  held_front_.assign(graph_.links().size(), -1.0);  // per link: the position of its held cart, or -1
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    if (!carts_[c].held || cs.place != CartPlace::kOnTrack) continue;
+    const int l = graph_.LinkIndex(cs.track);
+    if (l >= 0) held_front_[l] = std::max(held_front_[l], cs.position_m);
+  }
+  // Front carts first, so a held cart's permit is not taken by one behind it.
+  std::vector<int> order(carts_.size());
+  for (int c = 0; c < static_cast<int>(order.size()); ++c) order[c] = c;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return fleet_->carts()[a].position_m > fleet_->carts()[b].position_m;
+  });
+  for (int c : order) {
     Cart& cart = carts_[c];
     if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
     const sumo_bridge::CartState& cs = fleet_->carts()[c];
@@ -285,11 +313,34 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
       ParkAtEbsWhenPassing(c, cart.ebs_check_link);
       cart.ebs_check_link = -1;
     }
-    if (link != cart.decided_link && link == cart.link) {
+    if ((link != cart.decided_link || cart.held) && link == cart.link) {
       const std::vector<int>& leaving = routes_from_[link][cart.dest + 1];
       if (leaving.empty()) continue;
       const double v = cs.speed_mps;
-      if (edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      if (!cart.held && edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      // The plan holds carts on this link (its outflow is below what the link has): a cart leaves only with
+      // a permit, else it waits at the link's end (a hold) and asks again every SUMO step. Permits go in lane
+      // order: a cart behind a held one waits its turn (it cannot pass it on one lane).
+      const int pair = PairOf(link, cart.dest);
+      const bool behind = held_front_[link] > cs.position_m + 1e-6;
+      // One lane is first in, first out: a front cart without a permit of its own leaves on another
+      // destination's permit of the same link (the link's outflow as planned, the mix as the lane has it);
+      // else carts the plan lets go would wait behind it for good.
+      const int permit = permits_[pair] < 0 || permits_[pair] >= 1 ? pair : PermitOnLink(link);
+      if (permits_[pair] >= 0 || behind) {
+        if (permit < 0 || behind) {
+          if (!cart.held && !behind) {
+            const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
+            if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
+            step->blocked_carts += 1.0;
+            cart.held = true;
+            held_front_[link] = std::max(held_front_[link], cs.position_m);
+          }
+          continue;
+        }
+        if (permits_[permit] >= 1) --permits_[permit];
+      }
+      cart.held = false;
       cart.decided_link = link;
       cart.next_link = ChooseSuccessor(link, cart.dest, step);
       cart.next_applied = cart.next_link < 0;
@@ -304,6 +355,54 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
     }
     ParkAtEbsWhenPassing(c, cart.next_link);
   }
+}
+
+// Per (link, destination) with routes: when the plan sends at least what the link has to send this step (its
+// queue and the carts joining it now, less half a cart), carts leave freely (-1: no permits needed); else
+// the planned outflow is realised by permits — a deficit counter as at the stations, whose whole part may
+// leave this step. The heuristics always send what a link has; an MPC may hold carts on a link, as the
+// link model allows (its every outflow is an input).
+void SumoLinkPlant::IssuePermits(const Eigen::VectorXd& inputs) {
+  const double dt = dt_s();
+  const model::Observation o = Observe();
+  std::vector<double> available(permits_.size(), 0.0), planned(permits_.size(), 0.0);
+  for (int q = 0; q < model_.num_queue_states(); ++q) {
+    const model::LinkState& st = model_.states()[q];
+    const int pair = PairOf(st.link, st.destination);
+    if (pair >= 0) available[pair] += o.state[q];
+  }
+  for (int i = 0; i < model_.num_inputs(); ++i) {
+    const model::LinkInput& in = model_.inputs()[i];
+    const int into = PairOf(in.to_link, in.destination);
+    if (into >= 0) available[into] += dt * o.past_inputs[in.delay_steps - 1][i];
+    if (!gated_[i]) {
+      const int from = PairOf(in.from_link, in.destination);
+      if (from >= 0) planned[from] += std::max(0.0, inputs[i]) * dt;
+    }
+  }
+  for (std::size_t p = 0; p < permits_.size(); ++p) {
+    if (!hold_on_links_ || planned[p] >= available[p] - 0.5) {
+      permits_[p] = -1.0;
+      permit_credit_[p] = 0.0;
+      continue;
+    }
+    permit_credit_[p] += planned[p];
+    permits_[p] = std::floor(permit_credit_[p] + kEps);
+    permit_credit_[p] = std::max(0.0, permit_credit_[p] - permits_[p]);
+  }
+}
+
+int SumoLinkPlant::PermitOnLink(int link) const {
+  for (int d = 0; d < static_cast<int>(pair_index_[link].size()); ++d) {
+    const int p = pair_index_[link][d];
+    if (p >= 0 && (permits_[p] < 0 || permits_[p] >= 1)) return p;
+  }
+  return -1;
+}
+
+int SumoLinkPlant::PairOf(int link, int dest) const {
+  if (link < 0 || routes_from_[link][dest + 1].empty()) return -1;
+  return pair_index_[link][dest + 1];
 }
 
 // Smooth weighted round robin over the open successors with the plan's first-step route inputs as weights

@@ -53,11 +53,12 @@ class SumoLinkPlant : public SumoPlantBase {
     int next_link = -1;        ///< the successor chosen for decided_link
     bool next_applied = true;  ///< SetNextTrack done (else retried every SUMO step)
     int ebs_check_link = -1;   ///< dispatched loaded onto this link: check for the EBS once on a track
+    bool held = false;         ///< waiting at the end of its link for a permit
   };
 
   void GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
   int RealiseGated(int input, int count);
-  void Decide(const Eigen::VectorXd& inputs, PlantStep* step) override { GateDecisions(inputs, step); }
+  void Decide(const Eigen::VectorXd& inputs, PlantStep* step) override;
   void SubStep(PlantStep* step, std::vector<bool>* moved) override;
   void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
   void FinishHandling(PlantStep* step);
@@ -65,6 +66,9 @@ class SumoLinkPlant : public SumoPlantBase {
   int DepartingFrom(int station) const;
   void RouteDecisions(PlantStep* step);
   int ChooseSuccessor(int link, int dest, PlantStep* step);
+  void IssuePermits(const Eigen::VectorXd& inputs);
+  int PairOf(int link, int dest) const;  ///< the (link, destination) pair with routes, or -1
+  int PermitOnLink(int link) const;      ///< a pair of `link` with a permit (or no limit), or -1
   void ParkAtEbsWhenPassing(int cart, int next_link);
   int QueueStateOf(const Cart& cart) const;
   int CartsOnLink(int link) const;  ///< carts whose model link is `link` (parked, handled or moving)
@@ -79,6 +83,11 @@ class SumoLinkPlant : public SumoPlantBase {
   /// Per (link, destination + 1): the route inputs leaving the link for that destination.
   std::vector<std::vector<std::vector<int>>> routes_from_;
   std::vector<int> parking_link_;  ///< per station: the link its parking area is on, or -1
+  std::vector<std::vector<int>> pair_index_;  ///< [link][destination + 1] → pair with routes, or -1
+  std::vector<double> permits_;        ///< per pair: carts that may leave this step; -1 = no limit
+  std::vector<double> permit_credit_;  ///< per pair: the permits' deficit counter
+  std::vector<double> held_front_;     ///< per link: position of its held cart this SUMO step, or -1
+  bool hold_on_links_ = true;
   int ebs_station_ = -1;
   int cds_station_ = -1;
 };

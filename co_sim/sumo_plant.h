@@ -36,6 +36,9 @@ struct SumoPlantOptions {
   /// stops, no holds) and realises only the stations' dispatches.
   bool sumo_reroute = false;
   double reroute_period_s = 1.0;
+  /// Link view: realise the plan's holds on links — where it sends less than a link has, carts leave only
+  /// as planned and wait at the link's end (docs/sumo-plant.md). False: only stations and diverge shares.
+  bool hold_on_links = true;
 };
 
 /// One bag's life (bags.csv). Times are model times (s since t = 0); nullopt = did not happen.
