@@ -215,10 +215,15 @@ void SumoLinkPlant::FinishHandling(PlantStep* step) {
   }
   std::stable_sort(ready.begin(), ready.end(),
                    [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
+  if (ready.empty()) return;
+  std::vector<int> departing(scenario_.stations.size());
+  for (int st = 0; st < static_cast<int>(departing.size()); ++st) departing[st] = DepartingFrom(st);
   for (int c : ready) {
     Cart& cart = carts_[c];
-    if (DepartingFrom(cart.station) < std::max(1, scenario_.stations[cart.station].servers) && Depart(c))
+    if (departing[cart.station] < std::max(1, scenario_.stations[cart.station].servers) && Depart(c)) {
       cart.phase = Phase::kDeparting;
+      ++departing[cart.station];
+    }
   }
 }
 

@@ -364,14 +364,13 @@ NetworkGraph NetworkGraph::Build(const Scenario& scenario) {
       if (g.nominal_steps_[z][l] != kUnreachable) g.links_to_destination_[z].push_back(l);
     }
   }
+  for (int l = 0; l < static_cast<int>(g.links_.size()); ++l) g.link_index_.emplace(g.links_[l].id, l);
   return g;
 }
 
 int NetworkGraph::LinkIndex(const std::string& id) const {
-  for (int l = 0; l < static_cast<int>(links_.size()); ++l) {
-    if (links_[l].id == id) return l;
-  }
-  return -1;
+  const auto it = link_index_.find(id);  // the SUMO plants look links up by id every SUMO step
+  return it == link_index_.end() ? -1 : it->second;
 }
 
 int NetworkGraph::NodeIndex(const std::string& id) const {

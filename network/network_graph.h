@@ -13,6 +13,7 @@
 /// Boost.Graph is used inside network_graph.cc only.
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "network/scenario.h"
@@ -123,6 +124,7 @@ class NetworkGraph {
 
  private:
   View view_ = View::kNode;
+  std::unordered_map<std::string, int> link_index_;  ///< link id → index
   double dt_s_ = 0.0;
   std::vector<Node> nodes_;
   std::vector<Link> links_;

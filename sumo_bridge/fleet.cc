@@ -162,6 +162,7 @@ SumoFleet::SumoFleet(SumoSession& session, const network::Scenario& scenario, co
   spawning_.assign(carts_.size(), true);
   leaving_.assign(carts_.size(), false);
   lost_.assign(carts_.size(), false);
+  commanded_.assign(carts_.size(), false);
   sumo_pending_ = size();
 }
 
@@ -174,7 +175,10 @@ StepEvents SumoFleet::Step() {
       Checked("getPendingVehicles", [] { return libsumo::Simulation::getPendingVehicles(); });
   CheckFleet(known, pending, events);
   for (int i = 0; i < size(); ++i) {
-    if (!lost_[i]) UpdateCart(i, events);
+    // A parked cart stays parked until a command (its stop lasts "until told"): no queries for it.
+    if (lost_[i] || (carts_[i].place == CartPlace::kParked && !commanded_[i])) continue;
+    UpdateCart(i, events);
+    if (carts_[i].place == CartPlace::kParked) commanded_[i] = false;
   }
   events.collisions = Checked("collisions", [] { return libsumo::Simulation::getCollidingVehiclesNumber(); });
   events.teleports = Checked("teleports", [] { return libsumo::Simulation::getStartingTeleportNumber(); });
@@ -188,6 +192,15 @@ StepEvents SumoFleet::Step() {
 // route ends in a stop, teleports are off and collisions only warn).
 void SumoFleet::CheckFleet(const std::vector<std::string>& known, const std::vector<std::string>& pending,
                            StepEvents& events) {
+  // SUMO holds no vehicle but the fleet's (the export's route file has only the vType): when it reports as
+  // many vehicles as the fleet has, every cart is there, and the per-id check (a map lookup per cart and
+  // step, the bridge's largest cost on ch4) is not needed.
+  if (known.size() + pending.size() == carts_.size() &&
+      std::none_of(lost_.begin(), lost_.end(), [](bool lost) { return lost; })) {
+    known_to_sumo_ = static_cast<int>(known.size());
+    sumo_pending_ = static_cast<int>(pending.size());
+    return;
+  }
   std::vector<bool> seen(carts_.size(), false);
   known_to_sumo_ = 0;
   sumo_pending_ = 0;
@@ -385,6 +398,7 @@ std::vector<std::string> SumoFleet::WithTail(std::vector<std::string> route,
 // ends in: the park target's parking area, or a hold at the end of the last track.
 CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& route, bool resume_first) {
   CartState& cart = carts_[index];
+  commanded_[index] = true;
   const std::string& id = cart.id;
   if (auto refused = Refusal([&] { libsumo::Vehicle::setRoute(id, route); })) {
     ++refused_route_changes_;
@@ -533,6 +547,7 @@ CommandResult SumoFleet::Resume(const std::string& cart_id) {
     return Reject(fmt::format("cart '{}' parked at station '{}' has no route beyond it: dispatch it instead",
                               cart_id, cart.station));
   }
+  commanded_[index] = true;
   if (auto refused = Refusal([&] { libsumo::Vehicle::resume(cart.id); })) {
     return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused to resume: {}", cart_id, *refused)};
   }
