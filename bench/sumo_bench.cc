@@ -21,6 +21,7 @@
 #include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "co_sim/sumo_link_plant.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/steps.h"
 #include "model/demand.h"
@@ -33,13 +34,10 @@
 namespace bagflow::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using core::Clock;
+using core::SecondsSince;
 
 constexpr int kBareRepeats = 3;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string OutDir(const std::string& name) {
   const std::string dir = std::string(BAGFLOW_BINARY_DIR) + "/bench-out/" + name;

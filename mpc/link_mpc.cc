@@ -6,22 +6,15 @@
 
 #include <fmt/format.h>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/log.h"
 
 namespace bagflow::mpc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-std::string StatusName(const solvers::SolveResult& r) {
-  if (!r.ok()) return fmt::format("backend error: {}", r.raw_message);
-  return std::string(solvers::ToString(r.model_status));
-}
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using core::Clock;
+using core::SecondsSince;
 
 }  // namespace
 
@@ -116,7 +109,7 @@ std::string SolveLinkMpcStep(LinkMpcProblem& problem, const LinkMpcOptions& opti
       prediction->soft_terminal = soft;
       return "";
     }
-    failure = StatusName(result);
+    failure = solvers::StatusText(result);
     problem.ResetBasis();  // a basis from a failed solve is no good start
   }
   return failure;

@@ -6,22 +6,15 @@
 
 #include <fmt/format.h>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/log.h"
 
 namespace bagflow::mpc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-std::string StatusName(const solvers::SolveResult& r) {
-  if (!r.ok()) return fmt::format("backend error: {}", r.raw_message);
-  return std::string(solvers::ToString(r.model_status));
-}
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using core::Clock;
+using core::SecondsSince;
 
 }  // namespace
 
@@ -88,9 +81,9 @@ model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const 
     ++solves;
     if (!result.optimal()) {
       // Keep the last optimal iteration's plan; only a failed first solve is a failure.
-      if (i == 1) failure = StatusName(result);
+      if (i == 1) failure = solvers::StatusText(result);
       core::Log(core::LogLevel::kInfo, "step {}: LP solve {} ended {}", observation.step, i,
-                StatusName(result));
+                solvers::StatusText(result));
       problem_->ResetBasis();  // a basis from a failed solve is no good start
       break;
     }

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "solvers/nlp_backend.h"
@@ -16,18 +17,10 @@
 namespace bagflow::mpc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using core::Clock;
+using core::SecondsSince;
 using model::NodeStateKind;
 using network::LinkKind;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::string StatusName(const solvers::SolveResult& r) {
-  if (!r.ok()) return fmt::format("backend error: {}", r.raw_message);
-  return std::string(solvers::ToString(r.model_status));
-}
 
 // The fractional travel time of one link and its slope in the link's queue (carts).
 struct LinkDelay {
@@ -279,8 +272,8 @@ model::ControlPlan NodeNlpMpc::Plan(const model::Observation& observation, const
   prediction_.nlp_iterations = r.iterations;
   plan.info.iterations += r.iterations;
   if (!r.optimal()) {
-    core::Log(core::LogLevel::kInfo, "step {}: NLP ended {}; LP plan kept", observation.step, StatusName(r));
-    plan.info.status = fmt::format("nlp {}: lp plan", StatusName(r));
+    core::Log(core::LogLevel::kInfo, "step {}: NLP ended {}; LP plan kept", observation.step, solvers::StatusText(r));
+    plan.info.status = fmt::format("nlp {}: lp plan", solvers::StatusText(r));
     plan.info.fallback = true;
     return plan;
   }

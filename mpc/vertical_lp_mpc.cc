@@ -16,11 +16,6 @@ namespace {
 
 using solvers::kInfinity;
 
-std::string StatusName(const solvers::SolveResult& r) {
-  if (!r.ok()) return fmt::format("backend error: {}", r.raw_message);
-  return std::string(solvers::ToString(r.model_status));
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------------
@@ -268,7 +263,7 @@ model::ControlPlan VerticalLpMpc::Plan(const model::Observation& observation,
   model::ControlPlan plan;
   if (!result.optimal()) {
     backend_->ResetBasis();  // a basis from a failed solve is no good start
-    plan = Fallback(observation, StatusName(result));
+    plan = Fallback(observation, solvers::StatusText(result));
   } else {
     solution_ = Extract(result, previous_input);
     plan.first_step = observation.step;

@@ -68,6 +68,11 @@ std::string_view ToString(CallStatus status) {
   return "unknown call status";
 }
 
+std::string StatusText(const SolveResult& r) {
+  if (!r.ok()) return fmt::format("backend error: {}", r.raw_message);
+  return std::string(ToString(r.model_status));
+}
+
 std::string_view ToString(ModelStatus status) {
   switch (status) {
     case ModelStatus::kNotSolved:

@@ -70,6 +70,10 @@ struct SolveResult {
   bool optimal() const { return ok() && model_status == ModelStatus::kOptimal; }
 };
 
+/// The status for logs and controller.csv: the model status ("optimal", "infeasible", …), or "backend error:
+/// <message>" when the backend call itself failed.
+std::string StatusText(const SolveResult& result);
+
 enum class Sense { kMinimise, kMaximise };
 
 /// A sparse LP. The nonzero pattern of `constraints` (explicitly stored zeros included) is the pattern on
