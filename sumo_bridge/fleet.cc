@@ -170,10 +170,17 @@ StepEvents SumoFleet::Step() {
   session_->Step();
   StepEvents events;
   events.time_s = session_->time_s();
-  const auto known = Checked("Vehicle::getIDList", [] { return libsumo::Vehicle::getIDList(); });
+  // The fleet check. SUMO removes a vehicle only when it arrives (leaves the simulation) — teleports are off
+  // and collisions only warn — so while no vehicle has arrived since the last full check and the carts still
+  // pending insertion are as many as SUMO's pending vehicles, every cart is there; else the per-id check.
+  const int arrived = Checked("getArrivedNumber", [] { return libsumo::Simulation::getArrivedNumber(); });
   const auto pending =
       Checked("getPendingVehicles", [] { return libsumo::Simulation::getPendingVehicles(); });
-  CheckFleet(known, pending, events);
+  if (arrived > 0 || static_cast<int>(pending.size()) != sumo_pending_ || !full_check_done_) {
+    const auto known = Checked("Vehicle::getIDList", [] { return libsumo::Vehicle::getIDList(); });
+    CheckFleet(known, pending, events);
+    full_check_done_ = true;
+  }
   for (int i = 0; i < size(); ++i) {
     // A parked cart stays parked until a command (its stop lasts "until told"): no queries for it.
     if (lost_[i] || (carts_[i].place == CartPlace::kParked && !commanded_[i])) continue;

@@ -189,6 +189,7 @@ class SumoFleet {
   std::vector<bool> spawning_;        ///< not yet parked in its initial stack
   std::vector<bool> leaving_;         ///< left a parking area, not yet on a lane
   std::vector<bool> lost_;            ///< no longer known to SUMO
+  bool full_check_done_ = false;      ///< a per-id fleet check has run (the first step always does one)
   std::vector<bool> commanded_;       ///< a command since the cart last parked (parked carts are not queried)
   int known_to_sumo_ = 0;
   int sumo_pending_ = 0;
