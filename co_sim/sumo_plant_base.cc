@@ -60,7 +60,9 @@ SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::N
       session_(StartSession(exported_, options)),
       detector_(DetectorOptions(scenario)) {
   sumo_reroute_ = options.sumo_reroute;
-  fleet_ = std::make_unique<sumo_bridge::SumoFleet>(session_, scenario_, exported_);
+  sumo_bridge::FleetOptions fleet_options;
+  fleet_options.cache_routes = !options.sumo_reroute;  // the rerouting device changes SUMO's edge weights
+  fleet_ = std::make_unique<sumo_bridge::SumoFleet>(session_, scenario_, exported_, fleet_options);
   if (!fleet_->StepUntilSpawned(options.spawn_limit_s)) {
     throw core::RuntimeError(
         fmt::format("SUMO plant: the fleet of {} carts did not spawn within {} s of SUMO time",

@@ -395,7 +395,13 @@ std::vector<std::string> SumoFleet::WithTail(std::vector<std::string> route,
   const StationArea* area = AreaOf(park_target);
   BAGFLOW_ASSERT(area != nullptr, "park target '{}' has no parking area", park_target);
   if (route.back() == area->edge) return route;
-  const std::vector<std::string> tail = ShortestEdges(route.back(), area->edge, vtype_);
+  // SUMO's router with the network's static weights (no rerouting device) gives the same tail every time:
+  // asked once per (track, park target) — it was the largest single cost of SetNextTrack.
+  const auto key = std::make_pair(route.back(), area->edge);
+  auto cached = tails_.find(key);
+  if (cached == tails_.end() || !options_.cache_routes)
+    cached = tails_.insert_or_assign(key, ShortestEdges(route.back(), area->edge, vtype_)).first;
+  const std::vector<std::string>& tail = cached->second;
   if (tail.empty()) return {};
   route.insert(route.end(), tail.begin() + 1, tail.end());
   return route;

@@ -26,6 +26,9 @@ struct FleetOptions {
   /// A parking or hold stop lasts this long unless ended by a command (i.e. "until told").
   double stop_duration_s = 1e7;
   double halting_speed_mps = 0.1;  ///< a cart slower than this is halting (queued)
+  /// Route tails to a park target are asked of SUMO once per (track, target) and reused. Off when SUMO's
+  /// edge weights change during the run (its rerouting device: the sumo-reroute mode).
+  bool cache_routes = true;
 
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
@@ -189,6 +192,8 @@ class SumoFleet {
   std::vector<bool> spawning_;        ///< not yet parked in its initial stack
   std::vector<bool> leaving_;         ///< left a parking area, not yet on a lane
   std::vector<bool> lost_;            ///< no longer known to SUMO
+  /// (track, parking edge) → SUMO's shortest edges between them (FleetOptions::cache_routes).
+  mutable std::map<std::pair<std::string, std::string>, std::vector<std::string>> tails_;
   bool full_check_done_ = false;      ///< a per-id fleet check has run (the first step always does one)
   std::vector<bool> commanded_;       ///< a command since the cart last parked (parked carts are not queried)
   int known_to_sumo_ = 0;
