@@ -299,9 +299,14 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
     const int l = graph_.LinkIndex(cs.track);
     if (l >= 0) held_front_[l] = std::max(held_front_[l], cs.position_m);
   }
-  // Front carts first, so a held cart's permit is not taken by one behind it.
-  std::vector<int> order(carts_.size());
-  for (int c = 0; c < static_cast<int>(order.size()); ++c) order[c] = c;
+  // The carts that can decide (on a track, leaving or moving), front carts first, so a held cart's permit is
+  // not taken by one behind it.
+  std::vector<int> order;
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const Phase phase = carts_[c].phase;
+    if ((phase == Phase::kDeparting || phase == Phase::kMoving) && fleet_->carts()[c].place == CartPlace::kOnTrack)
+      order.push_back(c);
+  }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return fleet_->carts()[a].position_m > fleet_->carts()[b].position_m;
   });
