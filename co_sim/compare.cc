@@ -22,7 +22,8 @@ namespace {
 // The MPCs: node-view lp, ilp and nlp, the vertical-view vlp and the link-view mpc, tb-mpc, tb-mpc-opt.
 bool HasHorizon(const std::string& controller) {
   return controller == "lp" || controller == "ilp" || controller == "nlp" || controller == "vlp" ||
-         controller == "mpc" || controller == "tb-mpc" || controller == "tb-mpc-opt";
+         controller == "two-level" || controller == "mpc" || controller == "tb-mpc" ||
+         controller == "tb-mpc-opt";
 }
 bool HasIterations(const std::string& controller) { return controller == "ilp"; }
 
