@@ -130,9 +130,16 @@ void SumoNodePlant::FinishHandling(PlantStep* step) {
   }
   std::stable_sort(ready.begin(), ready.end(),
                    [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
-  for (int c : ready) {
-    if (DepartingFrom(carts_[c].station) < Servers(carts_[c].station) && Depart(c, step))
+  std::vector<int> departing(scenario_.stations.size(), 0);
+  if (!ready.empty()) {
+    for (int st = 0; st < static_cast<int>(departing.size()); ++st) departing[st] = DepartingFrom(st);
+  }
+  for (int c : ready) {  // counted once per SUMO step, not once per ready cart
+    const int st = carts_[c].station;
+    if (departing[st] < Servers(st) && Depart(c, step)) {
       carts_[c].phase = Phase::kDeparting;
+      ++departing[st];
+    }
   }
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     Cart& cart = carts_[c];

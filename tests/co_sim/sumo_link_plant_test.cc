@@ -14,6 +14,7 @@
 #include "model/link_plant.h"
 #include "mpc/link_heuristics.h"
 #include "network/scenario_loader.h"
+#include "tests/co_sim/loaded_scenario.h"
 #include "tests/co_sim/schema_check.h"
 #include "tests/common/test_util.h"
 
@@ -22,18 +23,11 @@ namespace {
 
 // ch4-robust cut to `seconds`.
 std::string Ch4Text(int seconds) {
-  return test::Replace(test::ReadFile(test::ScenarioPath("ch4-robust")), "duration_s: 1200",
-                       "duration_s: " + std::to_string(seconds));
+  return test::ScenarioTextWith("ch4-robust", "duration_s: 1200", "duration_s: " + std::to_string(seconds));
 }
 
-struct Ch4 {
-  explicit Ch4(const std::string& text)
-      : scenario(network::LoadScenarioFromString(text, test::ScenarioPath("ch4-robust"))),
-        graph(network::NetworkGraph::Build(scenario)),
-        model(model::LinkModel::Build(scenario, graph)) {}
-  network::Scenario scenario;
-  network::NetworkGraph graph;
-  model::LinkModel model;
+struct Ch4 : test::LoadedScenario<model::LinkModel> {
+  explicit Ch4(const std::string& text) : LoadedScenario("ch4-robust", text) {}
 };
 
 // Runs the static controller on the plant for `steps` steps, calling `check` after every step.

@@ -12,6 +12,7 @@
 #include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
 #include "network/scenario_loader.h"
+#include "tests/co_sim/loaded_scenario.h"
 #include "tests/co_sim/schema_check.h"
 #include "tests/common/test_util.h"
 
@@ -20,18 +21,11 @@ namespace {
 
 // ch2-integrated cut to `steps` steps.
 std::string Ch2Text(int steps) {
-  return test::Replace(test::ReadFile(test::ScenarioPath("ch2-integrated")), "sim_steps: 150",
-                       "sim_steps: " + std::to_string(steps));
+  return test::ScenarioTextWith("ch2-integrated", "sim_steps: 150", "sim_steps: " + std::to_string(steps));
 }
 
-struct Ch2 {
-  explicit Ch2(const std::string& text)
-      : scenario(network::LoadScenarioFromString(text, test::ScenarioPath("ch2-integrated"))),
-        graph(network::NetworkGraph::Build(scenario)),
-        model(model::NodeModel::Build(scenario, graph)) {}
-  network::Scenario scenario;
-  network::NetworkGraph graph;
-  model::NodeModel model;
+struct Ch2 : test::LoadedScenario<model::NodeModel> {
+  explicit Ch2(const std::string& text) : LoadedScenario("ch2-integrated", text) {}
 };
 
 // Runs `controller` on the plant for `steps` steps, calling `check` after every step.

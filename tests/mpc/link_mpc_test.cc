@@ -9,32 +9,13 @@
 #include "model/link_plant.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
+#include "tests/common/tiny_link.h"
 
 namespace bagflow::mpc {
 namespace {
 
-// Origin link o (2 steps) → network link n (3 steps, 5 carts) → destination link d (2 steps) → CDS c → source
-// link s. Δt = 1 s at 1 m/s. 10 bags wait on o and 10 empties on s; the window is open from t = 0.
-constexpr const char* kTinyLink = R"(
-name: tiny-link
-view: link
-time: {dt_s: 1, duration_s: 40}
-carts: {fleet: 10, initial: {LS: 10}, max_speed_mps: 1}
-junctions: [{id: A}, {id: B}, {id: C}, {id: D}, {id: E}]
-tracks:
-  - {id: o, from: A, to: B, length_m: 2, capacity_carts: 20, successors: [n]}
-  - {id: n, from: B, to: C, length_m: 3, capacity_carts: 5, successors: [d]}
-  - {id: d, from: C, to: D, length_m: 2, capacity_carts: 20, successors: [c]}
-  - {id: c, from: D, to: E, length_m: 2, capacity_carts: 20, successors: [s]}
-  - {id: s, from: E, to: B, length_m: 2, capacity_carts: 20, successors: []}
-stations:
-  - {id: LS, kind: loading, origin_link: o, source_link: s, capacity_carts: 20}
-  - {id: US, kind: unloading, link: d, capacity_carts: 20, window_s: [0, 100]}
-  - {id: CDS, kind: depot, link: c, capacity_carts: 50}
-demand:
-  initial_bags: [{from: LS, to: US, bags: 10}]
-controller: {u_max_carts_per_s: 4}
-)";
+// The shared tiny network (tests/common/tiny_link.h) cut to 40 s.
+const std::string kTinyLink = test::Replace(test::kTinyLink, "duration_s: 100", "duration_s: 40");
 
 struct Built {
   explicit Built(network::Scenario s)
