@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/process.h"
 #include "core/steps.h"
+#include "sumo_bridge/sumo_files.h"
 #include "sumo_bridge/xml.h"
 
 #ifndef BAGFLOW_NETCONVERT_PATH
@@ -443,49 +444,8 @@ std::string RoutesXml(const Scenario& scenario, const ExportOptions& options) {
       s.sigma, s.tau_s, XmlEscape(s.car_following), 0.8 * options.lane_width_m);
 }
 
-std::string ConfigXml(const Scenario& scenario, const std::string& name) {
-  return fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<configuration>\n"
-      "    <input>\n"
-      "        <net-file value=\"{0}.net.xml\"/>\n"
-      "        <route-files value=\"{0}.rou.xml\"/>\n"
-      "        <additional-files value=\"{0}.add.xml\"/>\n"
-      "    </input>\n"
-      "    <time>\n"
-      "        <step-length value=\"{1}\"/>\n"
-      "    </time>\n"
-      "    <processing>\n"
-      "        <time-to-teleport value=\"-1\"/>\n"
-      "        <collision.action value=\"warn\"/>\n"
-      "    </processing>\n"
-      "</configuration>\n",
-      XmlEscape(name), scenario.sumo.step_s);
-}
-
 // ---------------------------------------------------------------------------------------------------------
 // netconvert
-
-void RunNetconvert(const ExportOptions& options, const ExportResult& result) {
-  core::ProcessOptions process;
-  process.argv = {options.netconvert_path.empty() ? BAGFLOW_NETCONVERT_PATH : options.netconvert_path,
-                  "--node-files", result.nodes_path, "--edge-files", result.edges_path, "--connection-files",
-                  result.connections_path, "--output-file", result.net_path, "--no-internal-links",
-                  options.internal_links ? "false" : "true", "--offset.disable-normalization",
-                  "true",  // keep the scenario's coordinates
-                  "--default.spreadtype", "right",
-                  // Small junctions: the internal lanes add distance the flow model does not have.
-                  "--default.junctions.radius", "0.1", "--junctions.small-radius", "0.1",
-                  "--junctions.limit-turn-speed", "-1",  // no curvature speed limit in small junctions
-                  "--xml-validation", "never"};
-  process.environment = {{"SUMO_HOME", options.sumo_home}};
-  process.output_path = result.netconvert_log_path;
-  const core::ProcessResult ran = core::RunProcess(process);
-  if (!ran.ok()) {
-    throw core::RuntimeError(fmt::format("netconvert failed with exit code {} (log '{}'):\n{}", ran.exit_code,
-                                         result.netconvert_log_path,
-                                         core::FileTail(result.netconvert_log_path)));
-  }
-}
 
 template <typename T>
 std::string Difference(const std::set<T>& a, const std::set<T>& b, auto format) {
@@ -625,12 +585,15 @@ ExportResult ExportSumo(const Scenario& scenario, const network::NetworkGraph& g
   WriteFile(result.nodes_path, NodesXml(plan, options), result);
   WriteFile(result.edges_path, EdgesXml(plan, options), result);
   WriteFile(result.connections_path, ConnectionsXml(plan), result);
-  RunNetconvert(options, result);
+  internal::RunNetconvert({result.nodes_path, result.edges_path, result.connections_path, result.net_path,
+                           result.netconvert_log_path, options.internal_links, options.netconvert_path,
+                           options.sumo_home},
+                          "");
   result.files_written.push_back(result.net_path);
   CheckNet(result);
   WriteFile(result.additional_path, AdditionalXml(scenario, plan), result);
   WriteFile(result.routes_path, RoutesXml(scenario, options), result);
-  WriteFile(result.config_path, ConfigXml(scenario, name), result);
+  WriteFile(result.config_path, internal::SumoConfigXml(name, name + ".rou.xml", scenario.sumo.step_s), result);
   return result;
 }
 

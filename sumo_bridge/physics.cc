@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/process.h"
 #include "sumo_bridge/sumo_session.h"
+#include "sumo_bridge/sumo_files.h"
 #include "sumo_bridge/xml.h"
 
 #ifndef BAGFLOW_NETCONVERT_PATH
@@ -160,63 +161,6 @@ std::string AdditionalXml(const Experiment& e) {
   return xml + "</additional>\n";
 }
 
-// The export's route file comes first: it defines the cart's vType "dcv".
-std::string ConfigXml(const network::Scenario& s, const std::string& vtype_routes_path) {
-  return fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<configuration>\n"
-      "    <input>\n"
-      "        <net-file value=\"{0}.net.xml\"/>\n"
-      "        <route-files value=\"{2},{0}.rou.xml\"/>\n"
-      "        <additional-files value=\"{0}.add.xml\"/>\n"
-      "    </input>\n"
-      "    <time>\n"
-      "        <step-length value=\"{1}\"/>\n"
-      "    </time>\n"
-      "    <processing>\n"
-      "        <time-to-teleport value=\"-1\"/>\n"
-      "        <collision.action value=\"warn\"/>\n"
-      "    </processing>\n"
-      "</configuration>\n",
-      kName, s.sumo.step_s, internal::XmlEscape(std::filesystem::absolute(vtype_routes_path).string()));
-}
-
-// netconvert with the export's options (sumo_bridge/export.cc, RunNetconvert), so the one junction of each
-// chain is built as the export builds its junctions.
-void RunNetconvert(const std::string& base, const PhysicsOptions& o) {
-  core::ProcessOptions process;
-  process.argv = {o.netconvert_path.empty() ? BAGFLOW_NETCONVERT_PATH : o.netconvert_path,
-                  "--node-files",
-                  base + ".nod.xml",
-                  "--edge-files",
-                  base + ".edg.xml",
-                  "--connection-files",
-                  base + ".con.xml",
-                  "--output-file",
-                  base + ".net.xml",
-                  "--no-internal-links",
-                  "false",
-                  "--offset.disable-normalization",
-                  "true",
-                  "--default.spreadtype",
-                  "right",
-                  "--default.junctions.radius",
-                  "0.1",
-                  "--junctions.small-radius",
-                  "0.1",
-                  "--junctions.limit-turn-speed",
-                  "-1",
-                  "--xml-validation",
-                  "never"};
-  process.environment = {{"SUMO_HOME", o.sumo_home}};
-  process.output_path = base + ".netconvert.log";
-  const core::ProcessResult ran = core::RunProcess(process);
-  if (!ran.ok()) {
-    throw core::RuntimeError(fmt::format("physics: netconvert failed with exit code {} (log '{}'):\n{}",
-                                         ran.exit_code, process.output_path,
-                                         core::FileTail(process.output_path)));
-  }
-}
-
 // libsumo calls of the measurement; any libsumo exception is a runtime failure here.
 template <typename F>
 auto Sumo(const char* what, F&& call) {
@@ -345,10 +289,17 @@ std::vector<LaneFlow> MeasureLaneFlows(const network::Scenario& scenario, const 
   Write(base + ".nod.xml", NodesXml(e));
   Write(base + ".edg.xml", EdgesXml(e, options));
   Write(base + ".con.xml", ConnectionsXml(e));
-  RunNetconvert(base, options);
+  internal::RunNetconvert({base + ".nod.xml", base + ".edg.xml", base + ".con.xml", base + ".net.xml",
+                           base + ".netconvert.log", /*internal_links=*/true, options.netconvert_path,
+                           options.sumo_home},
+                          "physics: ");
   Write(base + ".rou.xml", RoutesXml(e));
   Write(base + ".add.xml", AdditionalXml(e));
-  Write(base + ".sumocfg", ConfigXml(scenario, exported.routes_path));
+  // The export's route file comes first: it defines the cart's vType "dcv".
+  Write(base + ".sumocfg",
+        internal::SumoConfigXml(
+            kName, std::filesystem::absolute(exported.routes_path).string() + "," + kName + ".rou.xml",
+            scenario.sumo.step_s));
   const Crossings x = Run(e, base + ".sumocfg", options);
 
   std::vector<LaneFlow> flows;
