@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -144,6 +145,8 @@ int SumoLinkPlant::RealiseGated(int input, int count) {
     }
     cart.phase = unload ? Phase::kInHandling : Phase::kOutHandling;
     cart.ready_s = ReserveServer(station, /*out=*/!unload);
+    next_ready_s_ = std::min(next_ready_s_, cart.ready_s);
+    handling_.insert(std::lower_bound(handling_.begin(), handling_.end(), c), c);
     cart.dest = unload || dispatch ? -1 : in.destination;
     cart.link = in.to_link;
     cart.entry_input = input;
@@ -156,7 +159,7 @@ int SumoLinkPlant::RealiseGated(int input, int count) {
 void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step) {
   const double now = Now();
   for (const sumo_bridge::ParkingEvent& e : events.parked) {
-    const int c = fleet_->CartIndex(e.cart);
+    const int c = e.index;
     const int st = scenario_.StationIndex(e.station);
     if (c < 0 || st < 0) continue;
     Cart& cart = carts_[c];
@@ -170,11 +173,11 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
   }
   const auto& inputs = model_.inputs();
   for (const sumo_bridge::TrackEvent& e : events.entered) {
-    const int c = fleet_->CartIndex(e.cart);
+    const int c = e.index;
     if (c < 0) continue;
     Cart& cart = carts_[c];
     CountEntry(e, cart.bag >= 0, step);
-    const int link = graph_.LinkIndex(e.track);
+    const int link = TrackLink(c);
     if (e.parking || link < 0 || link == cart.link) continue;
     // Onto the next link: the route input from the cart's link (realised where the successor was chosen).
     int input = -1;
@@ -199,8 +202,9 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
 // departure and the carts for the other waited in their handling indefinitely.
 void SumoLinkPlant::FinishHandling(PlantStep* step) {
   const double now = Now();
+  if (next_ready_s_ > now + kEps) return;  // no handling ends yet
   std::vector<int> ready;
-  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+  for (int c : handling_) {
     Cart& cart = carts_[c];
     if (cart.ready_s > now + kEps || cart.station < 0 || outage_[cart.station]) continue;
     if (cart.phase == Phase::kInHandling) {  // unloaded: the bag is delivered, the empty leaves for the CDS
@@ -215,9 +219,17 @@ void SumoLinkPlant::FinishHandling(PlantStep* step) {
   }
   std::stable_sort(ready.begin(), ready.end(),
                    [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
-  if (ready.empty()) return;
-  std::vector<int> departing(scenario_.stations.size());
-  for (int st = 0; st < static_cast<int>(departing.size()); ++st) departing[st] = DepartingFrom(st);
+  if (!ready.empty()) DepartReady(ready);
+  handling_.erase(std::remove_if(handling_.begin(), handling_.end(),
+                                 [&](int c) { return carts_[c].phase == Phase::kDeparting; }),
+                  handling_.end());
+  next_ready_s_ = std::numeric_limits<double>::infinity();
+  for (int c : handling_) next_ready_s_ = std::min(next_ready_s_, carts_[c].ready_s);
+}
+
+// The handled carts `ready` to leave, in order, `servers` of a station at a time.
+void SumoLinkPlant::DepartReady(const std::vector<int>& ready) {
+  std::vector<int> departing = DepartingByStation();
   for (int c : ready) {
     Cart& cart = carts_[c];
     if (departing[cart.station] < std::max(1, scenario_.stations[cart.station].servers) && Depart(c)) {
@@ -227,13 +239,13 @@ void SumoLinkPlant::FinishHandling(PlantStep* step) {
   }
 }
 
-// Carts of `station` that left its parking area and are not yet off its link.
-int SumoLinkPlant::DepartingFrom(int station) const {
-  int n = 0;
+// Per station: its carts that left its parking area and are not yet off its link.
+std::vector<int> SumoLinkPlant::DepartingByStation() const {
+  std::vector<int> n(scenario_.stations.size(), 0);
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    if (carts_[c].phase != Phase::kDeparting || carts_[c].station != station) continue;
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
-    if (cs.place != CartPlace::kOnTrack || graph_.LinkIndex(cs.track) == parking_link_[station]) ++n;
+    const int station = carts_[c].station;
+    if (carts_[c].phase != Phase::kDeparting || station < 0) continue;
+    if (fleet_->carts()[c].place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station]) ++n[station];
   }
   return n;
 }
@@ -293,29 +305,28 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
   const double dt = dt_s();
   const double decel = scenario_.carts.decel_mps2;
   held_front_.assign(graph_.links().size(), -1.0);  // per link: the position of its held cart, or -1
-  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
-    if (!carts_[c].held || cs.place != CartPlace::kOnTrack) continue;
-    const int l = graph_.LinkIndex(cs.track);
-    if (l >= 0) held_front_[l] = std::max(held_front_[l], cs.position_m);
-  }
   // The carts that can decide (on a track, leaving or moving), front carts first, so a held cart's permit is
   // not taken by one behind it.
   std::vector<int> order;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    if (cs.place != CartPlace::kOnTrack) continue;
+    if (carts_[c].held && TrackLink(c) >= 0)
+      held_front_[TrackLink(c)] = std::max(held_front_[TrackLink(c)], cs.position_m);
     const Phase phase = carts_[c].phase;
-    if ((phase == Phase::kDeparting || phase == Phase::kMoving) && fleet_->carts()[c].place == CartPlace::kOnTrack)
-      order.push_back(c);
+    if (phase == Phase::kDeparting || phase == Phase::kMoving) order.push_back(c);
   }
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return fleet_->carts()[a].position_m > fleet_->carts()[b].position_m;
+  // By position, front first; ties by cart index (a stable sort, without its buffer).
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const double pa = fleet_->carts()[a].position_m, pb = fleet_->carts()[b].position_m;
+    return pa > pb || (pa == pb && a < b);
   });
   for (int c : order) {
     Cart& cart = carts_[c];
     if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
     const sumo_bridge::CartState& cs = fleet_->carts()[c];
     if (cs.place != CartPlace::kOnTrack) continue;
-    const int link = graph_.LinkIndex(cs.track);
+    const int link = TrackLink(c);
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != parking_link_[cart.station]) cart.phase = Phase::kMoving;
     if (sumo_reroute_) continue;  // SUMO routes the carts; they pass the EBS link without storing

@@ -13,6 +13,7 @@
 /// shares at every diverge by smooth weighted round robin. Flows along a link with one successor are
 /// SUMO's own.
 
+#include <limits>
 #include <vector>
 
 #include "co_sim/sumo_plant.h"
@@ -63,7 +64,8 @@ class SumoLinkPlant : public SumoPlantBase {
   void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
   void FinishHandling(PlantStep* step);
   bool Depart(int cart);
-  int DepartingFrom(int station) const;
+  std::vector<int> DepartingByStation() const;
+  void DepartReady(const std::vector<int>& ready);
   void RouteDecisions(PlantStep* step);
   int ChooseSuccessor(int link, int dest, PlantStep* step);
   void IssuePermits(const Eigen::VectorXd& inputs);
@@ -86,6 +88,9 @@ class SumoLinkPlant : public SumoPlantBase {
   std::vector<std::vector<int>> pair_index_;  ///< [link][destination + 1] → pair with routes, or -1
   std::vector<double> permits_;        ///< per pair: carts that may leave this step; -1 = no limit
   std::vector<double> permit_credit_;  ///< per pair: the permits' deficit counter
+  /// The earliest end of a handling under way (+inf: none); FinishHandling has nothing to do before it.
+  double next_ready_s_ = std::numeric_limits<double>::infinity();
+  std::vector<int> handling_;  ///< the carts in in- or out-handling, by index
   std::vector<double> held_front_;     ///< per link: position of its held cart this SUMO step, or -1
   bool hold_on_links_ = true;
   int ebs_station_ = -1;

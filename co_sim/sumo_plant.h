@@ -39,6 +39,9 @@ struct SumoPlantOptions {
   /// Link view: realise the plan's holds on links — where it sends less than a link has, carts leave only
   /// as planned and wait at the link's end (docs/sumo-plant.md). False: only stations and diverge shares.
   bool hold_on_links = true;
+  /// Tests: the fleet checks every SUMO step that what it keeps without asking SUMO is SUMO's state
+  /// (sumo_bridge::FleetOptions::verify_cached_state; SumoFleet::verify_mismatches()).
+  bool verify_fleet_state = false;
 };
 
 /// One bag's life (bags.csv). Times are model times (s since t = 0); nullopt = did not happen.
@@ -112,6 +115,9 @@ class SumoPlantBase : public Plant {
   double ReserveServer(int station, bool out);
   /// One SUMO step: the fleet, the traversal records, the gridlock detector; marks the carts that moved.
   sumo_bridge::StepEvents StepFleet(std::vector<bool>* moved);
+  /// The graph link of the track cart `c` is on (or, between tracks, came from); -1 when parked or pending.
+  /// Kept from the fleet's events: LinkIndex(fleet carts()[c].track) without the look-up.
+  int TrackLink(int c) const { return track_link_[c]; }
   /// The view's decisions at the start of a model step (dispatches, gates) and its work after each SUMO step.
   virtual void Decide(const Eigen::VectorXd& inputs, PlantStep* step) = 0;
   virtual void SubStep(PlantStep* step, std::vector<bool>* moved) = 0;
@@ -151,6 +157,7 @@ class SumoPlantBase : public Plant {
   std::vector<double> capacity_factor_;                                ///< per link
   std::vector<double> edge_length_;                                    ///< per link (0: not exported)
   std::vector<int> track_entries_;                                     ///< per scenario track
+  std::vector<int> track_link_;                                        ///< per cart (TrackLink)
   double delivered_ = 0.0;
   int command_refusals_ = 0;
   mutable int unmapped_ = 0;

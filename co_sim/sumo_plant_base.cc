@@ -62,6 +62,7 @@ SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::N
   sumo_reroute_ = options.sumo_reroute;
   sumo_bridge::FleetOptions fleet_options;
   fleet_options.cache_routes = !options.sumo_reroute;  // the rerouting device changes SUMO's edge weights
+  fleet_options.verify_cached_state = options.verify_fleet_state;
   fleet_ = std::make_unique<sumo_bridge::SumoFleet>(session_, scenario_, exported_, fleet_options);
   if (!fleet_->StepUntilSpawned(options.spawn_limit_s)) {
     throw core::RuntimeError(
@@ -172,6 +173,9 @@ double SumoPlantBase::ReserveServer(int station, bool out) {
 
 sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
   sumo_bridge::StepEvents events = fleet_->Step();
+  track_link_.resize(fleet_->size(), -1);
+  for (const sumo_bridge::TrackEvent& e : events.entered) track_link_[e.index] = graph_.LinkIndex(e.track);
+  for (const sumo_bridge::ParkingEvent& e : events.parked) track_link_[e.index] = -1;
   traversals_.Update(events, *fleet_);
   gridlock_ = detector_.Update(*fleet_);
   for (int c = 0; c < fleet_->size(); ++c) {

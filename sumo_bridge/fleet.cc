@@ -1,6 +1,7 @@
 #include "sumo_bridge/fleet.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <set>
 
@@ -16,6 +17,8 @@ namespace {
 // libsumo's stop-state bits (TraCI "stop state" variable).
 constexpr int kStopStopped = 0x01;
 constexpr int kStopParking = 0x02;
+// The largest difference allowed between a speed derived from the distance moved in a step and SUMO's.
+constexpr double kSpeedRounding = 1e-9;
 
 // Runs a libsumo call that must work (a state query on a cart SUMO knows): any libsumo exception is a
 // core::RuntimeError.
@@ -47,9 +50,6 @@ std::string Joined(const std::vector<std::string>& items) {
   return items.empty() ? "none" : fmt::format("{}", fmt::join(items, ", "));
 }
 
-double LaneLength(const std::string& edge) {
-  return Checked("lane length of '" + edge + "'", [&] { return libsumo::Lane::getLength(edge + "_0"); });
-}
 
 // SUMO's shortest path (travel time, its own router) from `from` to `to`, both included; empty when none.
 std::vector<std::string> ShortestEdges(const std::string& from, const std::string& to,
@@ -58,6 +58,15 @@ std::vector<std::string> ShortestEdges(const std::string& from, const std::strin
   const auto refused = Refusal([&] { edges = libsumo::Simulation::findRoute(from, to, vtype).edges; });
   if (refused) return {};
   return edges;
+}
+
+// libsumo's stop state of a cart; -1 while SUMO has not inserted it.
+int StopStateOf(const std::string& id) {
+  try {
+    return libsumo::Vehicle::getStopState(id);
+  } catch (const libsumo::TraCIException&) {
+    return -1;
+  }
 }
 
 // Removes every stop the cart still has (a hold it may be standing at included: it then drives on).
@@ -163,6 +172,17 @@ SumoFleet::SumoFleet(SumoSession& session, const network::Scenario& scenario, co
   leaving_.assign(carts_.size(), false);
   lost_.assign(carts_.size(), false);
   commanded_.assign(carts_.size(), false);
+  requery_.assign(carts_.size(), false);
+  stop_state_.assign(carts_.size(), -1);
+  park_stop_.assign(carts_.size(), -1);
+  long_track_.assign(carts_.size(), false);
+  // SUMO never moves a cart faster than its vType's maximum speed.
+  step_s_ = session.step_length_s();
+  max_step_m_ =
+      step_s_ * Checked("vType max speed", [&] { return libsumo::VehicleType::getMaxSpeed(vtype_); });
+  euler_ = Checked("step method", [] { return libsumo::Simulation::getOption("step-method.ballistic"); }) ==
+           "false";
+  hold_stop_.assign(carts_.size(), false);
   sumo_pending_ = size();
 }
 
@@ -181,18 +201,42 @@ StepEvents SumoFleet::Step() {
     CheckFleet(known, pending, events);
     full_check_done_ = true;
   }
+  MarkStopEvents();
   for (int i = 0; i < size(); ++i) {
     // A parked cart stays parked until a command (its stop lasts "until told"): no queries for it.
     if (lost_[i] || (carts_[i].place == CartPlace::kParked && !commanded_[i])) continue;
     UpdateCart(i, events);
     if (carts_[i].place == CartPlace::kParked) commanded_[i] = false;
   }
+  if (options_.verify_cached_state) {
+    for (int i = 0; i < size(); ++i) VerifyCart(i);
+  }
   events.collisions = Checked("collisions", [] { return libsumo::Simulation::getCollidingVehiclesNumber(); });
   events.teleports = Checked("teleports", [] { return libsumo::Simulation::getStartingTeleportNumber(); });
   collisions_ += events.collisions;
   teleports_ += events.teleports;
-  if (!Counts().Consistent()) ++fleet_violations_;
+  // Counts().Consistent(): every cart has one place of ours, so what remains to check is SUMO's count.
+  if (known_to_sumo_ + sumo_pending_ != size()) ++fleet_violations_;
   return events;
+}
+
+// A cart's stop state changes only when it reaches or ends a stop (SUMO lists those carts every step) or by
+// our commands (which mark the cart themselves): only those carts are asked for it again.
+void SumoFleet::MarkStopEvents() {
+  const auto mark = [this](const std::vector<std::string>& ids) {
+    for (const std::string& id : ids) {
+      const int index = CartIndex(id);
+      if (index >= 0) requery_[index] = true;
+    }
+  };
+  if (Checked("stop events", [] { return libsumo::Simulation::getStopStartingVehiclesNumber(); }) > 0)
+    mark(libsumo::Simulation::getStopStartingVehiclesIDList());
+  if (Checked("stop events", [] { return libsumo::Simulation::getStopEndingVehiclesNumber(); }) > 0)
+    mark(libsumo::Simulation::getStopEndingVehiclesIDList());
+  if (Checked("parking events", [] { return libsumo::Simulation::getParkingStartingVehiclesNumber(); }) > 0)
+    mark(libsumo::Simulation::getParkingStartingVehiclesIDList());
+  if (Checked("parking events", [] { return libsumo::Simulation::getParkingEndingVehiclesNumber(); }) > 0)
+    mark(libsumo::Simulation::getParkingEndingVehiclesIDList());
 }
 
 // Which carts SUMO has and which it has yet to insert; a cart in neither is lost (it must never happen: every
@@ -236,25 +280,29 @@ void SumoFleet::CheckFleet(const std::vector<std::string>& known, const std::vec
 
 void SumoFleet::UpdateCart(int index, StepEvents& events) {
   CartState& cart = carts_[index];
-  const CartState before = cart;
   const std::string& id = cart.id;
-  const int stop_state = [&] {
-    try {
-      return libsumo::Vehicle::getStopState(id);
-    } catch (const libsumo::TraCIException&) {
-      return -1;  // not inserted yet
-    }
-  }();
+  const bool asked = requery_[index] || stop_state_[index] < 0;
+  if (asked) {
+    stop_state_[index] = StopStateOf(id);
+    requery_[index] = false;
+  }
+  const int stop_state = stop_state_[index];
   if (stop_state < 0) return;  // pending in SUMO's insertion queue
+  const CartPlace was = cart.place;
+  const bool was_holding = cart.holding;
+  std::string left_track;    // the track the cart left this step
+  std::string left_station;  // the station whose parking area it left this step
+  bool entered = false;      // onto a track this step
   const bool parked = (stop_state & kStopParking) != 0 && (stop_state & kStopStopped) != 0;
   if (parked) {
-    if (before.place != CartPlace::kParked) {
+    if (was != CartPlace::kParked) {
       const auto stops = Checked("getStops", [&] { return libsumo::Vehicle::getStops(id, 1); });
       const auto area = std::find_if(areas_.begin(), areas_.end(), [&](const StationArea& a) {
         return !stops.empty() && a.parking_area == stops.front().stoppingPlaceID;
       });
       cart.station = area == areas_.end() ? "" : area->station;
     }
+    if (was == CartPlace::kOnTrack) left_track = std::move(cart.track);
     cart.place = CartPlace::kParked;
     cart.track.clear();
     cart.speed_mps = 0.0;
@@ -263,9 +311,30 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
   } else if (spawning_[index]) {
     return;  // inserted at its stop, parks next step
   } else {
+    // Standing at its hold since an earlier step, with no stop event or command since: it has not moved.
+    if (!asked && cart.holding && cart.speed_mps == 0.0) return;
+    // On a long track (over twice what a cart covers in a step) a cart that has not moved back is still on it:
+    // on the next lane it would be at most one step's travel from its start, behind where it was.
+    if (!asked && was == CartPlace::kOnTrack && long_track_[index]) {
+      const double position =
+          Checked("getLanePosition", [&] { return libsumo::Vehicle::getLanePosition(id); });
+      if (position >= cart.position_m) {
+        // SUMO's Euler update moves a cart by speed × step: its speed is the distance over the step (to
+        // rounding, ~1e-13 m/s), without asking.
+        cart.speed_mps = euler_ ? (position - cart.position_m) / step_s_
+                                : Checked("getSpeed", [&] { return libsumo::Vehicle::getSpeed(id); });
+        cart.position_m = position;
+        cart.holding = (stop_state & kStopStopped) != 0;
+        if (cart.holding && !was_holding) events.held.push_back({id, cart.track, events.time_s, false, index});
+        return;
+      }
+    }
     const std::string road = Checked("getRoadID", [&] { return libsumo::Vehicle::getRoadID(id); });
     const bool on_lane = !road.empty() && road.front() != ':';
+    if (was == CartPlace::kOnTrack && (!on_lane || road != cart.track)) left_track = cart.track;
+    entered = on_lane && (was != CartPlace::kOnTrack || road != cart.track);
     cart.place = on_lane ? CartPlace::kOnTrack : CartPlace::kBetween;
+    if (entered) long_track_[index] = TrackLength(road) > 2.0 * max_step_m_;
     if (on_lane) cart.track = road;
     if (!road.empty()) {
       cart.speed_mps = Checked("getSpeed", [&] { return libsumo::Vehicle::getSpeed(id); });
@@ -276,30 +345,55 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
       cart.position_m = 0.0;
     }
     cart.holding = on_lane && (stop_state & kStopStopped) != 0;
+    if (was == CartPlace::kParked) left_station = std::move(cart.station);
     cart.station.clear();
   }
 
   const double t = events.time_s;
-  if (before.place == CartPlace::kPending && cart.place == CartPlace::kParked) {
+  if (was == CartPlace::kPending && cart.place == CartPlace::kParked) {
     spawning_[index] = false;
-    events.spawned.push_back({id, cart.station, t});
+    events.spawned.push_back({id, cart.station, t, index});
     return;
   }
-  if (before.place != CartPlace::kParked && cart.place == CartPlace::kParked) {
-    events.parked.push_back({id, cart.station, t});
+  if (was != CartPlace::kParked && cart.place == CartPlace::kParked) {
+    events.parked.push_back({id, cart.station, t, index});
   }
-  if (before.place == CartPlace::kParked && cart.place != CartPlace::kParked) {
-    events.unparked.push_back({id, before.station, t});
+  if (was == CartPlace::kParked && cart.place != CartPlace::kParked) {
+    events.unparked.push_back({id, std::move(left_station), t, index});
     leaving_[index] = true;
   }
-  const std::string was_on = before.place == CartPlace::kOnTrack ? before.track : "";
-  const std::string now_on = cart.place == CartPlace::kOnTrack ? cart.track : "";
-  if (was_on != now_on) {
-    if (!was_on.empty()) events.left.push_back({id, was_on, t, cart.place == CartPlace::kParked});
-    if (!now_on.empty()) {
-      events.entered.push_back({id, now_on, t, static_cast<bool>(leaving_[index])});
-      leaving_[index] = false;
-    }
+  if (!left_track.empty()) events.left.push_back({id, std::move(left_track), t, cart.place == CartPlace::kParked, index});
+  if (entered) {
+    events.entered.push_back({id, cart.track, t, static_cast<bool>(leaving_[index]), index});
+    leaving_[index] = false;
+  }
+  if (cart.holding && !was_holding) events.held.push_back({id, cart.track, t, false, index});
+}
+
+// FleetOptions::verify_cached_state: what Step kept of a cart without asking SUMO is what SUMO says.
+void SumoFleet::VerifyCart(int index) {
+  const CartState& cart = carts_[index];
+  if (lost_[index] || stop_state_[index] < 0 || spawning_[index]) return;
+  const std::string& id = cart.id;
+  std::vector<std::string> wrong;
+  const int stop_state = StopStateOf(id);
+  if (stop_state != stop_state_[index]) wrong.push_back(fmt::format("stop state {} (kept {})", stop_state,
+                                                                    stop_state_[index]));
+  if (cart.place == CartPlace::kOnTrack) {
+    const std::string road = libsumo::Vehicle::getRoadID(id);
+    const double speed = libsumo::Vehicle::getSpeed(id);
+    const double position = libsumo::Vehicle::getLanePosition(id);
+    if (road != cart.track) wrong.push_back(fmt::format("track '{}' (kept '{}')", road, cart.track));
+    // A speed kept from the distance moved differs from SUMO's by rounding only.
+    if (std::abs(speed - cart.speed_mps) > kSpeedRounding)
+      wrong.push_back(fmt::format("speed {} (kept {})", speed, cart.speed_mps));
+    if (position != cart.position_m)
+      wrong.push_back(fmt::format("position {} (kept {})", position, cart.position_m));
+  }
+  if (wrong.empty()) return;
+  if (++verify_mismatches_ <= 10) {
+    core::Log(core::LogLevel::kWarning, "t = {} s: cart '{}' ({}): SUMO has {}", time_s(), id,
+              ToString(cart.place), Joined(wrong));
   }
 }
 
@@ -334,6 +428,22 @@ FleetCounts SumoFleet::Counts() const {
 
 // ---------------------------------------------------------------------------------------------------------
 // Commands
+
+double SumoFleet::TrackLength(const std::string& track) const {
+  auto it = track_length_.find(track);
+  if (it == track_length_.end()) {
+    const double length =
+        Checked("lane length of '" + track + "'", [&] { return libsumo::Lane::getLength(track + "_0"); });
+    it = track_length_.emplace(track, length).first;
+  }
+  return it->second;
+}
+
+// A command may change the cart's stops: it is asked about them again at the next step, parked or not.
+void SumoFleet::MarkCommanded(int index) {
+  commanded_[index] = true;
+  requery_[index] = true;
+}
 
 int SumoFleet::CartIndex(const std::string& id) const {
   const auto it = index_.find(id);
@@ -411,7 +521,7 @@ std::vector<std::string> SumoFleet::WithTail(std::vector<std::string> route,
 // ends in: the park target's parking area, or a hold at the end of the last track.
 CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& route, bool resume_first) {
   CartState& cart = carts_[index];
-  commanded_[index] = true;
+  MarkCommanded(index);
   const std::string& id = cart.id;
   if (auto refused = Refusal([&] { libsumo::Vehicle::setRoute(id, route); })) {
     ++refused_route_changes_;
@@ -423,14 +533,23 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
       return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused to resume: {}", id, *refused)};
     }
   }
-  ClearStops(id);
   const StationArea* area = cart.park_target.empty() ? nullptr : AreaOf(cart.park_target);
+  const int area_index = area == nullptr ? -1 : static_cast<int>(area - areas_.data());
+  // The cart's one stop is already its park target's parking area, on the new route too (it ends there):
+  // SUMO keeps it across the route change.
+  if (!resume_first && area_index >= 0 && park_stop_[index] == area_index && !hold_stop_[index]) {
+    cart.holding = false;
+    return {};
+  }
+  ClearStops(id);
+  hold_stop_[index] = false;
+  park_stop_[index] = -1;
   const auto refused = Refusal([&] {
     if (area != nullptr) {
       libsumo::Vehicle::setStop(id, area->parking_area, 1.0, 0, options_.stop_duration_s,
                                 libsumo::STOP_PARKING_AREA | libsumo::STOP_PARKING);
     } else {
-      libsumo::Vehicle::setStop(id, route.back(), LaneLength(route.back()), 0, options_.stop_duration_s,
+      libsumo::Vehicle::setStop(id, route.back(), TrackLength(route.back()), 0, options_.stop_duration_s,
                                 libsumo::STOP_DEFAULT);
     }
   });
@@ -439,6 +558,7 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
               Joined(route), *refused);
     return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused the stop: {}", id, *refused)};
   }
+  park_stop_[index] = area_index;
   cart.holding = false;
   return {};
 }
@@ -502,12 +622,14 @@ CommandResult SumoFleet::Hold(const std::string& cart_id) {
   const std::string& id = cart.id;
   const std::string& track = cart.track;
   if (auto refused = Refusal([&] {
-        libsumo::Vehicle::setStop(id, track, LaneLength(track), 0, options_.stop_duration_s,
+        libsumo::Vehicle::setStop(id, track, TrackLength(track), 0, options_.stop_duration_s,
                                   libsumo::STOP_DEFAULT);
       })) {
     return {CommandStatus::kRefused,
             fmt::format("cart '{}': SUMO refused the hold at the end of '{}': {}", id, track, *refused)};
   }
+  hold_stop_[index] = true;
+  MarkCommanded(index);
   return {};
 }
 
@@ -534,6 +656,8 @@ CommandResult SumoFleet::Park(const std::string& cart_id, const std::string& sta
       return {CommandStatus::kRefused,
               fmt::format("cart '{}': SUMO refused the stop at '{}': {}", id, area->parking_area, *refused)};
     }
+    park_stop_[index] = -1;  // a second stop before it
+    MarkCommanded(index);
     return {};
   }
   const std::vector<std::string> new_route = WithTail({cart.track}, station);
@@ -560,7 +684,7 @@ CommandResult SumoFleet::Resume(const std::string& cart_id) {
     return Reject(fmt::format("cart '{}' parked at station '{}' has no route beyond it: dispatch it instead",
                               cart_id, cart.station));
   }
-  commanded_[index] = true;
+  MarkCommanded(index);
   if (auto refused = Refusal([&] { libsumo::Vehicle::resume(cart.id); })) {
     return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused to resume: {}", cart_id, *refused)};
   }

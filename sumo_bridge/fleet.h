@@ -29,6 +29,9 @@ struct FleetOptions {
   /// Route tails to a park target are asked of SUMO once per (track, target) and reused. Off when SUMO's
   /// edge weights change during the run (its rerouting device: the sumo-reroute mode).
   bool cache_routes = true;
+  /// Checks every step that what the fleet kept of each cart without asking SUMO (the stop state between stop
+  /// events, a held cart's place and speed) is what SUMO says (costly: tests).
+  bool verify_cached_state = false;
 
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
@@ -75,6 +78,7 @@ struct TrackEvent {
   std::string track;
   double time_s = 0.0;   ///< the simulation time of the step it was seen in
   bool parking = false;  ///< entered: re-entered its lane from a parking area; left: parked on it
+  int index = -1;        ///< the cart's index in the fleet (SumoFleet::CartIndex(cart))
 };
 
 /// A cart arriving at a parking area, or leaving it.
@@ -82,6 +86,7 @@ struct ParkingEvent {
   std::string cart;
   std::string station;
   double time_s = 0.0;
+  int index = -1;  ///< the cart's index in the fleet
 };
 
 /// What happened in one step.
@@ -89,6 +94,7 @@ struct StepEvents {
   double time_s = 0.0;
   std::vector<TrackEvent> entered;
   std::vector<TrackEvent> left;
+  std::vector<TrackEvent> held;  ///< began holding (a stop at their track's end) this step
   std::vector<ParkingEvent> parked;     ///< arrived at a parking area (spawning carts not included)
   std::vector<ParkingEvent> unparked;   ///< left a parking area
   std::vector<ParkingEvent> spawned;    ///< inserted by SUMO into their initial stack
@@ -163,6 +169,8 @@ class SumoFleet {
   int collisions() const { return collisions_; }                        ///< colliding vehicles, summed
   int teleports() const { return teleports_; }                          ///< starting teleports, summed
   int fleet_violations() const { return fleet_violations_; }            ///< steps failing the check
+  /// FleetOptions::verify_cached_state: carts and steps where the kept state differed from SUMO's.
+  int verify_mismatches() const { return verify_mismatches_; }
 
  private:
   struct StationArea {
@@ -178,6 +186,10 @@ class SumoFleet {
   CommandResult CheckChain(const std::string& cart, const std::vector<std::string>& chain) const;
   std::vector<std::string> WithTail(std::vector<std::string> route, const std::string& park_target) const;
   void UpdateCart(int index, StepEvents& events);
+  void MarkStopEvents();
+  void MarkCommanded(int index);
+  void VerifyCart(int index);
+  double TrackLength(const std::string& track) const;  ///< its lane's, asked of SUMO once
   void CheckFleet(const std::vector<std::string>& known, const std::vector<std::string>& pending,
                   StepEvents& events);
 
@@ -196,6 +208,16 @@ class SumoFleet {
   mutable std::map<std::pair<std::string, std::string>, std::vector<std::string>> tails_;
   bool full_check_done_ = false;      ///< a per-id fleet check has run (the first step always does one)
   std::vector<bool> commanded_;       ///< a command since the cart last parked (parked carts are not queried)
+  std::vector<bool> requery_;         ///< a stop event or a command since the last step: ask its stop state
+  std::vector<int> stop_state_;       ///< libsumo's stop state when last asked; -1: not inserted yet
+  std::vector<int> park_stop_;        ///< the area (index) of the cart's only stop, set by ApplyRoute; -1: other
+  std::vector<bool> hold_stop_;       ///< a hold stop (Hold) the cart has not had cleared yet
+  std::vector<bool> long_track_;      ///< the cart's track is longer than 2 × max_step_m_
+  double max_step_m_ = 0.0;           ///< the farthest a cart moves in one SUMO step
+  double step_s_ = 0.0;               ///< SUMO's step length
+  bool euler_ = true;                 ///< SUMO integrates positions by Euler steps (not ballistic)
+  mutable std::map<std::string, double> track_length_;
+  int verify_mismatches_ = 0;
   int known_to_sumo_ = 0;
   int sumo_pending_ = 0;
   int refused_route_changes_ = 0;

@@ -28,17 +28,23 @@ GridlockReport GridlockDetector::Update(const SumoFleet& fleet) {
   }
   GridlockReport report;
   bool moving = false;
-  std::map<std::string, int> halting;  // sorted: ties go to the smallest id
   for (const CartState& c : fleet.carts()) {
     if (c.place != CartPlace::kOnTrack && c.place != CartPlace::kBetween) continue;
     ++report.stuck_carts;
-    if (c.speed_mps >= options_.moving_speed_mps) moving = true;
-    if (c.place == CartPlace::kOnTrack && c.speed_mps < options_.moving_speed_mps) ++halting[c.track];
+    if (c.speed_mps >= options_.moving_speed_mps) {
+      moving = true;
+      break;
+    }
   }
   if (moving || report.stuck_carts == 0) {
     last_move_s_ = now_s;
     report.stuck_carts = 0;
     return report;
+  }
+  // Nothing moves: where do the carts stand.
+  std::map<std::string, int> halting;  // sorted: ties go to the smallest id
+  for (const CartState& c : fleet.carts()) {
+    if (c.place == CartPlace::kOnTrack) ++halting[c.track];
   }
   report.still_for_s = now_s - last_move_s_;
   for (const auto& [track, count] : halting) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <map>
 
 #include <fmt/format.h>
 
@@ -11,21 +10,20 @@
 namespace bagflow::sumo_bridge {
 namespace {
 
-// Carts on each track after the step, and of those the halting ones.
+// Carts on `track` after the step, and of those the halting ones.
 struct LaneCount {
   int carts = 0;
   int halting = 0;
 };
 
-std::map<std::string, LaneCount> CountLanes(const SumoFleet& fleet) {
-  std::map<std::string, LaneCount> lanes;
+LaneCount CountLane(const SumoFleet& fleet, const std::string& track) {
+  LaneCount lane;
   for (const CartState& c : fleet.carts()) {
-    if (c.place != CartPlace::kOnTrack) continue;
-    LaneCount& lane = lanes[c.track];
+    if (c.place != CartPlace::kOnTrack || c.track != track) continue;
     ++lane.carts;
     if (c.speed_mps < fleet.options().halting_speed_mps) ++lane.halting;
   }
-  return lanes;
+  return lane;
 }
 
 // As co_sim's CsvNumber (docs/outputs.md): 10 significant digits, shortest form, never the locale.
@@ -48,7 +46,7 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
   if (static_cast<int>(open_.size()) < fleet.size()) open_.resize(fleet.size(), -1);
   // Exits first: a cart seen on a new track this step left its previous one in the same step.
   for (const TrackEvent& e : events.left) {
-    const int cart = fleet.CartIndex(e.cart);
+    const int cart = e.index;
     if (cart < 0 || open_[cart] < 0) continue;  // entered before the recorder started
     Traversal& t = traversals_[open_[cart]];
     BAGFLOW_ASSERT(t.track == e.track, "cart '{}' left track '{}' but was recorded on '{}'", e.cart, e.track,
@@ -57,36 +55,31 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
     t.to_parking = e.parking;
     open_[cart] = -1;
   }
-  if (!events.entered.empty()) {
-    const std::map<std::string, LaneCount> lanes = CountLanes(fleet);
-    for (const TrackEvent& e : events.entered) {
-      const int cart = fleet.CartIndex(e.cart);
-      BAGFLOW_ASSERT(cart >= 0, "entry of unknown cart '{}' on track '{}'", e.cart, e.track);
-      BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", e.cart,
-                     e.track, traversals_[open_[cart]].track);
-      const CartState& self = fleet.carts()[cart];
-      const auto lane = lanes.find(e.track);
-      Traversal t;
-      t.cart = e.cart;
-      t.track = e.track;
-      t.entry_s = e.time_s;
-      t.from_parking = e.parking;
-      if (lane != lanes.end()) {
-        // The counts are after the step and include the entering cart itself: the others are wanted.
-        const bool self_on = self.place == CartPlace::kOnTrack && self.track == e.track;
-        const bool self_halting = self_on && self.speed_mps < fleet.options().halting_speed_mps;
-        t.carts_on_track_at_entry = lane->second.carts - (self_on ? 1 : 0);
-        t.halting_on_track_at_entry = lane->second.halting - (self_halting ? 1 : 0);
-      }
-      open_[cart] = static_cast<int>(traversals_.size());
-      traversals_.push_back(std::move(t));
+  for (const TrackEvent& e : events.entered) {
+    const int cart = e.index;
+    BAGFLOW_ASSERT(cart >= 0, "entry of unknown cart '{}' on track '{}'", e.cart, e.track);
+    BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", e.cart, e.track,
+                   traversals_[open_[cart]].track);
+    const CartState& self = fleet.carts()[cart];
+    const LaneCount lane = CountLane(fleet, e.track);
+    Traversal t;
+    t.cart = e.cart;
+    t.track = e.track;
+    t.entry_s = e.time_s;
+    t.from_parking = e.parking;
+    if (lane.carts > 0) {
+      // The counts are after the step and include the entering cart itself: the others are wanted.
+      const bool self_on = self.place == CartPlace::kOnTrack && self.track == e.track;
+      const bool self_halting = self_on && self.speed_mps < fleet.options().halting_speed_mps;
+      t.carts_on_track_at_entry = lane.carts - (self_on ? 1 : 0);
+      t.halting_on_track_at_entry = lane.halting - (self_halting ? 1 : 0);
     }
+    open_[cart] = static_cast<int>(traversals_.size());
+    traversals_.push_back(std::move(t));
   }
-  for (int cart = 0; cart < static_cast<int>(open_.size()); ++cart) {
-    if (open_[cart] < 0) continue;
-    const CartState& c = fleet.carts()[cart];
-    Traversal& t = traversals_[open_[cart]];
-    if (c.holding && c.place == CartPlace::kOnTrack && c.track == t.track) t.held = true;
+  for (const TrackEvent& e : events.held) {
+    const int cart = e.index;
+    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == e.track) traversals_[open_[cart]].held = true;
   }
 }
 

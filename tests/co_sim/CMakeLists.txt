@@ -1,3 +1,3 @@
 bagflow_add_test(co_sim_test SOURCES outputs_test.cc engine_test.cc engine_parts_test.cc sumo_plant_test.cc
-                             sumo_link_plant_test.cc LIBS bagflow_co_sim)
+                             sumo_link_plant_test.cc sumo_fleet_state_test.cc LIBS bagflow_co_sim)
 bagflow_add_test(travel_time_test SOURCES travel_time_test.cc LIBS bagflow_co_sim)
