@@ -203,7 +203,8 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
 void SumoLinkPlant::FinishHandling(PlantStep* step) {
   const double now = Now();
   if (next_ready_s_ > now + kEps) return;  // no handling ends yet
-  std::vector<int> ready;
+  std::vector<int> departing = DepartingByStation();
+  std::vector<int> ready;  // handled, at a station with a departure free
   for (int c : handling_) {
     Cart& cart = carts_[c];
     if (cart.ready_s > now + kEps || cart.station < 0 || outage_[cart.station]) continue;
@@ -215,36 +216,40 @@ void SumoLinkPlant::FinishHandling(PlantStep* step) {
       fleet_->SetDestinationTag(fleet_->carts()[c].id, "");
       cart.phase = Phase::kOutHandling;
     }
-    if (cart.phase == Phase::kOutHandling) ready.push_back(c);
+    if (cart.phase == Phase::kOutHandling && departing[cart.station] < Servers(cart.station)) ready.push_back(c);
   }
   std::stable_sort(ready.begin(), ready.end(),
                    [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
-  if (!ready.empty()) DepartReady(ready);
-  handling_.erase(std::remove_if(handling_.begin(), handling_.end(),
-                                 [&](int c) { return carts_[c].phase == Phase::kDeparting; }),
-                  handling_.end());
+  for (int c : ready) {
+    Cart& cart = carts_[c];
+    if (departing[cart.station] < Servers(cart.station) && Depart(c)) {
+      cart.phase = Phase::kDeparting;
+      departing_.push_back(c);
+      ++departing[cart.station];
+    }
+  }
+  if (!ready.empty()) {
+    handling_.erase(std::remove_if(handling_.begin(), handling_.end(),
+                                   [&](int c) { return carts_[c].phase == Phase::kDeparting; }),
+                    handling_.end());
+  }
   next_ready_s_ = std::numeric_limits<double>::infinity();
   for (int c : handling_) next_ready_s_ = std::min(next_ready_s_, carts_[c].ready_s);
 }
 
-// The handled carts `ready` to leave, in order, `servers` of a station at a time.
-void SumoLinkPlant::DepartReady(const std::vector<int>& ready) {
-  std::vector<int> departing = DepartingByStation();
-  for (int c : ready) {
-    Cart& cart = carts_[c];
-    if (departing[cart.station] < std::max(1, scenario_.stations[cart.station].servers) && Depart(c)) {
-      cart.phase = Phase::kDeparting;
-      ++departing[cart.station];
-    }
-  }
-}
+// At most `servers` carts of a station leave at once.
+int SumoLinkPlant::Servers(int station) const { return std::max(1, scenario_.stations[station].servers); }
 
-// Per station: its carts that left its parking area and are not yet off its link.
-std::vector<int> SumoLinkPlant::DepartingByStation() const {
+// Per station: its carts that left its parking area and are not yet off its link (departing_ loses the carts
+// that are no longer departing here).
+std::vector<int> SumoLinkPlant::DepartingByStation() {
+  departing_.erase(std::remove_if(departing_.begin(), departing_.end(),
+                                  [&](int c) { return carts_[c].phase != Phase::kDeparting; }),
+                   departing_.end());
   std::vector<int> n(scenario_.stations.size(), 0);
-  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+  for (int c : departing_) {
     const int station = carts_[c].station;
-    if (carts_[c].phase != Phase::kDeparting || station < 0) continue;
+    if (station < 0) continue;
     if (fleet_->carts()[c].place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station]) ++n[station];
   }
   return n;

@@ -64,8 +64,8 @@ class SumoLinkPlant : public SumoPlantBase {
   void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
   void FinishHandling(PlantStep* step);
   bool Depart(int cart);
-  std::vector<int> DepartingByStation() const;
-  void DepartReady(const std::vector<int>& ready);
+  std::vector<int> DepartingByStation();
+  int Servers(int station) const;
   void RouteDecisions(PlantStep* step);
   int ChooseSuccessor(int link, int dest, PlantStep* step);
   void IssuePermits(const Eigen::VectorXd& inputs);
@@ -91,6 +91,7 @@ class SumoLinkPlant : public SumoPlantBase {
   /// The earliest end of a handling under way (+inf: none); FinishHandling has nothing to do before it.
   double next_ready_s_ = std::numeric_limits<double>::infinity();
   std::vector<int> handling_;  ///< the carts in in- or out-handling, by index
+  std::vector<int> departing_;  ///< the carts that were departing at the last count (and may still be)
   std::vector<double> held_front_;     ///< per link: position of its held cart this SUMO step, or -1
   bool hold_on_links_ = true;
   int ebs_station_ = -1;

@@ -175,6 +175,8 @@ SumoFleet::SumoFleet(SumoSession& session, const network::Scenario& scenario, co
   requery_.assign(carts_.size(), false);
   stop_state_.assign(carts_.size(), -1);
   park_stop_.assign(carts_.size(), -1);
+  routes_.assign(carts_.size(), {});
+  route_at_.assign(carts_.size(), 0);
   long_track_.assign(carts_.size(), false);
   // SUMO never moves a cart faster than its vType's maximum speed.
   step_s_ = session.step_length_s();
@@ -439,6 +441,18 @@ double SumoFleet::TrackLength(const std::string& track) const {
   return it->second;
 }
 
+// True when the route last given to the cart, from its current track on, is `route` (which starts there).
+// SUMO's routes are only ours unless its rerouting device changes them (FleetOptions::cache_routes off).
+bool SumoFleet::SameRouteAhead(int index, const std::vector<std::string>& route) {
+  if (!options_.cache_routes) return false;
+  const std::vector<std::string>& given = routes_[index];
+  const auto at = std::find(given.begin() + std::min<std::size_t>(route_at_[index], given.size()), given.end(),
+                            route.front());
+  if (at == given.end()) return false;
+  route_at_[index] = static_cast<int>(at - given.begin());
+  return std::equal(at, given.end(), route.begin(), route.end());
+}
+
 // A command may change the cart's stops: it is asked about them again at the next step, parked or not.
 void SumoFleet::MarkCommanded(int index) {
   commanded_[index] = true;
@@ -523,21 +537,26 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
   CartState& cart = carts_[index];
   MarkCommanded(index);
   const std::string& id = cart.id;
+  const StationArea* area = cart.park_target.empty() ? nullptr : AreaOf(cart.park_target);
+  const int area_index = area == nullptr ? -1 : static_cast<int>(area - areas_.data());
+  // The cart's one stop is already its park target's parking area, on the new route too (it ends there):
+  // SUMO keeps it across the route change.
+  const bool keep_stop =
+      !resume_first && area_index >= 0 && park_stop_[index] == area_index && !hold_stop_[index];
+  if (keep_stop && SameRouteAhead(index, route)) return {};  // SUMO has this route already
   if (auto refused = Refusal([&] { libsumo::Vehicle::setRoute(id, route); })) {
     ++refused_route_changes_;
     return {CommandStatus::kRefused,
             fmt::format("cart '{}': SUMO refused the route [{}]: {}", id, Joined(route), *refused)};
   }
+  routes_[index] = route;
+  route_at_[index] = 0;
   if (resume_first) {
     if (auto refused = Refusal([&] { libsumo::Vehicle::resume(id); })) {
       return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused to resume: {}", id, *refused)};
     }
   }
-  const StationArea* area = cart.park_target.empty() ? nullptr : AreaOf(cart.park_target);
-  const int area_index = area == nullptr ? -1 : static_cast<int>(area - areas_.data());
-  // The cart's one stop is already its park target's parking area, on the new route too (it ends there):
-  // SUMO keeps it across the route change.
-  if (!resume_first && area_index >= 0 && park_stop_[index] == area_index && !hold_stop_[index]) {
+  if (keep_stop) {
     cart.holding = false;
     return {};
   }

@@ -190,6 +190,7 @@ class SumoFleet {
   void MarkCommanded(int index);
   void VerifyCart(int index);
   double TrackLength(const std::string& track) const;  ///< its lane's, asked of SUMO once
+  bool SameRouteAhead(int index, const std::vector<std::string>& route);
   void CheckFleet(const std::vector<std::string>& known, const std::vector<std::string>& pending,
                   StepEvents& events);
 
@@ -212,6 +213,8 @@ class SumoFleet {
   std::vector<int> stop_state_;       ///< libsumo's stop state when last asked; -1: not inserted yet
   std::vector<int> park_stop_;        ///< the area (index) of the cart's only stop, set by ApplyRoute; -1: other
   std::vector<bool> hold_stop_;       ///< a hold stop (Hold) the cart has not had cleared yet
+  std::vector<std::vector<std::string>> routes_;  ///< the route last given to each cart (ApplyRoute)
+  std::vector<int> route_at_;         ///< where in it the cart was last seen (SameRouteAhead)
   std::vector<bool> long_track_;      ///< the cart's track is longer than 2 × max_step_m_
   double max_step_m_ = 0.0;           ///< the farthest a cart moves in one SUMO step
   double step_s_ = 0.0;               ///< SUMO's step length
