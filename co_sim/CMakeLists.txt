@@ -3,7 +3,7 @@ add_library(bagflow_co_sim
   # engine sources (lead)
   engine.cc link_flow_plant.cc node_flow_plant.cc run.cc vertical_flow_plant.cc
   assemble_node.cc assemble_link.cc assemble_vertical.cc
-  sumo_plant_base.cc sumo_plant.cc sumo_plant_measure.cc sumo_link_plant.cc
+  bag_release.cc sumo_plant_base.cc sumo_plant.cc sumo_plant_measure.cc sumo_link_plant.cc
 )
 bagflow_target_defaults(bagflow_co_sim)
 target_link_libraries(bagflow_co_sim PUBLIC bagflow_mpc bagflow_model bagflow_sumo_bridge bagflow_network bagflow_core

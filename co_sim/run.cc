@@ -137,6 +137,12 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
                     "a model of queues without a track layout); use --plant flow",
                     scenario.name));
   }
+  if (plant == "flow" && scenario.demand.poisson) {
+    core::Log(core::LogLevel::kWarning,
+              "{}: demand: poisson: true applies to the SUMO plant only; the flow plant takes the rates as they "
+              "are",
+              scenario.source_path);
+  }
   const bool reroute = controller == kSumoReroute;
   if (reroute && plant != "sumo") {
     throw core::InputError(

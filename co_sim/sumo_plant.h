@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "co_sim/bag_release.h"
 #include "co_sim/plant.h"
 #include "co_sim/run_result.h"
 #include "model/demand.h"
@@ -49,6 +50,7 @@ struct BagRecord {
   int id = 0;
   int demand_pair = -1;  ///< DemandIndex position (origin, destination)
   double arrival_s = 0.0;
+  std::string label;  ///< the manifest's bag id; "" for a bag from rates (bags.csv shows `id` then)
   std::string cart;  ///< the cart it was loaded onto; "" while waiting
   std::optional<double> load_s, ebs_in_s, ebs_out_s, delivery_s;
 };
@@ -106,8 +108,8 @@ class SumoPlantBase : public Plant {
 
   double Now() const;  ///< model time: SUMO time − spawn time, rounded to 1e-6 s
   double dt_s() const { return dt_s_; }
-  /// Rates → single bags (SPEC §7.2) for the current step.
-  void ReleaseBags(const Eigen::VectorXd& demand_bags_per_s);
+  /// Single bags (BagRelease) join their pairs' queues.
+  void AddBags(const std::vector<ReleasedBag>& released);
   /// The oldest waiting bag of a demand pair, taken off its queue and given to `cart`; -1 when none.
   int TakeBag(int pair, int cart);
   /// `servers` carts at a time per station and direction, first come first served; returns when the
@@ -149,8 +151,7 @@ class SumoPlantBase : public Plant {
 
   std::vector<BagRecord> bags_;
   std::vector<std::vector<int>> waiting_;  ///< per demand pair: bag indices, oldest first
-  std::vector<double> demand_integral_;    ///< per demand pair: bags released in exact arithmetic
-  std::vector<int> released_;              ///< per demand pair
+  BagRelease release_;                     ///< rates and manifest → single bags
   std::vector<std::vector<double>> server_free_in_, server_free_out_;  ///< per station, per server
   std::vector<bool> closed_;                                           ///< per link
   std::vector<bool> outage_;                                           ///< per station

@@ -58,7 +58,8 @@ SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::N
       dt_s_(dt_s),
       exported_(ExportFor(scenario, graph, options)),
       session_(StartSession(exported_, options)),
-      detector_(DetectorOptions(scenario)) {
+      detector_(DetectorOptions(scenario)),
+      release_(scenario, demand, dt_s, static_cast<std::uint64_t>(options.seed)) {
   sumo_reroute_ = options.sumo_reroute;
   sumo_bridge::FleetOptions fleet_options;
   fleet_options.cache_routes = !options.sumo_reroute;  // the rerouting device changes SUMO's edge weights
@@ -86,14 +87,9 @@ SumoPlantBase::SumoPlantBase(const network::Scenario& scenario, const network::N
   capacity_factor_.assign(num_links, 1.0);
   outage_.assign(num_stations, false);
   track_entries_.assign(scenario_.tracks.size(), 0);
-  const int num_pairs = demand_.size();
-  waiting_.assign(num_pairs, {});
-  demand_integral_.assign(num_pairs, 0.0);
-  released_.assign(num_pairs, 0);
+  waiting_.assign(demand_.size(), {});
   // Bags waiting at t = 0: the whole bags of the initial amounts (the fraction counts towards the demand).
-  const Eigen::VectorXd initial = model::InitialBags(scenario_, demand_);
-  ReleaseBags(initial / dt_s_);
-  for (BagRecord& b : bags_) b.arrival_s = 0.0;
+  AddBags(release_.Initial(model::InitialBags(scenario_, demand_)));
 }
 
 SumoPlantBase::~SumoPlantBase() {
@@ -103,24 +99,15 @@ SumoPlantBase::~SumoPlantBase() {
 
 double SumoPlantBase::Now() const { return std::round((session_.time_s() - t0_s_) * 1e6) / 1e6; }
 
-// Rates → single bags (SPEC §7.2): the per-pair integral of the demand releases a bag each time it passes a
-// whole number (within 1e-9), at the time within the step it does so.
-void SumoPlantBase::ReleaseBags(const Eigen::VectorXd& demand_bags_per_s) {
-  const double t_k = step_ * dt_s_;
-  for (int i = 0; i < demand_bags_per_s.size(); ++i) {
-    const double q = std::max(0.0, demand_bags_per_s[i]);
-    const double before = demand_integral_[i];
-    demand_integral_[i] += q * dt_s_;
-    while (released_[i] + 1 <= demand_integral_[i] + kEps) {
-      const int n = ++released_[i];
-      const double at = q > 0.0 ? std::clamp(t_k + (n - before) / q, t_k, t_k + dt_s_) : t_k;
-      BagRecord bag;
-      bag.id = static_cast<int>(bags_.size());
-      bag.demand_pair = i;
-      bag.arrival_s = std::round(at * 1e6) / 1e6;
-      waiting_[i].push_back(bag.id);
-      bags_.push_back(bag);
-    }
+void SumoPlantBase::AddBags(const std::vector<ReleasedBag>& released) {
+  for (const ReleasedBag& r : released) {
+    BagRecord bag;
+    bag.id = static_cast<int>(bags_.size());
+    bag.label = r.label;
+    bag.demand_pair = r.pair;
+    bag.arrival_s = r.arrival_s;
+    waiting_[r.pair].push_back(bag.id);
+    bags_.push_back(bag);
   }
 }
 
@@ -131,7 +118,7 @@ PlantStep SumoPlantBase::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
   step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
   step.realised_inputs = Eigen::VectorXd::Zero(inputs.size());
   u_ = inputs;
-  ReleaseBags(demand_bags_per_s);
+  AddBags(release_.Step(step_, demand_bags_per_s));
   Decide(inputs, &step);
   std::vector<bool> moved(fleet_->size(), false);
   for (int s = 0; s < substeps_; ++s) SubStep(&step, &moved);
@@ -268,7 +255,7 @@ std::string BagsCsv(const SumoPlantBase& plant) {
     const std::optional<double> system =
         b.delivery_s ? std::optional<double>(*b.delivery_s - b.arrival_s) : std::nullopt;
     out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", b.id, CsvField(s.stations[p.origin_station].id),
+        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", b.label.empty() ? std::to_string(b.id) : CsvField(b.label), CsvField(s.stations[p.origin_station].id),
                     CsvField(s.stations[p.destination_station].id), CsvNumber(b.arrival_s), CsvField(b.cart),
                     opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s), opt(b.delivery_s), opt(system));
   }
