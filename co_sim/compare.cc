@@ -305,7 +305,9 @@ std::string CompareCsv(const std::vector<CompareRow>& rows) {
 }
 
 std::string CompareTable(const std::vector<CompareRow>& rows) {
-  std::string t = fmt::format("{:>4}  {:<8} {:>5}  {:>9} {:>9} {:>9}  {:>12}", "N_p", "scheme", "iter",
+  std::size_t width = 8;  // the scheme column fits the longest controller name
+  for (const CompareRow& row : rows) width = std::max(width, row.controller.size());
+  std::string t = fmt::format("{:>4}  {:<{}} {:>5}  {:>9} {:>9} {:>9}  {:>12}", "N_p", "scheme", width, "iter",
                               "min ms", "mean ms", "max ms", "cost");
   if (!rows.empty()) {
     for (const DestinationKpi& d : rows.front().result.per_destination) t += fmt::format("  {:>8}", d.id);
@@ -316,8 +318,8 @@ std::string CompareTable(const std::vector<CompareRow>& rows) {
     auto ms = [&](double Stats::*f) {
       return k.controller_ms ? fmt::format("{:.4f}", (*k.controller_ms).*f) : std::string("-");
     };
-    t += fmt::format("{:>4}  {:<8} {:>5}  {:>9} {:>9} {:>9}  {:>12}",
-                     row.horizon ? std::to_string(*row.horizon) : "N/A", row.controller,
+    t += fmt::format("{:>4}  {:<{}} {:>5}  {:>9} {:>9} {:>9}  {:>12}",
+                     row.horizon ? std::to_string(*row.horizon) : "N/A", row.controller, width,
                      row.controller == "ilp" && row.iterations ? std::to_string(*row.iterations) : "N/A",
                      ms(&Stats::min), ms(&Stats::mean), ms(&Stats::max),
                      k.closed_loop_cost ? fmt::format("{:.1f}", *k.closed_loop_cost) : "-");
