@@ -168,23 +168,13 @@ SumoFleet::SumoFleet(SumoSession& session, const network::Scenario& scenario, co
     throw core::InputError(where, fmt::format("carts: initial carts sum to {}, but the fleet is {}", size(),
                                               scenario.carts.fleet));
   }
-  spawning_.assign(carts_.size(), true);
-  leaving_.assign(carts_.size(), false);
-  lost_.assign(carts_.size(), false);
-  commanded_.assign(carts_.size(), false);
-  requery_.assign(carts_.size(), false);
-  stop_state_.assign(carts_.size(), -1);
-  park_stop_.assign(carts_.size(), -1);
-  routes_.assign(carts_.size(), {});
-  route_at_.assign(carts_.size(), 0);
-  long_track_.assign(carts_.size(), false);
+  books_.assign(carts_.size(), Book{});
   // SUMO never moves a cart faster than its vType's maximum speed.
   step_s_ = session.step_length_s();
   max_step_m_ =
       step_s_ * Checked("vType max speed", [&] { return libsumo::VehicleType::getMaxSpeed(vtype_); });
   euler_ = Checked("step method", [] { return libsumo::Simulation::getOption("step-method.ballistic"); }) ==
            "false";
-  hold_stop_.assign(carts_.size(), false);
   sumo_pending_ = size();
 }
 
@@ -206,9 +196,9 @@ StepEvents SumoFleet::Step() {
   MarkStopEvents();
   for (int i = 0; i < size(); ++i) {
     // A parked cart stays parked until a command (its stop lasts "until told"): no queries for it.
-    if (lost_[i] || (carts_[i].place == CartPlace::kParked && !commanded_[i])) continue;
+    if (books_[i].lost || (carts_[i].place == CartPlace::kParked && !books_[i].commanded)) continue;
     UpdateCart(i, events);
-    if (carts_[i].place == CartPlace::kParked) commanded_[i] = false;
+    if (carts_[i].place == CartPlace::kParked) books_[i].commanded = false;
   }
   if (options_.verify_cached_state) {
     for (int i = 0; i < size(); ++i) VerifyCart(i);
@@ -228,7 +218,7 @@ void SumoFleet::MarkStopEvents() {
   const auto mark = [this](const std::vector<std::string>& ids) {
     for (const std::string& id : ids) {
       const int index = CartIndex(id);
-      if (index >= 0) requery_[index] = true;
+      if (index >= 0) books_[index].requery = true;
     }
   };
   if (Checked("stop events", [] { return libsumo::Simulation::getStopStartingVehiclesNumber(); }) > 0)
@@ -249,7 +239,7 @@ void SumoFleet::CheckFleet(const std::vector<std::string>& known, const std::vec
   // many vehicles as the fleet has, every cart is there, and the per-id check (a map lookup per cart and
   // step, the bridge's largest cost on ch4) is not needed.
   if (known.size() + pending.size() == carts_.size() &&
-      std::none_of(lost_.begin(), lost_.end(), [](bool lost) { return lost; })) {
+      std::none_of(books_.begin(), books_.end(), [](const Book& b) { return b.lost; })) {
     known_to_sumo_ = static_cast<int>(known.size());
     sumo_pending_ = static_cast<int>(pending.size());
     return;
@@ -266,14 +256,14 @@ void SumoFleet::CheckFleet(const std::vector<std::string>& known, const std::vec
     }
   }
   for (int i = 0; i < size(); ++i) {
-    if (seen[i] || lost_[i]) continue;
+    if (seen[i] || books_[i].lost) continue;
     // Vehicle::getIDList leaves out carts that left a parking area and wait for a gap on the lane (SUMO keeps
     // them in its vehicle transfer); libsumo still answers for them.
     if (!Refusal([&] { libsumo::Vehicle::getStopState(carts_[i].id); })) {
       ++known_to_sumo_;
       continue;
     }
-    lost_[i] = true;
+    books_[i].lost = true;
     events.lost_carts.push_back(carts_[i].id);
     core::Log(core::LogLevel::kWarning, "t = {} s: cart '{}' ({} '{}') is no longer in SUMO", events.time_s,
               carts_[i].id, ToString(carts_[i].place), carts_[i].track);
@@ -283,12 +273,12 @@ void SumoFleet::CheckFleet(const std::vector<std::string>& known, const std::vec
 void SumoFleet::UpdateCart(int index, StepEvents& events) {
   CartState& cart = carts_[index];
   const std::string& id = cart.id;
-  const bool asked = requery_[index] || stop_state_[index] < 0;
+  const bool asked = books_[index].requery || books_[index].stop_state < 0;
   if (asked) {
-    stop_state_[index] = StopStateOf(id);
-    requery_[index] = false;
+    books_[index].stop_state = StopStateOf(id);
+    books_[index].requery = false;
   }
-  const int stop_state = stop_state_[index];
+  const int stop_state = books_[index].stop_state;
   if (stop_state < 0) return;  // pending in SUMO's insertion queue
   const CartPlace was = cart.place;
   const bool was_holding = cart.holding;
@@ -310,14 +300,14 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
     cart.speed_mps = 0.0;
     cart.position_m = 0.0;
     cart.holding = false;
-  } else if (spawning_[index]) {
+  } else if (books_[index].spawning) {
     return;  // inserted at its stop, parks next step
   } else {
     // Standing at its hold since an earlier step, with no stop event or command since: it has not moved.
     if (!asked && cart.holding && cart.speed_mps == 0.0) return;
     // On a long track (over twice what a cart covers in a step) a cart that has not moved back is still on it:
     // on the next lane it would be at most one step's travel from its start, behind where it was.
-    if (!asked && was == CartPlace::kOnTrack && long_track_[index]) {
+    if (!asked && was == CartPlace::kOnTrack && books_[index].long_track) {
       const double position =
           Checked("getLanePosition", [&] { return libsumo::Vehicle::getLanePosition(id); });
       if (position >= cart.position_m) {
@@ -336,7 +326,7 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
     if (was == CartPlace::kOnTrack && (!on_lane || road != cart.track)) left_track = cart.track;
     entered = on_lane && (was != CartPlace::kOnTrack || road != cart.track);
     cart.place = on_lane ? CartPlace::kOnTrack : CartPlace::kBetween;
-    if (entered) long_track_[index] = TrackLength(road) > 2.0 * max_step_m_;
+    if (entered) books_[index].long_track = TrackLength(road) > 2.0 * max_step_m_;
     if (on_lane) cart.track = road;
     if (!road.empty()) {
       cart.speed_mps = Checked("getSpeed", [&] { return libsumo::Vehicle::getSpeed(id); });
@@ -353,7 +343,7 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
 
   const double t = events.time_s;
   if (was == CartPlace::kPending && cart.place == CartPlace::kParked) {
-    spawning_[index] = false;
+    books_[index].spawning = false;
     events.spawned.push_back({id, cart.station, t, index});
     return;
   }
@@ -362,12 +352,12 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
   }
   if (was == CartPlace::kParked && cart.place != CartPlace::kParked) {
     events.unparked.push_back({id, std::move(left_station), t, index});
-    leaving_[index] = true;
+    books_[index].leaving = true;
   }
   if (!left_track.empty()) events.left.push_back({id, std::move(left_track), t, cart.place == CartPlace::kParked, index});
   if (entered) {
-    events.entered.push_back({id, cart.track, t, static_cast<bool>(leaving_[index]), index});
-    leaving_[index] = false;
+    events.entered.push_back({id, cart.track, t, static_cast<bool>(books_[index].leaving), index});
+    books_[index].leaving = false;
   }
   if (cart.holding && !was_holding) events.held.push_back({id, cart.track, t, false, index});
 }
@@ -375,12 +365,12 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
 // FleetOptions::verify_cached_state: what Step kept of a cart without asking SUMO is what SUMO says.
 void SumoFleet::VerifyCart(int index) {
   const CartState& cart = carts_[index];
-  if (lost_[index] || stop_state_[index] < 0 || spawning_[index]) return;
+  if (books_[index].lost || books_[index].stop_state < 0 || books_[index].spawning) return;
   const std::string& id = cart.id;
   std::vector<std::string> wrong;
   const int stop_state = StopStateOf(id);
-  if (stop_state != stop_state_[index]) wrong.push_back(fmt::format("stop state {} (kept {})", stop_state,
-                                                                    stop_state_[index]));
+  if (stop_state != books_[index].stop_state) wrong.push_back(fmt::format("stop state {} (kept {})", stop_state,
+                                                                    books_[index].stop_state));
   if (cart.place == CartPlace::kOnTrack) {
     const std::string road = libsumo::Vehicle::getRoadID(id);
     const double speed = libsumo::Vehicle::getSpeed(id);
@@ -445,18 +435,18 @@ double SumoFleet::TrackLength(const std::string& track) const {
 // SUMO's routes are only ours unless its rerouting device changes them (FleetOptions::cache_routes off).
 bool SumoFleet::SameRouteAhead(int index, const std::vector<std::string>& route) {
   if (!options_.cache_routes) return false;
-  const std::vector<std::string>& given = routes_[index];
-  const auto at = std::find(given.begin() + std::min<std::size_t>(route_at_[index], given.size()), given.end(),
+  const std::vector<std::string>& given = books_[index].route;
+  const auto at = std::find(given.begin() + std::min<std::size_t>(books_[index].route_at, given.size()), given.end(),
                             route.front());
   if (at == given.end()) return false;
-  route_at_[index] = static_cast<int>(at - given.begin());
+  books_[index].route_at = static_cast<int>(at - given.begin());
   return std::equal(at, given.end(), route.begin(), route.end());
 }
 
 // A command may change the cart's stops: it is asked about them again at the next step, parked or not.
 void SumoFleet::MarkCommanded(int index) {
-  commanded_[index] = true;
-  requery_[index] = true;
+  books_[index].commanded = true;
+  books_[index].requery = true;
 }
 
 int SumoFleet::CartIndex(const std::string& id) const {
@@ -542,15 +532,15 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
   // The cart's one stop is already its park target's parking area, on the new route too (it ends there):
   // SUMO keeps it across the route change.
   const bool keep_stop =
-      !resume_first && area_index >= 0 && park_stop_[index] == area_index && !hold_stop_[index];
+      !resume_first && area_index >= 0 && books_[index].park_stop == area_index && !books_[index].hold_stop;
   if (keep_stop && SameRouteAhead(index, route)) return {};  // SUMO has this route already
   if (auto refused = Refusal([&] { libsumo::Vehicle::setRoute(id, route); })) {
     ++refused_route_changes_;
     return {CommandStatus::kRefused,
             fmt::format("cart '{}': SUMO refused the route [{}]: {}", id, Joined(route), *refused)};
   }
-  routes_[index] = route;
-  route_at_[index] = 0;
+  books_[index].route = route;
+  books_[index].route_at = 0;
   if (resume_first) {
     if (auto refused = Refusal([&] { libsumo::Vehicle::resume(id); })) {
       return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused to resume: {}", id, *refused)};
@@ -561,8 +551,8 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
     return {};
   }
   ClearStops(id);
-  hold_stop_[index] = false;
-  park_stop_[index] = -1;
+  books_[index].hold_stop = false;
+  books_[index].park_stop = -1;
   const auto refused = Refusal([&] {
     if (area != nullptr) {
       libsumo::Vehicle::setStop(id, area->parking_area, 1.0, 0, options_.stop_duration_s,
@@ -577,7 +567,7 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
               Joined(route), *refused);
     return {CommandStatus::kRefused, fmt::format("cart '{}': SUMO refused the stop: {}", id, *refused)};
   }
-  park_stop_[index] = area_index;
+  books_[index].park_stop = area_index;
   cart.holding = false;
   return {};
 }
@@ -618,9 +608,9 @@ CommandResult SumoFleet::SetNextTrack(const std::string& cart_id, const std::str
   const int index = RequireCart(cart_id);
   const CartState& cart = carts_[index];
   if ((cart.place != CartPlace::kOnTrack && cart.place != CartPlace::kBetween) || cart.track.empty() ||
-      leaving_[index]) {
+      books_[index].leaving) {
     return Reject(fmt::format("cart '{}' is {}: only a cart on a track can be given its next track", cart_id,
-                              leaving_[index] ? "leaving a parking area" : ToString(cart.place)));
+                              books_[index].leaving ? "leaving a parking area" : ToString(cart.place)));
   }
   if (CommandResult checked = CheckChain(cart_id, {cart.track, track}); !checked.ok()) return checked;
   const std::vector<std::string> route = WithTail({cart.track, track}, cart.park_target);
@@ -634,9 +624,9 @@ CommandResult SumoFleet::SetNextTrack(const std::string& cart_id, const std::str
 CommandResult SumoFleet::Hold(const std::string& cart_id) {
   const int index = RequireCart(cart_id);
   const CartState& cart = carts_[index];
-  if (cart.place != CartPlace::kOnTrack || cart.track.empty() || leaving_[index]) {
+  if (cart.place != CartPlace::kOnTrack || cart.track.empty() || books_[index].leaving) {
     return Reject(fmt::format("cart '{}' is {}: only a cart on a track can be held", cart_id,
-                              leaving_[index] ? "leaving a parking area" : ToString(cart.place)));
+                              books_[index].leaving ? "leaving a parking area" : ToString(cart.place)));
   }
   const std::string& id = cart.id;
   const std::string& track = cart.track;
@@ -647,7 +637,7 @@ CommandResult SumoFleet::Hold(const std::string& cart_id) {
     return {CommandStatus::kRefused,
             fmt::format("cart '{}': SUMO refused the hold at the end of '{}': {}", id, track, *refused)};
   }
-  hold_stop_[index] = true;
+  books_[index].hold_stop = true;
   MarkCommanded(index);
   return {};
 }
@@ -675,7 +665,7 @@ CommandResult SumoFleet::Park(const std::string& cart_id, const std::string& sta
       return {CommandStatus::kRefused,
               fmt::format("cart '{}': SUMO refused the stop at '{}': {}", id, area->parking_area, *refused)};
     }
-    park_stop_[index] = -1;  // a second stop before it
+    books_[index].park_stop = -1;  // a second stop before it
     MarkCommanded(index);
     return {};
   }

@@ -202,24 +202,28 @@ class SumoFleet {
   std::vector<ExportedConnection> connections_;  ///< sorted
   std::vector<CartState> carts_;
   std::map<std::string, int> index_;  ///< cart id → index
-  std::vector<bool> spawning_;        ///< not yet parked in its initial stack
-  std::vector<bool> leaving_;         ///< left a parking area, not yet on a lane
-  std::vector<bool> lost_;            ///< no longer known to SUMO
+  /// What the fleet keeps of a cart besides its CartState (docs/sumo-bridge.md, "What the fleet asks SUMO").
+  struct Book {
+    bool spawning = true;   ///< not yet parked in its initial stack
+    bool leaving = false;   ///< left a parking area, not yet on a lane
+    bool lost = false;      ///< no longer known to SUMO
+    bool commanded = false;  ///< a command since the cart last parked (parked carts are not queried)
+    bool requery = false;   ///< a stop event or a command since the last step: ask its stop state
+    int stop_state = -1;    ///< libsumo's stop state when last asked; -1: not inserted yet
+    int park_stop = -1;     ///< the area (index) of the cart's only stop, set by ApplyRoute; -1: other
+    bool hold_stop = false;  ///< a hold stop (Hold) not cleared yet
+    bool long_track = false;  ///< its track is longer than 2 × max_step_m_
+    std::vector<std::string> route;  ///< the route last given (ApplyRoute)
+    int route_at = 0;                ///< where in it the cart was last seen (SameRouteAhead)
+  };
+  std::vector<Book> books_;  ///< per cart
   /// (track, parking edge) → SUMO's shortest edges between them (FleetOptions::cache_routes).
   mutable std::map<std::pair<std::string, std::string>, std::vector<std::string>> tails_;
   bool full_check_done_ = false;      ///< a per-id fleet check has run (the first step always does one)
-  std::vector<bool> commanded_;       ///< a command since the cart last parked (parked carts are not queried)
-  std::vector<bool> requery_;         ///< a stop event or a command since the last step: ask its stop state
-  std::vector<int> stop_state_;       ///< libsumo's stop state when last asked; -1: not inserted yet
-  std::vector<int> park_stop_;        ///< the area (index) of the cart's only stop, set by ApplyRoute; -1: other
-  std::vector<bool> hold_stop_;       ///< a hold stop (Hold) the cart has not had cleared yet
-  std::vector<std::vector<std::string>> routes_;  ///< the route last given to each cart (ApplyRoute)
-  std::vector<int> route_at_;         ///< where in it the cart was last seen (SameRouteAhead)
-  std::vector<bool> long_track_;      ///< the cart's track is longer than 2 × max_step_m_
   double max_step_m_ = 0.0;           ///< the farthest a cart moves in one SUMO step
   double step_s_ = 0.0;               ///< SUMO's step length
   bool euler_ = true;                 ///< SUMO integrates positions by Euler steps (not ballistic)
-  mutable std::map<std::string, double> track_length_;
+  mutable std::map<std::string, double> track_length_;  ///< per track, its lane's length
   int verify_mismatches_ = 0;
   int known_to_sumo_ = 0;
   int sumo_pending_ = 0;
