@@ -19,6 +19,7 @@ ControllerAssembly AssembleVerticalControllers(const network::Scenario& s, const
     mpc::TwoLevelOptions t;
     t.mpc = o;
     t.synthesis.c_gamma = o.weights.c_gamma;  // the scenario's c_γ (Table 3.1: 40)
+    t.mpc_every_steps = s.controller.mpc_every_steps;
     a.controller = std::make_unique<mpc::TwoLevelController>(m, t);
   } else {
     a.controller = std::make_unique<mpc::VerticalLpMpc>(m, o);

@@ -174,6 +174,7 @@ struct ControllerSpec {
   double time_limit_s = 10.0;  ///< per control step
   bool warm_start_from_previous = false;
   int control_every_steps = 1;     ///< the controller runs every this many model steps
+  int mpc_every_steps = 1;         ///< two-level: its MPC re-solves every this many steps (the feedback every step)
   double u_max_carts_per_s = 6.0;  ///< flow bound (node view: per flow and per track; link view: per link)
   NodeCostWeights node;
   VerticalCostWeights vertical;

@@ -296,7 +296,7 @@ void ParseDemand(const Section& root, Scenario* s) {
 void ParseController(const Section& root, Scenario* s) {
   const Section c = root.Child("controller");
   c.AllowOnly({"name", "horizon_steps", "ilp_iterations", "time_limit_s", "warm_start_from_previous",
-               "control_every_steps", "u_max_carts_per_s", "u_max_carts_per_min", "weights"});
+               "control_every_steps", "mpc_every_steps", "u_max_carts_per_s", "u_max_carts_per_min", "weights"});
   ControllerSpec& spec = s->controller;
   spec.name = c.Get<std::string>("name", spec.name);
   spec.horizon_steps = c.Get<int>("horizon_steps", spec.horizon_steps);
@@ -304,6 +304,7 @@ void ParseController(const Section& root, Scenario* s) {
   spec.time_limit_s = c.Get<double>("time_limit_s", spec.time_limit_s);
   spec.warm_start_from_previous = c.Get<bool>("warm_start_from_previous", spec.warm_start_from_previous);
   spec.control_every_steps = c.Get<int>("control_every_steps", spec.control_every_steps);
+  spec.mpc_every_steps = c.Get<int>("mpc_every_steps", spec.mpc_every_steps);
   spec.u_max_carts_per_s =
       c.EitherUnit("u_max_carts_per_s", "u_max_carts_per_min", kPerMinute, false, spec.u_max_carts_per_s);
   const Section w = c.Child("weights");

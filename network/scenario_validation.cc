@@ -230,6 +230,8 @@ class Checker {
     if (c.control_every_steps < 1) {
       Fail(fmt::format("controller: control_every_steps {} must be >= 1", c.control_every_steps));
     }
+    if (c.mpc_every_steps < 1)
+      Fail(fmt::format("controller: mpc_every_steps {} must be >= 1", c.mpc_every_steps));
     Positive(c.time_limit_s, "controller: time_limit_s", " s");
     Positive(c.u_max_carts_per_s, "controller: u_max", " carts/s");
     if (s_.plant.kind != "sumo" && s_.plant.kind != "flow") {
