@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -32,6 +33,18 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
   carts_.resize(fleet_->size());
   for (int c = 0; c < fleet_->size(); ++c)
     carts_[c].station = scenario_.StationIndex(fleet_->carts()[c].station);
+  // The spawned stacks: SUMO gives each arriving cart the first free lot of its parking area, and the fleet
+  // spawns a station's carts in index order, so the k-th cart of a stack stands in lot k.
+  std::vector<int> rank(scenario_.stations.size(), 0);
+  for (int c = 0; c < fleet_->size(); ++c) {
+    const int st = carts_[c].station;
+    if (st < 0) continue;
+    for (const sumo_bridge::ExportedParkingArea& pa : exported_.parking_areas) {
+      if (pa.station != st || pa.capacity_carts <= 0) continue;
+      carts_[c].lot_m = pa.start_m + (pa.end_m - pa.start_m) * (rank[st] + 1) / pa.capacity_carts;
+    }
+    ++rank[st];
+  }
   for (int st = 0; st < num_stations; ++st) {
     in_link_.push_back(graph_.LinkIndex(scenario_.stations[st].id + ".in"));
     out_link_.push_back(graph_.LinkIndex(scenario_.stations[st].id + ".out"));
@@ -58,6 +71,10 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
 void SumoNodePlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
   const sumo_bridge::StepEvents events = StepFleet(moved);
   HandleEvents(events, step);
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    if (cs.place == CartPlace::kOnTrack) carts_[c].last_pos_m = cs.position_m;
+  }
   RefreshStationLoad();
   FinishHandling(step);
   RouteDecisions(step);
@@ -94,7 +111,34 @@ int SumoNodePlant::RealiseDispatch(int input, int count) {
   const int pair =
       loading ? model_.demand().Find(in.station, graph_.destinations()[in.destination].station) : -1;
   int done = 0;
-  for (int c = 0; c < static_cast<int>(carts_.size()) && done < count; ++c) {
+  // Carts leave their parking area where they stand, onto the in-spur behind a gap: carts standing side by
+  // side (lots are capacity / area length apart, 0.1–0.2 m) leave one after another, ~1.2 s apart from a
+  // standing start, while carts a jam spacing apart leave together. So the stack's carts are taken farthest
+  // (along the spur) from the carts of the station still in handling or leaving, ties to the lowest index.
+  std::vector<int> order;
+  std::vector<double> leaving;
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const Cart& k = carts_[c];
+    if (k.station != in.station) continue;
+    if (k.phase == Phase::kOutHandling || k.phase == Phase::kDeparting) leaving.push_back(k.lot_m);
+    if (from_ebs ? (k.phase == Phase::kEbs && k.dest == in.destination) : k.phase == Phase::kStack)
+      order.push_back(c);
+  }
+  if (spread_departures_) {
+    for (int n = 0; n < static_cast<int>(order.size()) && n < count; ++n) {
+      int best = n;
+      double best_d = -1.0;
+      for (int i = n; i < static_cast<int>(order.size()); ++i) {
+        double d = std::numeric_limits<double>::infinity();
+        for (double l : leaving) d = std::min(d, std::fabs(l - carts_[order[i]].lot_m));
+        if (d > best_d + 1e-9) best_d = d, best = i;
+      }
+      std::rotate(order.begin() + n, order.begin() + best, order.begin() + best + 1);
+      leaving.push_back(carts_[order[n]].lot_m);
+    }
+  }
+  for (int c : order) {
+    if (done >= count) break;
     Cart& cart = carts_[c];
     if (cart.station != in.station) continue;
     if (from_ebs ? (cart.phase != Phase::kEbs || cart.dest != in.destination) : cart.phase != Phase::kStack)
@@ -229,6 +273,7 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
     const int c = fleet_->CartIndex(e.cart);
     const int st = scenario_.StationIndex(e.station);
     if (c < 0 || st < 0) continue;
+    carts_[c].lot_m = carts_[c].last_pos_m;  // it stopped at its lot, then left the lane
     carts_[c].to_ebs = false;
     carts_[c].held = false;
     carts_[c].next_link = -1;
@@ -238,6 +283,10 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
   for (const sumo_bridge::TrackEvent& e : events.entered) {
     const int c = fleet_->CartIndex(e.cart);
     CountEntry(e, c >= 0 && carts_[c].bag >= 0, step);
+    if (c >= 0) {
+      carts_[c].prev_link = e.parking ? -1 : carts_[c].link;
+      carts_[c].link = graph_.LinkIndex(e.track);
+    }
   }
 }
 
@@ -256,7 +305,19 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != in_link_[cart.station]) cart.phase = Phase::kMoving;
     if (sumo_reroute_) continue;  // SUMO routes the carts
-    if (link != cart.decided_link || cart.held) {
+    // A cart sent past a full station re-decides while it still stands on the link, once the station has room.
+    bool retry = false;
+    if (redecide_diverted_ && cart.diverted && link == cart.decided_link && !cart.held && cart.next_link >= 0 &&
+        cs.speed_mps < fleet_->options().halting_speed_mps) {
+      const int pair = model_.PairIndex(link, cart.dest);
+      for (int i : pair >= 0 ? model_.InputsLeaving(pair) : std::vector<int>{}) {
+        const network::Link& to = graph_.links()[model_.inputs()[i].to_link];
+        if (to.kind == LinkKind::kStationIn && to.station == graph_.destinations()[cart.dest].station &&
+            Admits(to.station))
+          retry = true;
+      }
+    }
+    if (link != cart.decided_link || cart.held || retry) {
       const int pair = model_.PairIndex(link, cart.dest);
       if (pair < 0 || model_.InputsLeaving(pair).empty()) continue;
       const double v = cs.speed_mps;
@@ -279,6 +340,7 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
       cart.next_link = next;
       cart.next_applied = next < 0;
       cart.held = false;
+      cart.diverted = full;
     }
     if (cart.next_applied) continue;
     const sumo_bridge::CommandResult r = fleet_->SetNextTrack(cs.id, graph_.links()[cart.next_link].id);

@@ -182,6 +182,14 @@ class SumoNodePlant : public SumoPlantBase {
   int StationCarts(int station) const;
   const model::NodeModel& model() const { return model_; }
 
+  /// A station's leaving carts are taken spread over its parking area (farthest from the station's carts
+  /// already in handling or leaving), so that SUMO lets them back onto the in-spur together rather than one
+  /// per ~1.2 s (docs/sumo-plant.md). Default on; off: the lowest-numbered carts first.
+  void set_spread_departures(bool on) { spread_departures_ = on; }
+  /// A cart sent past a full station re-decides its next link while it stands at the end of its track, as soon
+  /// as the station has room again (docs/sumo-plant.md). Default on.
+  void set_redecide_diverted(bool on) { redecide_diverted_ = on; }
+
  private:
   enum class Phase { kStack, kOutHandling, kDeparting, kMoving, kInHandling, kEbs };
   struct Cart {
@@ -196,6 +204,11 @@ class SumoNodePlant : public SumoPlantBase {
     int next_link = -1;        ///< the successor chosen for decided_link
     bool next_applied = true;  ///< SetNextTrack for next_link done (else retried every SUMO step)
     bool held = false;         ///< holding at the end of decided_link: every successor closed or full
+    bool diverted = false;     ///< next_link was chosen with its station's in-spur left out for lack of room
+    int link = -1;             ///< the link it is (or was last) on, from the fleet's track events
+    int prev_link = -1;        ///< the link before `link` (-1: it came from a parking area)
+    double last_pos_m = 0.0;   ///< on a track: its position at the last SUMO step
+    double lot_m = 0.0;        ///< parked: where along its parking area's edge it stands (see the constructor)
   };
 
   void DispatchDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
@@ -214,9 +227,13 @@ class SumoNodePlant : public SumoPlantBase {
   int ChooseSuccessor(int pair, int link, PlantStep* step, bool* full);
   void RefreshStationLoad();
   bool Admits(int station) const;
-  void MapMovingCart(int index, model::Observation* o) const;
+  /// False: the cart has no LinkDest there (unmapped).
+  bool MapMovingCart(int index, model::Observation* o, bool straddling, double sign) const;
+  void MapStraddlingCarts(const std::vector<int>& candidates, model::Observation* o) const;
 
   const model::NodeModel& model_;
+  bool spread_departures_ = true;  ///< set_spread_departures
+  bool redecide_diverted_ = true;  ///< set_redecide_diverted
   std::vector<Cart> carts_;
   std::vector<double> dispatch_credit_;  ///< per input (dispatches): the deficit counter, carts
   std::vector<bool> exported_route_;     ///< per input: a route SUMO has (dispatches: true)

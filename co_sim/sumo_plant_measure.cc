@@ -42,6 +42,7 @@ model::Observation SumoNodePlant::Observe() const {
     o.state[model_.BagQueueState(p)] = static_cast<double>(waiting_[p].size());
   unmapped_ = 0;
   const double now = Now();
+  std::vector<int> straddling;  // moving carts whose rear is not yet on their track
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     const Cart& cart = carts_[c];
     int state = -1, pair = -1;
@@ -62,9 +63,20 @@ model::Observation SumoNodePlant::Observe() const {
         break;
       }
       case Phase::kDeparting:
-      case Phase::kMoving:
-        MapMovingCart(c, &o);
+      case Phase::kMoving: {
+        if (!MapMovingCart(c, &o, /*straddling=*/false, 1.0)) {
+          ++unmapped_;
+          continue;
+        }
+        const sumo_bridge::CartState& cs = fleet_->carts()[c];
+        const int link = cs.place == CartPlace::kOnTrack ? graph_.LinkIndex(cs.track) : -1;
+        if (cart.phase == Phase::kMoving && link >= 0 && cart.link == link && cart.prev_link >= 0 &&
+            graph_.links()[link].kind == LinkKind::kTrack &&
+            graph_.links()[cart.prev_link].kind == LinkKind::kTrack &&
+            cs.position_m < scenario_.carts.length_m && model_.PairIndex(cart.prev_link, cart.dest) >= 0)
+          straddling.push_back(c);
         continue;
+      }
     }
     if (state >= 0) {
       o.state[state] += 1.0;
@@ -74,33 +86,56 @@ model::Observation SumoNodePlant::Observe() const {
       ++unmapped_;
     }
   }
+  MapStraddlingCarts(straddling, &o);
   return o;
 }
 
 // A cart on the network: halting on a track → the track queue x_{l,z}; moving → in transit on (l, z),
 // arriving after remaining length / the cart's free speed (at least the current step). A cart leaving its
-// stack is on the station's out-link; a cart on a junction at the end of the link it left.
-void SumoNodePlant::MapMovingCart(int c, model::Observation* o) const {
+// stack is on the station's out-link; a cart on a junction at the end of the link it left. `straddling`: the
+// cart is counted at the end of the link it came from (Cart::prev_link), as a cart on the junction; `sign` −1
+// takes a mapping back.
+bool SumoNodePlant::MapMovingCart(int c, model::Observation* o, bool straddling, double sign) const {
   const Cart& cart = carts_[c];
   const sumo_bridge::CartState& cs = fleet_->carts()[c];
   const int max_slot = model_.max_delay_steps();
   int link = cs.track.empty() ? -1 : graph_.LinkIndex(cs.track);
   if (cart.phase == Phase::kDeparting && (cs.place != CartPlace::kOnTrack || link == in_link_[cart.station]))
     link = out_link_[cart.station];
+  if (straddling) link = cart.prev_link;
   const int pair = link >= 0 ? model_.PairIndex(link, cart.dest) : -1;
-  if (pair < 0) {
-    ++unmapped_;
-    return;
-  }
+  if (pair < 0) return false;
   const model::LinkDest& ld = model_.link_dests()[pair];
-  const bool on_lane = cs.place == CartPlace::kOnTrack && link == graph_.LinkIndex(cs.track);
-  if (on_lane && ld.queue_state >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
-    o->state[ld.queue_state] += 1.0;
-    return;
+  const bool on_lane = !straddling && cs.place == CartPlace::kOnTrack && link == graph_.LinkIndex(cs.track);
+  if ((on_lane || straddling) && ld.queue_state >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
+    o->state[ld.queue_state] += sign;
+    return true;
   }
   const double remaining = on_lane ? std::max(0.0, edge_length_[link] - cs.position_m) : 0.0;
   const double v = std::max(0.1, scenario_.carts.max_speed_mps);
-  o->in_transit[Slot(remaining / v, model_.dt_s(), max_slot)][pair] += 1.0;
+  o->in_transit[Slot(remaining / v, model_.dt_s(), max_slot)][pair] += sign;
+  return true;
+}
+
+// A cart whose front has just entered a track, its rear not yet on it (front less than a cart length past the
+// start), may be one cart more than the track holds: SUMO's jam spacing (length + minGap) fits ⌊length / spacing⌋
+// carts and the front of one more (ch2: 10 fronts on a 15 m lane of capacity 9). Such a cart is counted at the
+// end of the track it came from, as a cart on the junction — only where its track would otherwise be above its
+// capacity (a start above capacity makes the MPC infeasible), the last one in first. Not from a station's
+// out-spur: that would count it in the station (admission).
+void SumoNodePlant::MapStraddlingCarts(const std::vector<int>& candidates, model::Observation* o) const {
+  if (candidates.empty()) return;
+  std::vector<int> order = candidates;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return fleet_->carts()[a].position_m < fleet_->carts()[b].position_m;
+  });
+  for (int c : order) {
+    const int link = graph_.LinkIndex(fleet_->carts()[c].track);
+    const model::NodeOccupancy occupancy(model_, o->state, o->in_transit);
+    if (occupancy.Carts(link) <= graph_.links()[link].capacity_carts + 1e-9) continue;
+    MapMovingCart(c, o, /*straddling=*/false, -1.0);
+    MapMovingCart(c, o, /*straddling=*/true, 1.0);
+  }
 }
 
 int SumoNodePlant::StationCarts(int station) const {

@@ -121,11 +121,31 @@ void CheckDistinctPositions(const Scenario& scenario, const std::vector<NodeXy>&
   }
 }
 
-// Node view: a station node lies spur_length_m from its junction, pointing away from the layout's centre;
-// further stations at the same junction (or a clash with another node) turn the direction by 45°.
+// Node view: a station node lies spur_length_m from its junction, to the right of the through direction there
+// (ExportOptions::station_right_side; else, or when the tracks there cancel out, pointing away from the
+// layout's centre); further stations at the same junction (or a clash with another node) turn the direction
+// by 45°. Spurs to the right: the in-spur (drawn right of its direction) lies on the side the tracks come
+// from, the out-spur on the side they leave to, so entering and leaving cross nothing; to the left, a cart
+// turning into the in-spur crosses the out-spur's lane and netconvert makes the two foes.
 NodeXy StationNode(const Scenario& scenario, const NodeXy& junction, const std::string& id, Centre centre,
-                   const std::vector<NodeXy>& taken, const ExportOptions& options) {
-  const double dx = junction.x_m - centre.x_m, dy = junction.y_m - centre.y_m;
+                   const std::vector<NodeXy>& taken, const ExportOptions& options,
+                   const std::map<std::string, const NodeXy*>& junction_at) {
+  double dx = junction.x_m - centre.x_m, dy = junction.y_m - centre.y_m;
+  if (options.station_right_side) {
+    // The through direction at the junction: the mean unit direction of its tracks (in and out).
+    double tx = 0.0, ty = 0.0;
+    for (const Track& t : scenario.tracks) {
+      if (t.to != junction.id && t.from != junction.id) continue;
+      const auto a = junction_at.find(t.from), b = junction_at.find(t.to);
+      if (a == junction_at.end() || b == junction_at.end()) continue;
+      const double ux = b->second->x_m - a->second->x_m, uy = b->second->y_m - a->second->y_m;
+      const double len = std::hypot(ux, uy);
+      if (len < kSamePositionM) continue;
+      tx += ux / len;
+      ty += uy / len;
+    }
+    if (std::hypot(tx, ty) > 1e-6) dx = ty, dy = -tx;  // right of the through direction
+  }
   const double base = std::hypot(dx, dy) < kSamePositionM ? -std::numbers::pi / 2 : std::atan2(dy, dx);
   for (int turn = 0; turn < 8; ++turn) {
     const double angle = base + turn * std::numbers::pi / 4;
@@ -182,7 +202,7 @@ void AddSpurs(const Scenario& scenario, const ExportOptions& options, Plan& plan
     }
     std::vector<NodeXy> taken = plan.nodes;
     taken.insert(taken.end(), station_nodes.begin(), station_nodes.end());
-    station_nodes.push_back(StationNode(scenario, *junction->second, st.id, centre, taken, options));
+    station_nodes.push_back(StationNode(scenario, *junction->second, st.id, centre, taken, options, junction_at));
     const double speed = scenario.carts.max_speed_mps;
     plan.edges.push_back(
         {st.id + ".in", EdgeKind::kSpurIn, st.junction, st.id, options.spur_length_m, speed, -1, s});
