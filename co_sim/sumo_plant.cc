@@ -327,7 +327,10 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
       if (full && !cart.held) step->blocked_carts += 1.0;
       if (next < 0 && full) {  // admission: wait at the end of the link for room
         if (!cart.held) {
+          // Refused when the cart is too close to the link's end to stop there (a link shorter than the braking
+          // distance): it drives on, and the refusal is counted (route_changes_refused).
           const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
+          if (hold.status == CommandStatus::kRefused) ++command_refusals_;
           if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
         }
         cart.decided_link = link;
@@ -378,7 +381,7 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step, bool* fu
     if (!exported_route_[i] || closed_[inputs[i].to_link] ||
         (to.kind == LinkKind::kStationIn && outage_[to.station]))
       continue;
-    if (to.kind == LinkKind::kStationIn && !Admits(to.station)) {  // admission (docs/sumo-plant.md)
+    if (!RoomOn(inputs[i].to_link)) {  // admission (docs/sumo-plant.md)
       full_input = i;
       wanted_full = wanted_full || u_[i] > kEps;
       continue;
@@ -404,26 +407,43 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step, bool* fu
   if (step != nullptr) step->realised_inputs[pick] += 1.0 / model_.dt_s();
   const network::Link& to = graph_.links()[inputs[pick].to_link];
   if (to.kind == LinkKind::kStationIn) ++station_load_[to.station];
+  if (capacity_factor_[inputs[pick].to_link] < 1.0) ++track_load_[inputs[pick].to_link];
   return inputs[pick].to_link;
 }
 
 // Admission at station in-spurs: the station's carts as the Observation counts them (stack or EBS + its
-// spurs, model::NodeOccupancy) plus the carts committed to its in-spur that are not on it yet.
+// spurs, model::NodeOccupancy) plus the carts committed to its in-spur that are not on it yet. Likewise on
+// a track under a capacity drop (fault): its carts plus the carts committed to it.
 void SumoNodePlant::RefreshStationLoad() {
   const model::Observation o = Observe();
   const model::NodeOccupancy occupancy(model_, o.state, o.in_transit);
   station_load_.assign(scenario_.stations.size(), 0);
   for (int st = 0; st < static_cast<int>(scenario_.stations.size()); ++st)
     station_load_[st] = static_cast<int>(std::lround(occupancy.StationCarts(st)));
+  track_load_.assign(graph_.links().size(), 0);
+  for (int l = 0; l < static_cast<int>(graph_.links().size()); ++l) {
+    if (capacity_factor_[l] < 1.0) track_load_[l] = static_cast<int>(std::lround(occupancy.Carts(l)));
+  }
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     const Cart& cart = carts_[c];
     if ((cart.phase != Phase::kMoving && cart.phase != Phase::kDeparting) || cart.next_link < 0) continue;
     const network::Link& next = graph_.links()[cart.next_link];
-    if (next.kind != LinkKind::kStationIn) continue;
+    const bool station = next.kind == LinkKind::kStationIn;
+    if (!station && capacity_factor_[cart.next_link] >= 1.0) continue;
     const sumo_bridge::CartState& cs = fleet_->carts()[c];
     if (cs.place == CartPlace::kOnTrack && graph_.LinkIndex(cs.track) == cart.next_link) continue;
-    ++station_load_[next.station];
+    ++(station ? station_load_[next.station] : track_load_[cart.next_link]);
   }
+}
+
+// Room for one more cart on `link`: a station's in-spur while the station admits it; a track under a
+// capacity drop while its carts stay within ⌊factor × capacity⌋ (SUMO's lane keeps its length: the drop is
+// realised by admission, as at the stations); any other link.
+bool SumoNodePlant::RoomOn(int link) const {
+  const network::Link& l = graph_.links()[link];
+  if (l.kind == LinkKind::kStationIn) return Admits(l.station);
+  if (capacity_factor_[link] >= 1.0 || track_load_.empty()) return true;
+  return track_load_[link] + 1 <= std::floor(capacity_factor_[link] * l.capacity_carts + kEps);
 }
 
 bool SumoNodePlant::Admits(int station) const {

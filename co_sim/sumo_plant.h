@@ -227,6 +227,7 @@ class SumoNodePlant : public SumoPlantBase {
   int ChooseSuccessor(int pair, int link, PlantStep* step, bool* full);
   void RefreshStationLoad();
   bool Admits(int station) const;
+  bool RoomOn(int link) const;
   /// False: the cart has no LinkDest there (unmapped).
   bool MapMovingCart(int index, model::Observation* o, bool straddling, double sign) const;
   void MapStraddlingCarts(const std::vector<int>& candidates, model::Observation* o) const;
@@ -242,6 +243,7 @@ class SumoNodePlant : public SumoPlantBase {
   std::vector<std::vector<int>> ebs_state_;  ///< [station][destination]: the EBS queue state, or -1
   /// Per station: its carts in the Observation + carts committed to its in-spur not yet on it (admission).
   std::vector<int> station_load_;
+  std::vector<int> track_load_;  ///< per link under a capacity drop: its carts and those committed to it
 };
 
 /// Fills the SUMO-only KPIs of `result` (teleports, collisions, refused route changes, bag system time,

@@ -201,7 +201,8 @@ std::vector<int> SumoPlantBase::BagsArrivedByDestination() const {
 }
 
 void SumoPlantBase::SetTrackCapacityFactor(int track, double factor) {
-  capacity_factor_[graph_.LinkIndex(scenario_.tracks[track].id)] = factor;  // SUMO's lanes keep their room
+  // SUMO's lane keeps its length: the node plant realises the drop by admission (SumoNodePlant::RoomOn).
+  capacity_factor_[graph_.LinkIndex(scenario_.tracks[track].id)] = factor;
 }
 
 void SumoPlantBase::SetTrackClosed(int track, bool closed) {
