@@ -292,9 +292,12 @@ class Engine {
     pending_row_.clear();
   }
 
-  // SPEC §8: carts on tracks that do not move for gridlock_s stop the run.
+  // SPEC §8: carts on tracks that do not move for gridlock_s stop the run. On a flow plant an LP's plan may
+  // leave a few 1e-8 of a cart behind for good (cheaper than moving them, e.g. at an unloading station after
+  // its window): below kDustCarts neither counts as carts to move nor as movement.
   void Gridlock(int k, const PlantStep& s, const PlantSnapshot& after) {
-    const bool stuck = s.moved_carts < 1e-9 && after.carts_to_move > 1e-9;
+    constexpr double kDustCarts = 1e-6;
+    const bool stuck = s.moved_carts < kDustCarts && after.carts_to_move > kDustCarts;
     still_steps_ = stuck ? still_steps_ + 1 : 0;
     if (still_steps_ * dt_ < p_.scenario->plant.gridlock_s) return;
     Kpi& kpi = kpis_.kpi;

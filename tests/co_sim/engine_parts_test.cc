@@ -69,6 +69,58 @@ TEST(EngineFallback, AFailingControllerFallsBackToSoaAndIsCounted) {
   EXPECT_EQ(reference.kpi.fallbacks, 0);
 }
 
+// The node flow plant, except that from `still_from` on nothing moves and `to_move` carts have somewhere to go
+// (a jam, or an LP's dust of a cart).
+class StillPlant : public NodeFlowPlant {
+ public:
+  StillPlant(const model::NodeModel& m, int still_from, double to_move)
+      : NodeFlowPlant(m), still_from_(still_from), to_move_(to_move) {}
+  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand) override {
+    PlantStep s = NodeFlowPlant::Step(inputs, demand);
+    if (step_++ >= still_from_) s.moved_carts = 0.0;
+    return s;
+  }
+  PlantSnapshot Snapshot() const override {
+    PlantSnapshot snap = NodeFlowPlant::Snapshot();
+    if (step_ > still_from_) snap.carts_to_move = to_move_;
+    return snap;
+  }
+
+ private:
+  int still_from_;
+  double to_move_;
+  int step_ = 0;
+};
+
+TEST(EngineGridlock, NothingMovingForGridlockSecondsStopsTheRunAndSaysWhere) {
+  Ch2 c;
+  c.scenario.time.duration_s = 75.0;
+  c.scenario.plant.gridlock_s = 10.0;  // 20 steps of 0.5 s
+  StillPlant plant(c.model, 40, 2.0);
+  mpc::NodeSoaController soa(c.model);
+  NodeStageCost cost(c.model);
+  const RunResult r = RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &soa, &soa, &cost}, {});
+  ASSERT_TRUE(r.kpi.gridlock);
+  // Still from step 40 on: the 20th still step is step 59, which ends at t = 30 s.
+  ASSERT_TRUE(r.kpi.gridlock_t_s.has_value());
+  EXPECT_NEAR(*r.kpi.gridlock_t_s, 30.0, 1e-9);
+  EXPECT_THAT(r.kpi.gridlock_where.value_or(""), ::testing::HasSubstr("nothing moved for 10 s"));
+  EXPECT_EQ(r.timeseries.rows.size(), 61u);  // the run stops there: the rows of steps 0 … 59 and its end state
+}
+
+TEST(EngineGridlock, ALeftoverDustOfACartIsNoGridlock) {
+  Ch2 c;
+  c.scenario.plant.gridlock_s = 10.0;
+  StillPlant plant(c.model, 40, 1e-8);  // an LP's leftover: not a cart
+  mpc::NodeSoaController soa(c.model);
+  NodeStageCost cost(c.model);
+  const RunResult r = RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &soa, &soa, &cost}, {});
+  EXPECT_FALSE(r.kpi.gridlock);
+  // Every step's row and the final state's.
+  EXPECT_EQ(r.timeseries.rows.size(),
+            static_cast<std::size_t>(std::lround(c.scenario.time.duration_s / c.scenario.time.dt_s)) + 1);
+}
+
 TEST(EngineFallback, ControllerBudgetFaultForcesFallbacksInsideItsInterval) {
   Ch2 c;
   c.scenario.faults.push_back({network::FaultKind::kControllerBudget, "", 5.0, 10.0, 0.0});  // 0 s budget
