@@ -74,11 +74,17 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
   }
   permits_.assign(pairs, -1.0);
   permit_credit_.assign(pairs, 0.0);
+  free_out_.assign(pairs, 0);
   hold_on_links_ = options.hold_on_links;
   u_ = Eigen::VectorXd::Zero(num_inputs);
 }
 
 void SumoLinkPlant::Decide(const Eigen::VectorXd& inputs, PlantStep* step) {
+  // The carts this step's plan has in their links' queues (its Observation's); a cart that nears its link's
+  // end later in the step waits for the next step's plan (RouteDecisions).
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    if (TransitLag(c) < 0) carts_[c].queued_step = step_;
+  }
   GateDecisions(inputs, step);
   IssuePermits(inputs);
 }
@@ -343,7 +349,12 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
       const std::vector<int>& leaving = routes_from_[link][cart.dest + 1];
       if (leaving.empty()) continue;
       const double v = cs.speed_mps;
-      if (!cart.held && edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      const double remaining = edge_length_[link] - cs.position_m;
+      if (!cart.held && remaining > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      // This step's plan was made with the cart in transit ((4.52): it had no outflow for it yet). It waits
+      // for the next step's plan, which has it in the queue, while it can still stop before the end (it
+      // entered the zone less than a step ago: more than its braking distance is left).
+      if (!cart.held && cart.queued_step != step_ && remaining > v * v / (2.0 * decel) + 1.0) continue;
       // The plan holds carts on this link (its outflow is below what the link has): a cart leaves only with
       // a permit, else it waits at the link's end (a hold) and asks again every SUMO step. Permits go in lane
       // order: a cart behind a held one waits its turn (it cannot pass it on one lane).
@@ -366,6 +377,8 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
         }
         if (permits_[permit] >= 1) --permits_[permit];
       }
+      // A free pair lends the lane as many departures as it has carts to send (its own leave freely).
+      if (permit >= 0 && permits_[permit] < 0 && free_out_[permit] > 0) --free_out_[permit];
       cart.held = false;
       cart.decided_link = link;
       cart.next_link = ChooseSuccessor(link, cart.dest, step);
@@ -410,8 +423,12 @@ void SumoLinkPlant::IssuePermits(const Eigen::VectorXd& inputs) {
     if (!hold_on_links_ || planned[p] >= available[p] - 0.5) {
       permits_[p] = -1.0;
       permit_credit_[p] = 0.0;
+      // What it sends this step, for a front cart of another destination (PermitOnLink): nothing when the
+      // plan sends nothing — a pair with nothing to send is free, but no cart of it waits behind.
+      free_out_[p] = planned[p] > kEps ? static_cast<int>(std::lround(available[p])) : 0;
       continue;
     }
+    free_out_[p] = 0;
     permit_credit_[p] += planned[p];
     permits_[p] = std::floor(permit_credit_[p] + kEps);
     permit_credit_[p] = std::max(0.0, permit_credit_[p] - permits_[p]);
@@ -421,7 +438,7 @@ void SumoLinkPlant::IssuePermits(const Eigen::VectorXd& inputs) {
 int SumoLinkPlant::PermitOnLink(int link) const {
   for (int d = 0; d < static_cast<int>(pair_index_[link].size()); ++d) {
     const int p = pair_index_[link][d];
-    if (p >= 0 && (permits_[p] < 0 || permits_[p] >= 1)) return p;
+    if (p >= 0 && (permits_[p] >= 1 || (permits_[p] < 0 && free_out_[p] > 0))) return p;
   }
   return -1;
 }
@@ -476,6 +493,32 @@ int SumoLinkPlant::CartsOnLink(int link) const {
       std::count_if(carts_.begin(), carts_.end(), [link](const Cart& c) { return c.link == link; }));
 }
 
+// On its model link, a link it leaves by a route input, within what it covers in a model step plus its
+// braking distance (and 1 m) of the end: where it gets its next link (RouteDecisions).
+bool SumoLinkPlant::NearLinkEnd(int c) const {
+  const Cart& cart = carts_[c];
+  const sumo_bridge::CartState& cs = fleet_->carts()[c];
+  const int link = cart.link;
+  if (cart.phase != Phase::kMoving || cs.place != CartPlace::kOnTrack || link < 0 || TrackLink(c) != link ||
+      routes_from_[link][cart.dest + 1].empty())
+    return false;
+  const double v = cs.speed_mps;
+  return edge_length_[link] - cs.position_m <= v * dt_s() + v * v / (2.0 * scenario_.carts.decel_mps2) + 1.0;
+}
+
+// j of the delay state u(k − j)[i] a cart is in: it entered its link by input i during step e = k − j, j ≤ t_y
+// ((4.52): it joins the queue x(e + t_y + 1)); -1 when it is in its link's queue — parked, without a known
+// input, past t_y, or already near its link's end. There it gets its next link, so the plan must have it in
+// the queue: a SUMO lane takes ~8.1 s where the model takes t_y + 1 = 9 steps, and a cart counted in transit
+// there had no outflow in the plan and left by the shortest route (ch4 MPC: 1099 of 1934 decisions).
+int SumoLinkPlant::TransitLag(int c) const {
+  const Cart& cart = carts_[c];
+  if (cart.phase == Phase::kParked || cart.entry_input < 0) return -1;
+  const int j = step_ - cart.entry_step;
+  if (j < 1 || j > model_.inputs()[cart.entry_input].delay_steps || NearLinkEnd(c)) return -1;
+  return j;
+}
+
 int SumoLinkPlant::QueueStateOf(const Cart& cart) const {
   return cart.link >= 0 ? model_.StateIndex(cart.link, cart.dest) : -1;
 }
@@ -506,13 +549,12 @@ model::Observation SumoLinkPlant::Observe() const {
     o.state[state] += 1.0;
   }
   unmapped_ = 0;
-  for (const Cart& cart : carts_) {
-    if (cart.phase != Phase::kParked && cart.entry_input >= 0) {
-      const int j = step_ - cart.entry_step;
-      if (j >= 1 && j <= model_.inputs()[cart.entry_input].delay_steps) {
-        o.past_inputs[j - 1][cart.entry_input] += 1.0 / dt;
-        continue;
-      }
+  for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
+    const Cart& cart = carts_[c];
+    const int j = TransitLag(c);
+    if (j >= 1) {
+      o.past_inputs[j - 1][cart.entry_input] += 1.0 / dt;
+      continue;
     }
     const int state = QueueStateOf(cart);
     if (state >= 0) {

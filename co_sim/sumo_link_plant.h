@@ -55,6 +55,7 @@ class SumoLinkPlant : public SumoPlantBase {
     bool next_applied = true;  ///< SetNextTrack done (else retried every SUMO step)
     int ebs_check_link = -1;   ///< dispatched loaded onto this link: check for the EBS once on a track
     bool held = false;         ///< waiting at the end of its link for a permit
+    int queued_step = -1;      ///< the last step whose Observation had it in its link's queue (Decide)
   };
 
   void GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
@@ -70,9 +71,13 @@ class SumoLinkPlant : public SumoPlantBase {
   int ChooseSuccessor(int link, int dest, PlantStep* step);
   void IssuePermits(const Eigen::VectorXd& inputs);
   int PairOf(int link, int dest) const;  ///< the (link, destination) pair with routes, or -1
-  int PermitOnLink(int link) const;      ///< a pair of `link` with a permit (or no limit), or -1
+  int PermitOnLink(int link) const;  ///< a pair of `link` with a permit (or free with carts to send), or -1
   void ParkAtEbsWhenPassing(int cart, int next_link);
   int QueueStateOf(const Cart& cart) const;
+  /// Moving on its model link, which it leaves by a route input, within a model step plus its braking
+  /// distance of the end (where RouteDecisions gives it its next link).
+  bool NearLinkEnd(int cart) const;
+  int TransitLag(int cart) const;  ///< j of its delay state u(k − j), or -1 when in its link's queue
   int CartsOnLink(int link) const;  ///< carts whose model link is `link` (parked, handled or moving)
   std::vector<int> WaitingInArrivalOrder() const;
 
@@ -88,6 +93,9 @@ class SumoLinkPlant : public SumoPlantBase {
   std::vector<std::vector<int>> pair_index_;  ///< [link][destination + 1] → pair with routes, or -1
   std::vector<double> permits_;        ///< per pair: carts that may leave this step; -1 = no limit
   std::vector<double> permit_credit_;  ///< per pair: the permits' deficit counter
+  /// Per pair without a limit: the carts it sends this step that a front cart of another destination of the
+  /// link may leave in place of (it has them queued behind it on the lane).
+  std::vector<int> free_out_;
   /// The earliest end of a handling under way (+inf: none); FinishHandling has nothing to do before it.
   double next_ready_s_ = std::numeric_limits<double>::infinity();
   std::vector<int> handling_;  ///< the carts in in- or out-handling, by index

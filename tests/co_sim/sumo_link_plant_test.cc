@@ -107,6 +107,43 @@ TEST(SumoLinkPlant, DispatchedCartsAreDelayStatesUntilTheirTravelTime) {
   EXPECT_DOUBLE_EQ(o.state[source], 1.0);  // j = t_27 + 1: in the source link's queue
 }
 
+// A plan that sends LS1's loaded carts from link 2 onto link 3 and holds them there (no outflow from 3): no
+// cart enters link 4. SUMO's lane takes ~8.1 s, the model t_3 + 1 = 9 steps; a cart that reached the end of 3
+// while the model still had it in transit left it by the shortest route, with no outflow in the plan (the
+// link-view MPC on ch4: 91 early bags). Near the end it is in x_{3,d}, and it waits for a plan that has it.
+TEST(SumoLinkPlant, CartsLeaveALinkOnlyWithThePlansOutflow) {
+  const Ch4 ch4(Ch4Text(150));
+  SumoLinkPlant plant(ch4.model, {test::FreshTempDir(), 1});
+  mpc::LinkStaticController controller(ch4.model);
+  const int link2 = ch4.graph.LinkIndex("2"), link3 = ch4.graph.LinkIndex("3");
+  std::vector<int> into3;
+  for (int i = 0; i < ch4.model.num_inputs(); ++i) {
+    if (ch4.model.inputs()[i].from_link == link2 && ch4.model.inputs()[i].to_link == link3) into3.push_back(i);
+  }
+  ASSERT_EQ(into3.size(), 2u);  // one per destination
+  double queued_on_3 = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    model::Forecast forecast;
+    forecast.first_step = k;
+    forecast.demand.push_back(model::NominalDemandAtStep(ch4.scenario, ch4.model.demand(), k));
+    const model::Observation o = plant.Observe();
+    Eigen::VectorXd u = controller.Plan(o, forecast).inputs.front();
+    for (int i = 0; i < ch4.model.num_inputs(); ++i) {
+      const model::LinkInput& in = ch4.model.inputs()[i];
+      const network::LinkRole role = ch4.graph.links()[in.from_link].role;
+      if (in.kind == model::LinkInputKind::kRoute && role != network::LinkRole::kOrigin) u[i] = 0.0;
+    }
+    for (int i : into3) u[i] = 0.8;  // everything link 2 has (u_max = 1.667 a link)
+    plant.Step(u, forecast.demand.front());
+    for (int d = 0; d < static_cast<int>(ch4.graph.destinations().size()); ++d)
+      queued_on_3 = std::max(queued_on_3, o.state[ch4.model.StateIndex(link3, d)]);
+  }
+  EXPECT_GT(plant.TrackEntries(ch4.scenario.TrackIndex("3")), 5);
+  EXPECT_EQ(plant.TrackEntries(ch4.scenario.TrackIndex("4")), 0);
+  EXPECT_GE(queued_on_3, 1.0);
+  EXPECT_EQ(plant.fleet().collisions(), 0);
+}
+
 TEST(SumoLinkPlant, AClosedTrackGetsNoNewCarts) {
   const Ch4 ch4(Ch4Text(300));
   SumoLinkPlant plant(ch4.model, {test::FreshTempDir(), 1});
