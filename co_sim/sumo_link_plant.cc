@@ -119,8 +119,10 @@ void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step
     // (parked, handled or moving); the rest is blocked, as on the flow plant. Without it, empties sent to a
     // full loading station queued on its source link in front of the full parking area, and the loaded
     // carts could not leave it (ch4 static: 119 bags waiting at LS2 next to 48 idle empties).
-    const int room = static_cast<int>(std::floor(model_.LinkCapacityCarts(in.to_link) + kEps)) -
-                     CartsOnLink(in.to_link);
+    // A capacity drop (fault) lowers the room: SUMO's lane keeps its length.
+    const int room =
+        static_cast<int>(std::floor(capacity_factor_[in.to_link] * model_.LinkCapacityCarts(in.to_link) + kEps)) -
+        CartsOnLink(in.to_link);
     const int admitted = std::clamp(room, 0, n);
     step->blocked_carts += n - admitted;
     const int done = admitted > 0 ? RealiseGated(i, admitted) : 0;
@@ -316,6 +318,7 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
   const double dt = dt_s();
   const double decel = scenario_.carts.decel_mps2;
   held_front_.assign(graph_.links().size(), -1.0);  // per link: the position of its held cart, or -1
+  CountDropLoad();
   // The carts that can decide (on a track, leaving or moving), front carts first, so a held cart's permit is
   // not taken by one behind it.
   std::vector<int> order;
@@ -364,15 +367,25 @@ void SumoLinkPlant::RouteDecisions(PlantStep* step) {
       // destination's permit of the same link (the link's outflow as planned, the mix as the lane has it);
       // else carts the plan lets go would wait behind it for good.
       const int permit = permits_[pair] < 0 || permits_[pair] >= 1 ? pair : PermitOnLink(link);
+      // Waits at the link's end (a hold; refused when it is too close to stop: then it drives on, counted).
+      const auto wait_here = [&] {
+        if (!cart.held && !behind) {
+          const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
+          if (hold.status == CommandStatus::kRefused) ++command_refusals_;
+          if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
+          step->blocked_carts += 1.0;
+          cart.held = true;
+          held_front_[link] = std::max(held_front_[link], cs.position_m);
+        }
+      };
+      // A capacity drop downstream (fault): no successor has room.
+      if (!behind && !RoomAfter(link, cart.dest)) {
+        wait_here();
+        continue;
+      }
       if (permits_[pair] >= 0 || behind) {
         if (permit < 0 || behind) {
-          if (!cart.held && !behind) {
-            const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
-            if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
-            step->blocked_carts += 1.0;
-            cart.held = true;
-            held_front_[link] = std::max(held_front_[link], cs.position_m);
-          }
+          wait_here();
           continue;
         }
         if (permits_[permit] >= 1) --permits_[permit];
@@ -456,7 +469,7 @@ int SumoLinkPlant::ChooseSuccessor(int link, int dest, PlantStep* step) {
   std::vector<int> open;
   double total = 0.0;
   for (int i : routes_from_[link][dest + 1]) {
-    if (!has_connection_[i] || closed_[inputs[i].to_link]) continue;
+    if (!has_connection_[i] || closed_[inputs[i].to_link] || !RoomOn(inputs[i].to_link)) continue;
     open.push_back(i);
     total += std::max(0.0, u_[i]);
   }
@@ -470,7 +483,40 @@ int SumoLinkPlant::ChooseSuccessor(int link, int dest, PlantStep* step) {
     }
   }
   step->realised_inputs[pick] += 1.0 / dt_s();
+  if (capacity_factor_[inputs[pick].to_link] < 1.0) ++drop_load_[inputs[pick].to_link];
   return inputs[pick].to_link;
+}
+
+// Capacity drops (fault): SUMO's lane keeps its length, so the drop is realised by admission — a link under a
+// drop to f takes no more carts while those whose model link it is plus those on their way to it (next link
+// chosen) reach ⌊f × capacity⌋. The load is counted once per SUMO step, only while a drop is on.
+void SumoLinkPlant::CountDropLoad() {
+  drop_load_.assign(graph_.links().size(), 0);
+  if (std::all_of(capacity_factor_.begin(), capacity_factor_.end(), [](double f) { return f >= 1.0; })) return;
+  for (const Cart& cart : carts_) {
+    if (cart.link >= 0 && capacity_factor_[cart.link] < 1.0) ++drop_load_[cart.link];
+    const bool moving = cart.phase == Phase::kMoving || cart.phase == Phase::kDeparting;
+    if (moving && cart.next_link >= 0 && cart.next_link != cart.link && capacity_factor_[cart.next_link] < 1.0)
+      ++drop_load_[cart.next_link];
+  }
+}
+
+bool SumoLinkPlant::RoomOn(int link) const {
+  if (capacity_factor_[link] >= 1.0) return true;
+  return drop_load_[link] + 1 <= std::floor(capacity_factor_[link] * model_.LinkCapacityCarts(link) + kEps);
+}
+
+// Some successor of `link` for `dest` is open and has room (true when every candidate is closed: the cart
+// then keeps SUMO's route, as before).
+bool SumoLinkPlant::RoomAfter(int link, int dest) const {
+  bool any_open = false;
+  for (int i : routes_from_[link][dest + 1]) {
+    const int to = model_.inputs()[i].to_link;
+    if (!has_connection_[i] || closed_[to]) continue;
+    any_open = true;
+    if (RoomOn(to)) return true;
+  }
+  return !any_open;
 }
 
 // Every cart that enters the EBS link is stored there (its outflow is the controller's): after each route

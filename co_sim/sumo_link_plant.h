@@ -79,6 +79,9 @@ class SumoLinkPlant : public SumoPlantBase {
   bool NearLinkEnd(int cart) const;
   int TransitLag(int cart) const;  ///< j of its delay state u(k − j), or -1 when in its link's queue
   int CartsOnLink(int link) const;  ///< carts whose model link is `link` (parked, handled or moving)
+  void CountDropLoad();                     ///< drop_load_, once per SUMO step
+  bool RoomOn(int link) const;              ///< room for one more cart (capacity drops)
+  bool RoomAfter(int link, int dest) const;  ///< some open successor with room
   std::vector<int> WaitingInArrivalOrder() const;
 
   const model::LinkModel& model_;
@@ -96,6 +99,7 @@ class SumoLinkPlant : public SumoPlantBase {
   /// Per pair without a limit: the carts it sends this step that a front cart of another destination of the
   /// link may leave in place of (it has them queued behind it on the lane).
   std::vector<int> free_out_;
+  std::vector<int> drop_load_;  ///< per link under a capacity drop: its carts and those on their way to it
   /// The earliest end of a handling under way (+inf: none); FinishHandling has nothing to do before it.
   double next_ready_s_ = std::numeric_limits<double>::infinity();
   std::vector<int> handling_;  ///< the carts in in- or out-handling, by index

@@ -84,5 +84,34 @@ TEST(SumoFaults, HoldsTooLateToStopAreCounted) {
   EXPECT_EQ(dropped.result.kpi.collisions.value_or(-1), 0);
 }
 
+// ch4-robust (link view) cut to 400 s, `controller` on SUMO, link 2 (64 m, capacity 48) down to ⌊0.05 × 48⌋ = 2
+// carts when `drop`: the most carts SUMO had on link 2 at once.
+int MostOnLink2(const std::string& dir, const std::string& controller, bool drop) {
+  std::string text = test::Replace(test::ReadFile(test::ScenarioPath("ch4-robust")), "duration_s: 1200",
+                                   "duration_s: 400");
+  if (drop) text += "\nfaults:\n  - {kind: capacity_drop, target: \"2\", start_s: 0, end_s: 400, factor: 0.05}\n";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/ch4.yaml") << text;
+  RunRequest request;
+  request.plant = "sumo";
+  request.controller = controller;
+  request.out_dir = dir + "/run";
+  request.plots = false;
+  std::string run_dir;
+  const RunResult r = RunScenario(network::LoadScenario(dir + "/ch4.yaml"), request, &run_dir);
+  EXPECT_EQ(r.kpi.collisions.value_or(-1), 0);
+  EXPECT_FALSE(r.kpi.gridlock);
+  EXPECT_GT(r.kpi.bags_on_time, 0.0);
+  return MostOnTrack(test::ReadFile(dir + "/run/traversals.csv"), "2") -
+         (drop ? r.kpi.route_changes_refused.value_or(0) : 0);
+}
+
+TEST(SumoFaults, LinkViewCapacityDropKeepsTheLinkWithinItsReducedCapacity) {
+  const std::string dir = test::FreshTempDir();
+  ASSERT_GT(MostOnLink2(dir + "/open", "static", false), 2);  // 5 without the drop
+  EXPECT_LE(MostOnLink2(dir + "/static", "static", true), 2);
+  EXPECT_LE(MostOnLink2(dir + "/mpc", "mpc", true), 2);  // the plan may want more there: the plant holds
+}
+
 }  // namespace
 }  // namespace bagflow::co_sim
