@@ -3,6 +3,9 @@
 
 #include <string>
 
+#include "co_sim/plant.h"
+#include "model/controller.h"
+#include "model/demand.h"
 #include "network/network_graph.h"
 #include "network/scenario.h"
 #include "network/scenario_loader.h"
@@ -25,5 +28,25 @@ struct LoadedScenario {
   network::NetworkGraph graph;
   Model model;
 };
+
+/// Runs `controller` on `plant` for `steps` model steps with the nominal demand (no engine), calling
+/// `check(k)` after every step.
+template <typename Model, typename Check>
+void RunSteps(const LoadedScenario<Model>& loaded, co_sim::Plant& plant, model::Controller& controller, int steps,
+              Check check) {
+  for (int k = 0; k < steps; ++k) {
+    model::Forecast forecast;
+    forecast.first_step = k;
+    forecast.demand.push_back(model::NominalDemandAtStep(loaded.scenario, loaded.model.demand(), k));
+    const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
+    plant.Step(plan.inputs.front(), forecast.demand.front());
+    check(k);
+  }
+}
+
+/// ch2-integrated cut to `steps` model steps, loaded in the node view.
+inline std::string Ch2Text(int steps) {
+  return ScenarioTextWith("ch2-integrated", "sim_steps: 150", "sim_steps: " + std::to_string(steps));
+}
 
 }  // namespace bagflow::test

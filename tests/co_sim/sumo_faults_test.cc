@@ -40,6 +40,20 @@ int MostOnTrack(const std::string& traversals_csv, const std::string& track) {
   return most;
 }
 
+// Runs the scenario `text` (written into `dir`) on SUMO with `controller`; the run directory is dir/run.
+RunResult RunOnSumo(const std::string& dir, const std::string& text, const std::string& controller) {
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/scenario.yaml";
+  std::ofstream(path) << text;
+  RunRequest request;
+  request.plant = "sumo";
+  request.controller = controller;
+  request.out_dir = dir + "/run";
+  request.plots = false;
+  std::string run_dir;
+  return RunScenario(network::LoadScenario(path), request, &run_dir);
+}
+
 struct Ch2Run {
   RunResult result;
   int most_on_3_4 = 0;
@@ -49,17 +63,8 @@ Ch2Run RunCh2(const std::string& dir, const std::string& controller, bool drop) 
   std::string text = test::ReadFile(test::ScenarioPath("ch2-integrated"));
   // Track 3-4 (15 m, capacity 9) down to ⌊0.34 × 9⌋ = 3 carts for the whole run.
   if (drop) text += "\nfaults:\n  - {kind: capacity_drop, target: \"3-4\", start_s: 0, end_s: 75, factor: 0.34}\n";
-  std::filesystem::create_directories(dir);
-  const std::string path = dir + "/ch2.yaml";
-  std::ofstream(path) << text;
-  RunRequest request;
-  request.plant = "sumo";
-  request.controller = controller;
-  request.out_dir = dir + "/run";
-  request.plots = false;
-  std::string run_dir;
   Ch2Run r;
-  r.result = RunScenario(network::LoadScenario(path), request, &run_dir);
+  r.result = RunOnSumo(dir, text, controller);
   r.most_on_3_4 = MostOnTrack(test::ReadFile(dir + "/run/traversals.csv"), "3-4");
   return r;
 }
@@ -90,15 +95,7 @@ int MostOnLink2(const std::string& dir, const std::string& controller, bool drop
   std::string text = test::Replace(test::ReadFile(test::ScenarioPath("ch4-robust")), "duration_s: 1200",
                                    "duration_s: 400");
   if (drop) text += "\nfaults:\n  - {kind: capacity_drop, target: \"2\", start_s: 0, end_s: 400, factor: 0.05}\n";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/ch4.yaml") << text;
-  RunRequest request;
-  request.plant = "sumo";
-  request.controller = controller;
-  request.out_dir = dir + "/run";
-  request.plots = false;
-  std::string run_dir;
-  const RunResult r = RunScenario(network::LoadScenario(dir + "/ch4.yaml"), request, &run_dir);
+  const RunResult r = RunOnSumo(dir, text, controller);
   EXPECT_EQ(r.kpi.collisions.value_or(-1), 0);
   EXPECT_FALSE(r.kpi.gridlock);
   EXPECT_GT(r.kpi.bags_on_time, 0.0);

@@ -34,14 +34,7 @@ struct Ch4 : test::LoadedScenario<model::LinkModel> {
 template <typename Check>
 void RunStatic(const Ch4& ch4, SumoLinkPlant& plant, int steps, Check check) {
   mpc::LinkStaticController controller(ch4.model);
-  for (int k = 0; k < steps; ++k) {
-    model::Forecast forecast;
-    forecast.first_step = k;
-    forecast.demand.push_back(model::NominalDemandAtStep(ch4.scenario, ch4.model.demand(), k));
-    const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
-    plant.Step(plan.inputs.front(), forecast.demand.front());
-    check(k);
-  }
+  test::RunSteps(ch4, plant, controller, steps, check);
 }
 
 // Carts in an observation: the queues of carts (not bags) and the delay states, Δt · u(k − j).

@@ -21,25 +21,11 @@
 namespace bagflow::co_sim {
 namespace {
 
-std::string Ch2Text(int steps) {
-  return test::ScenarioTextWith("ch2-integrated", "sim_steps: 150", "sim_steps: " + std::to_string(steps));
-}
+using test::Ch2Text;
 
 struct Ch2 : test::LoadedScenario<model::NodeModel> {
   explicit Ch2(const std::string& text) : LoadedScenario("ch2-integrated", text) {}
 };
-
-template <typename Check>
-void RunPlan(const Ch2& ch2, SumoNodePlant& plant, model::Controller& controller, int steps, Check check) {
-  for (int k = 0; k < steps; ++k) {
-    model::Forecast forecast;
-    forecast.first_step = k;
-    forecast.demand.push_back(model::NominalDemandAtStep(ch2.scenario, ch2.model.demand(), k));
-    const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
-    plant.Step(plan.inputs.front(), forecast.demand.front());
-    check(k);
-  }
-}
 
 // The connections from tracks into station in-spurs, with SUMO's link state ("M" major: yields to nobody).
 std::vector<std::pair<std::string, std::string>> InSpurStates(const std::string& net_path) {
@@ -84,7 +70,7 @@ TEST(SumoNodeStations, SpreadDeparturesLeaveTheStacksFaster) {
     SumoNodePlant plant(ch2.model, {test::FreshTempDir(), 1});
     plant.set_spread_departures(spread);
     mpc::NodeStaticController controller(ch2.model);
-    RunPlan(ch2, plant, controller, 80, [](int) {});
+    test::RunSteps(ch2, plant, controller, 80, [](int) {});
     for (const BagRecord& b : plant.bags()) left[spread] += b.load_s.has_value();
     EXPECT_EQ(plant.fleet().collisions(), 0);
     EXPECT_EQ(plant.fleet().teleports(), 0);
@@ -101,7 +87,7 @@ TEST(SumoNodeStations, ObservedTracksStayWithinCapacity) {
   mpc::NodeLpMpc controller(ch2.model, mpc::NodeLpMpcOptions::FromSpec(ch2.scenario.controller));
   const int fleet = ch2.scenario.carts.fleet;
   int over = 0;
-  RunPlan(ch2, plant, controller, 150, [&](int k) {
+  test::RunSteps(ch2, plant, controller, 150, [&](int k) {
     const model::Observation o = plant.Observe();
     const model::NodeOccupancy occupancy(ch2.model, o.state, o.in_transit);
     for (int l = 0; l < static_cast<int>(ch2.graph.links().size()); ++l) {

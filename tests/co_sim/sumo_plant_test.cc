@@ -19,10 +19,7 @@
 namespace bagflow::co_sim {
 namespace {
 
-// ch2-integrated cut to `steps` steps.
-std::string Ch2Text(int steps) {
-  return test::ScenarioTextWith("ch2-integrated", "sim_steps: 150", "sim_steps: " + std::to_string(steps));
-}
+using test::Ch2Text;
 
 struct Ch2 : test::LoadedScenario<model::NodeModel> {
   explicit Ch2(const std::string& text) : LoadedScenario("ch2-integrated", text) {}
@@ -32,15 +29,7 @@ struct Ch2 : test::LoadedScenario<model::NodeModel> {
 template <typename Check>
 void RunController(const Ch2& ch2, SumoNodePlant& plant, model::Controller& controller, int steps,
                    Check check) {
-  const model::DemandIndex& demand = ch2.model.demand();
-  for (int k = 0; k < steps; ++k) {
-    model::Forecast forecast;
-    forecast.first_step = k;
-    forecast.demand.push_back(model::NominalDemandAtStep(ch2.scenario, demand, k));
-    const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
-    plant.Step(plan.inputs.front(), forecast.demand.front());
-    check(k);
-  }
+  test::RunSteps(ch2, plant, controller, steps, check);
 }
 
 // The same with the static controller.
