@@ -169,7 +169,8 @@ std::vector<Eigen::VectorXd> SimulateQueues(const network::Scenario& s, const mo
 
 SlowRow MeasureQueues(const std::string& name, const std::vector<Eigen::VectorXd>& run,
                       const std::vector<Eigen::VectorXd>& nominal, const std::vector<int>& origins) {
-  SlowRow r{name};
+  SlowRow r;
+  r.controller = name;
   for (std::size_t k = 0; k < run.size(); ++k) {
     const Eigen::VectorXd e = run[k] - nominal[k];
     r.origin.push_back(0.0);
@@ -199,10 +200,10 @@ SlowStudy SlowMpcStudy(const network::Scenario& s, const model::VerticalModel& m
   mpc::TwoLevelController two(m, slow), two_nominal(m, slow);
   const auto tl = SimulateQueues(s, m, two, 1, h, &dist, steps);
   const auto tln = SimulateQueues(s, m, two_nominal, 1, h, nullptr, steps);
-  SlowStudy study{
-      every,
-      {MeasureQueues("vlp", vlp, nominal, origins), MeasureQueues("two-level", tl, nominal, origins),
-       MeasureQueues("two-level nominal", tln, nominal, origins)}};
+  SlowStudy study;
+  study.every = every;
+  study.rows = {MeasureQueues("vlp", vlp, nominal, origins), MeasureQueues("two-level", tl, nominal, origins),
+                MeasureQueues("two-level nominal", tln, nominal, origins)};
   for (const Eigen::VectorXd& x : nominal) {
     study.nominal_origin.push_back(0.0);
     for (int o : origins) study.nominal_origin.back() += x[o];

@@ -115,7 +115,9 @@ TEST(BagRelease, PoissonArrivalsHaveTheRateOnAverageAndFollowTheSeed) {
     for (std::size_t i = 0; i < step.size(); ++i) {
       EXPECT_GE(step[i].arrival_s, k * ch2.scenario.time.dt_s - 1e-9);
       EXPECT_LE(step[i].arrival_s, (k + 1) * ch2.scenario.time.dt_s + 1e-9);
-      if (i > 0 && step[i].pair == step[i - 1].pair) EXPECT_GE(step[i].arrival_s, step[i - 1].arrival_s);
+      if (i > 0 && step[i].pair == step[i - 1].pair) {
+        EXPECT_GE(step[i].arrival_s, step[i - 1].arrival_s);
+      }
     }
   }
 }
