@@ -288,6 +288,12 @@ void ParseDemand(const Section& root, Scenario* s) {
     const std::filesystem::path manifest = d.Require<std::string>("manifest");
     const std::filesystem::path base = std::filesystem::path(s->source_path).parent_path();
     s->demand.manifest_path = (manifest.is_absolute() ? manifest : base / manifest).string();
+    if (!std::filesystem::is_regular_file(s->demand.manifest_path)) {
+      throw core::InputError(s->source_path,
+                             fmt::format("demand: manifest: '{}' is not a readable file (resolved against the "
+                                         "scenario's folder: '{}')",
+                                         manifest.string(), s->demand.manifest_path));
+    }
     s->demand.manifest = LoadManifest(s->demand.manifest_path);
   }
   if (d.Has("disturbance")) ParseDisturbance(d.Child("disturbance"), &s->demand.disturbance);

@@ -110,6 +110,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "controller: name 'magic' is not a controller"},
         BadCase{"bad_horizon", "name: tiny", "name: tiny\ncontroller: {horizon_steps: 0}",
                 "controller: horizon_steps 0 must be >= 1"},
+        BadCase{"missing_manifest", "demand:\n", "demand:\n  manifest: missing-bags.csv\n",
+                "demand: manifest: 'missing-bags.csv' is not a readable file"},
         BadCase{"bad_mpc_every", "name: tiny", "name: tiny\ncontroller: {mpc_every_steps: 0}",
                 "controller: mpc_every_steps 0 must be >= 1"},
         BadCase{"bad_plant", "name: tiny", "name: tiny\nplant: {kind: real}",
