@@ -628,10 +628,7 @@ PlantSnapshot SumoLinkPlant::Snapshot() const {
   for (int p = 0; p < demand_.size(); ++p)
     before[p] = static_cast<double>(waiting_[p].size()) - o.state[model_.DemandState(p)];
   PlantSnapshot snap = LinkViewSnapshot(model_, o.state, before, model::LinkOccupancyOf(model_, o));
-  const sumo_bridge::FleetCounts counts = fleet_->Counts();
-  const int places = counts.pending + counts.parked + counts.on_track + counts.between;
-  snap.carts_total = places != counts.fleet ? places : counts.known_to_sumo + counts.sumo_pending;
-  snap.carts_to_move = counts.on_track + counts.between;
+  FleetTotals(&snap);
   return snap;
 }
 

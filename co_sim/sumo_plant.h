@@ -127,6 +127,8 @@ class SumoPlantBase : public Plant {
   /// adds u_i / Σu to every candidate's credit, picks the largest credit and takes 1 from it, so the realised
   /// shares follow the flows without drift. -1 when the plan has no flow over them.
   int RoundRobin(const std::vector<int>& open, std::vector<double>* credit) const;
+  /// Fills the snapshot's carts_total and carts_to_move from the fleet.
+  void FleetTotals(PlantSnapshot* snap) const;
   /// Counts a track entry and the cart-metres travelled (`loaded` carts apart).
   void CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step);
   void Deliver(int bag, int destination, PlantStep* step);

@@ -175,6 +175,15 @@ sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
   return events;
 }
 
+// The snapshot's fleet figures: every cart (our places; SUMO's count when they agree) and the carts with
+// somewhere to go (on a track or between tracks; SPEC §8).
+void SumoPlantBase::FleetTotals(PlantSnapshot* snap) const {
+  const sumo_bridge::FleetCounts counts = fleet_->Counts();
+  const int places = counts.pending + counts.parked + counts.on_track + counts.between;
+  snap->carts_total = places != counts.fleet ? places : counts.known_to_sumo + counts.sumo_pending;
+  snap->carts_to_move = counts.on_track + counts.between;
+}
+
 void SumoPlantBase::CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step) {
   const int track = scenario_.TrackIndex(e.track);
   if (track < 0 || e.parking) return;

@@ -186,10 +186,7 @@ PlantSnapshot SumoNodePlant::Snapshot() const {
     if (on_track[t] > snap.max_track_carts) snap.max_track_carts = on_track[t], snap.max_track = link.id;
     if (on_track[t] > link.capacity_carts + 1e-9) ++snap.tracks_over_capacity;
   }
-  const sumo_bridge::FleetCounts counts = fleet_->Counts();
-  const int places = counts.pending + counts.parked + counts.on_track + counts.between;
-  snap.carts_total = places != counts.fleet ? places : counts.known_to_sumo + counts.sumo_pending;
-  snap.carts_to_move = counts.on_track + counts.between;
+  FleetTotals(&snap);
   return snap;
 }
 
