@@ -16,6 +16,7 @@
 #include "mpc/node_lp_mpc.h"
 #include "sumo_bridge/export.h"
 #include "tests/co_sim/loaded_scenario.h"
+#include "tests/co_sim/observed_carts.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow::co_sim {
@@ -94,12 +95,7 @@ TEST(SumoNodeStations, ObservedTracksStayWithinCapacity) {
       const network::Link& link = ch2.graph.links()[l];
       if (link.kind == network::LinkKind::kTrack && occupancy.Carts(l) > link.capacity_carts + 1e-9) ++over;
     }
-    double carts = 0.0;
-    for (int i = 0; i < static_cast<int>(ch2.model.states().size()); ++i) {
-      if (ch2.model.states()[i].kind != model::NodeStateKind::kBagQueue) carts += o.state[i];
-    }
-    for (const Eigen::VectorXd& slot : o.in_transit) carts += slot.sum();
-    ASSERT_EQ(carts, fleet) << "step " << k;
+    ASSERT_EQ(test::ObservedNodeCarts(ch2.model, o), fleet) << "step " << k;
     ASSERT_EQ(plant.unmapped_carts(), 0) << "step " << k;
   });
   EXPECT_EQ(over, 0);

@@ -13,6 +13,7 @@
 #include "mpc/node_lp_mpc.h"
 #include "network/scenario_loader.h"
 #include "tests/co_sim/loaded_scenario.h"
+#include "tests/co_sim/observed_carts.h"
 #include "tests/co_sim/schema_check.h"
 #include "tests/common/test_util.h"
 
@@ -52,12 +53,7 @@ TEST(SumoNodePlant, FleetConstantAndBagsConservedEveryStep) {
         << "step " << k;
     // The observation holds every cart (stacks, EBS, track queues, in transit).
     const model::Observation o = plant.Observe();
-    double carts = 0.0;
-    for (int i = 0; i < static_cast<int>(ch2.model.states().size()); ++i) {
-      if (ch2.model.states()[i].kind != model::NodeStateKind::kBagQueue) carts += o.state[i];
-    }
-    for (const Eigen::VectorXd& slot : o.in_transit) carts += slot.sum();
-    ASSERT_EQ(carts, fleet) << "step " << k;
+    ASSERT_EQ(test::ObservedNodeCarts(ch2.model, o), fleet) << "step " << k;
     ASSERT_EQ(plant.unmapped_carts(), 0) << "step " << k;
   });
   EXPECT_GT(plant.bags_arrived(), 20.0);
