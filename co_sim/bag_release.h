@@ -6,10 +6,11 @@
 /// profiles, the manifest's bags averaged over the step, the disturbance). A SUMO plant needs single bags:
 /// - **manifest bags** arrive at their own times with their own ids (the step's average of them is taken back
 ///   out of the rates);
-/// - **the rest of the rates**, by default deterministically: per pair the integral of the rate releases a bag
-///   each time it passes a whole number (within 1e-9), at the time within the step it does so, so totals are
-///   exact; with the scenario's `demand: poisson: true`, as a Poisson process of that rate (per pair and step a
-///   Poisson number of bags with mean rate × Δt, at uniform times within the step), seeded by the run's seed.
+/// - **the rest of the rates**, by default deterministically: per pair the integral of the rate releases a
+///   bag each time it passes a whole number (within 1e-9), at the time within the step it does so, so totals
+///   are exact; with the scenario's `demand: poisson: true`, as a Poisson process of that rate (per pair and
+///   step a Poisson number of bags with mean rate × Δt, at uniform times within the step), seeded by the
+///   run's seed.
 /// - **initial bags** wait at t = 0: the whole part of each amount; the fraction counts towards the
 ///   deterministic integral (Poisson: one more bag with the fraction as its probability).
 
@@ -26,9 +27,9 @@
 namespace bagflow::co_sim {
 
 struct ReleasedBag {
-  int pair = -1;          ///< DemandIndex position (origin, destination)
+  int pair = -1;           ///< DemandIndex position (origin, destination)
   double arrival_s = 0.0;  ///< model time, rounded to 1e-6 s
-  std::string label;      ///< the manifest's bag id; "" for bags from rates
+  std::string label;       ///< the manifest's bag id; "" for bags from rates
 };
 
 class BagRelease {
@@ -52,8 +53,8 @@ class BagRelease {
   double dt_s_;
   bool poisson_;
   std::mt19937_64 rng_;
-  std::vector<double> integral_;  ///< per pair: bags due from the rates, in exact arithmetic
-  std::vector<int> released_;     ///< per pair: bags released from the rates
+  std::vector<double> integral_;    ///< per pair: bags due from the rates, in exact arithmetic
+  std::vector<int> released_;       ///< per pair: bags released from the rates
   std::vector<int> manifest_pair_;  ///< per manifest bag: its pair, -1 when none
   std::size_t next_manifest_ = 0;   ///< first manifest bag not released yet
 };

@@ -307,8 +307,8 @@ std::string CompareCsv(const std::vector<CompareRow>& rows) {
 std::string CompareTable(const std::vector<CompareRow>& rows) {
   std::size_t width = 8;  // the scheme column fits the longest controller name
   for (const CompareRow& row : rows) width = std::max(width, row.controller.size());
-  std::string t = fmt::format("{:>4}  {:<{}} {:>5}  {:>9} {:>9} {:>9}  {:>12}", "N_p", "scheme", width, "iter",
-                              "min ms", "mean ms", "max ms", "cost");
+  std::string t = fmt::format("{:>4}  {:<{}} {:>5}  {:>9} {:>9} {:>9}  {:>12}", "N_p", "scheme", width,
+                              "iter", "min ms", "mean ms", "max ms", "cost");
   if (!rows.empty()) {
     for (const DestinationKpi& d : rows.front().result.per_destination) t += fmt::format("  {:>8}", d.id);
   }

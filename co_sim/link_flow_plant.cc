@@ -31,8 +31,8 @@ PlantStep LinkFlowPlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
 std::vector<std::string> LinkFlowPlant::RecordColumns() const { return LinkRecordColumns(model_.scenario()); }
 
 PlantSnapshot LinkFlowPlant::Snapshot() const {
-  PlantSnapshot snap =
-      LinkViewSnapshot(model_, plant_.Queues(), plant_.waiting_bags(), model::LinkOccupancyOf(model_, plant_.Observe()));
+  PlantSnapshot snap = LinkViewSnapshot(model_, plant_.Queues(), plant_.waiting_bags(),
+                                        model::LinkOccupancyOf(model_, plant_.Observe()));
   const model::LinkBalance b = plant_.Balance();
   snap.carts_total = b.cds_carts + b.source_carts + b.loaded_carts + b.in_transit_carts;
   // Empties queued on source links wait for bags and stored carts are parked: neither has somewhere to go.

@@ -72,8 +72,8 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->link_model);
 }
 
-void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g, const std::string& controller,
-                      const RunRequest& request, Assembly* a) {
+void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g,
+                      const std::string& controller, const RunRequest& request, Assembly* a) {
   a->vertical_model = std::make_unique<model::VerticalModel>(model::VerticalModel::Build(s, g));
   a->plant = std::make_unique<VerticalFlowPlant>(*a->vertical_model);
   a->control = AssembleVerticalControllers(s, *a->vertical_model, controller, request);
@@ -138,10 +138,11 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
                     scenario.name));
   }
   if (plant == "flow" && scenario.demand.poisson) {
-    core::Log(core::LogLevel::kWarning,
-              "{}: demand: poisson: true applies to the SUMO plant only; the flow plant takes the rates as they "
-              "are",
-              scenario.source_path);
+    core::Log(
+        core::LogLevel::kWarning,
+        "{}: demand: poisson: true applies to the SUMO plant only; the flow plant takes the rates as they "
+        "are",
+        scenario.source_path);
   }
   const bool reroute = controller == kSumoReroute;
   if (reroute && plant != "sumo") {

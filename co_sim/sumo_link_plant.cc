@@ -53,15 +53,16 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
   for (int i = 0; i < num_inputs; ++i) {
     const model::LinkInput& in = model.inputs()[i];
     const LinkRole from_role = links[in.from_link].role;
-    gated_[i] = in.kind != LinkInputKind::kRoute || from_role == LinkRole::kOrigin ||
-                from_role == LinkRole::kStorage;
+    gated_[i] =
+        in.kind != LinkInputKind::kRoute || from_role == LinkRole::kOrigin || from_role == LinkRole::kStorage;
     // A loaded cart leaves a loading station from its stack on the source link: SUMO's connection is the
     // source link's (e.g. ch4 27 → 2), the origin link being a bag conveyor.
     int from = in.from_link;
     if (from_role == LinkRole::kOrigin) from = parking_link_[links[in.from_link].station];
     if (from >= 0) {
       const sumo_bridge::ExportedConnection con{links[from].id, links[in.to_link].id};
-      has_connection_[i] = std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
+      has_connection_[i] =
+          std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
     }
     if (!gated_[i]) routes_from_[in.from_link][in.destination + 1].push_back(i);
   }
@@ -120,9 +121,9 @@ void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step
     // full loading station queued on its source link in front of the full parking area, and the loaded
     // carts could not leave it (ch4 static: 119 bags waiting at LS2 next to 48 idle empties).
     // A capacity drop (fault) lowers the room: SUMO's lane keeps its length.
-    const int room =
-        static_cast<int>(std::floor(capacity_factor_[in.to_link] * model_.LinkCapacityCarts(in.to_link) + kEps)) -
-        CartsOnLink(in.to_link);
+    const int room = static_cast<int>(std::floor(
+                         capacity_factor_[in.to_link] * model_.LinkCapacityCarts(in.to_link) + kEps)) -
+                     CartsOnLink(in.to_link);
     const int admitted = std::clamp(room, 0, n);
     step->blocked_carts += n - admitted;
     const int done = admitted > 0 ? RealiseGated(i, admitted) : 0;
@@ -224,7 +225,8 @@ void SumoLinkPlant::FinishHandling(PlantStep* step) {
       fleet_->SetDestinationTag(fleet_->carts()[c].id, "");
       cart.phase = Phase::kOutHandling;
     }
-    if (cart.phase == Phase::kOutHandling && departing[cart.station] < Servers(cart.station)) ready.push_back(c);
+    if (cart.phase == Phase::kOutHandling && departing[cart.station] < Servers(cart.station))
+      ready.push_back(c);
   }
   std::stable_sort(ready.begin(), ready.end(),
                    [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
@@ -258,7 +260,8 @@ std::vector<int> SumoLinkPlant::DepartingByStation() {
   for (int c : departing_) {
     const int station = carts_[c].station;
     if (station < 0) continue;
-    if (fleet_->carts()[c].place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station]) ++n[station];
+    if (fleet_->carts()[c].place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station])
+      ++n[station];
   }
   return n;
 }
@@ -492,11 +495,13 @@ int SumoLinkPlant::ChooseSuccessor(int link, int dest, PlantStep* step) {
 // chosen) reach ⌊f × capacity⌋. The load is counted once per SUMO step, only while a drop is on.
 void SumoLinkPlant::CountDropLoad() {
   drop_load_.assign(graph_.links().size(), 0);
-  if (std::all_of(capacity_factor_.begin(), capacity_factor_.end(), [](double f) { return f >= 1.0; })) return;
+  if (std::all_of(capacity_factor_.begin(), capacity_factor_.end(), [](double f) { return f >= 1.0; }))
+    return;
   for (const Cart& cart : carts_) {
     if (cart.link >= 0 && capacity_factor_[cart.link] < 1.0) ++drop_load_[cart.link];
     const bool moving = cart.phase == Phase::kMoving || cart.phase == Phase::kDeparting;
-    if (moving && cart.next_link >= 0 && cart.next_link != cart.link && capacity_factor_[cart.next_link] < 1.0)
+    if (moving && cart.next_link >= 0 && cart.next_link != cart.link &&
+        capacity_factor_[cart.next_link] < 1.0)
       ++drop_load_[cart.next_link];
   }
 }
@@ -528,7 +533,8 @@ void SumoLinkPlant::ParkAtEbsWhenPassing(int c, int next_link) {
   const int ebs_link = parking_link_[ebs_station_];
   const std::vector<int> route = graph_.ShortestRoute(next_link, cart.dest);
   if (next_link != ebs_link && std::find(route.begin(), route.end(), ebs_link) == route.end()) return;
-  const sumo_bridge::CommandResult park = fleet_->Park(fleet_->carts()[c].id, scenario_.stations[ebs_station_].id);
+  const sumo_bridge::CommandResult park =
+      fleet_->Park(fleet_->carts()[c].id, scenario_.stations[ebs_station_].id);
   if (park.ok()) return;
   if (park.status == CommandStatus::kRefused) ++command_refusals_;
   core::Log(core::LogLevel::kWarning, "SUMO plant: {}", park.message);
@@ -552,11 +558,11 @@ bool SumoLinkPlant::NearLinkEnd(int c) const {
   return edge_length_[link] - cs.position_m <= v * dt_s() + v * v / (2.0 * scenario_.carts.decel_mps2) + 1.0;
 }
 
-// j of the delay state u(k − j)[i] a cart is in: it entered its link by input i during step e = k − j, j ≤ t_y
-// ((4.52): it joins the queue x(e + t_y + 1)); -1 when it is in its link's queue — parked, without a known
-// input, past t_y, or already near its link's end. There it gets its next link, so the plan must have it in
-// the queue: a SUMO lane takes ~8.1 s where the model takes t_y + 1 = 9 steps, and a cart counted in transit
-// there had no outflow in the plan and left by the shortest route (ch4 MPC: 1099 of 1934 decisions).
+// j of the delay state u(k − j)[i] a cart is in: it entered its link by input i during step e = k − j, j ≤
+// t_y ((4.52): it joins the queue x(e + t_y + 1)); -1 when it is in its link's queue — parked, without a
+// known input, past t_y, or already near its link's end. There it gets its next link, so the plan must have
+// it in the queue: a SUMO lane takes ~8.1 s where the model takes t_y + 1 = 9 steps, and a cart counted in
+// transit there had no outflow in the plan and left by the shortest route (ch4 MPC: 1099 of 1934 decisions).
 int SumoLinkPlant::TransitLag(int c) const {
   const Cart& cart = carts_[c];
   if (cart.phase == Phase::kParked || cart.entry_input < 0) return -1;

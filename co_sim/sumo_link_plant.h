@@ -77,34 +77,34 @@ class SumoLinkPlant : public SumoPlantBase {
   /// Moving on its model link, which it leaves by a route input, within a model step plus its braking
   /// distance of the end (where RouteDecisions gives it its next link).
   bool NearLinkEnd(int cart) const;
-  int TransitLag(int cart) const;  ///< j of its delay state u(k − j), or -1 when in its link's queue
+  int TransitLag(int cart) const;   ///< j of its delay state u(k − j), or -1 when in its link's queue
   int CartsOnLink(int link) const;  ///< carts whose model link is `link` (parked, handled or moving)
-  void CountDropLoad();                     ///< drop_load_, once per SUMO step
-  bool RoomOn(int link) const;              ///< room for one more cart (capacity drops)
+  void CountDropLoad();             ///< drop_load_, once per SUMO step
+  bool RoomOn(int link) const;      ///< room for one more cart (capacity drops)
   bool RoomAfter(int link, int dest) const;  ///< some open successor with room
   std::vector<int> WaitingInArrivalOrder() const;
 
   const model::LinkModel& model_;
   std::vector<Cart> carts_;
-  std::vector<double> credit_;       ///< per input: deficit counter (gated) or round-robin credit (routes)
-  std::vector<bool> gated_;          ///< per input: realised at a station (else a share at a diverge)
+  std::vector<double> credit_;        ///< per input: deficit counter (gated) or round-robin credit (routes)
+  std::vector<bool> gated_;           ///< per input: realised at a station (else a share at a diverge)
   std::vector<bool> has_connection_;  ///< per input: SUMO has the connection
   std::vector<int> station_of_link_;  ///< per link: the station on it (its stack / storage), or -1
   /// Per (link, destination + 1): the route inputs leaving the link for that destination.
   std::vector<std::vector<std::vector<int>>> routes_from_;
-  std::vector<int> parking_link_;  ///< per station: the link its parking area is on, or -1
+  std::vector<int> parking_link_;             ///< per station: the link its parking area is on, or -1
   std::vector<std::vector<int>> pair_index_;  ///< [link][destination + 1] → pair with routes, or -1
-  std::vector<double> permits_;        ///< per pair: carts that may leave this step; -1 = no limit
-  std::vector<double> permit_credit_;  ///< per pair: the permits' deficit counter
+  std::vector<double> permits_;               ///< per pair: carts that may leave this step; -1 = no limit
+  std::vector<double> permit_credit_;         ///< per pair: the permits' deficit counter
   /// Per pair without a limit: the carts it sends this step that a front cart of another destination of the
   /// link may leave in place of (it has them queued behind it on the lane).
   std::vector<int> free_out_;
   std::vector<int> drop_load_;  ///< per link under a capacity drop: its carts and those on their way to it
   /// The earliest end of a handling under way (+inf: none); FinishHandling has nothing to do before it.
   double next_ready_s_ = std::numeric_limits<double>::infinity();
-  std::vector<int> handling_;  ///< the carts in in- or out-handling, by index
-  std::vector<int> departing_;  ///< the carts that were departing at the last count (and may still be)
-  std::vector<double> held_front_;     ///< per link: position of its held cart this SUMO step, or -1
+  std::vector<int> handling_;       ///< the carts in in- or out-handling, by index
+  std::vector<int> departing_;      ///< the carts that were departing at the last count (and may still be)
+  std::vector<double> held_front_;  ///< per link: position of its held cart this SUMO step, or -1
   bool hold_on_links_ = true;
   int ebs_station_ = -1;
   int cds_station_ = -1;

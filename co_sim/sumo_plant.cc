@@ -305,10 +305,11 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != in_link_[cart.station]) cart.phase = Phase::kMoving;
     if (sumo_reroute_) continue;  // SUMO routes the carts
-    // A cart sent past a full station re-decides while it still stands on the link, once the station has room.
+    // A cart sent past a full station re-decides while it still stands on the link, once the station has
+    // room.
     bool retry = false;
-    if (redecide_diverted_ && cart.diverted && link == cart.decided_link && !cart.held && cart.next_link >= 0 &&
-        cs.speed_mps < fleet_->options().halting_speed_mps) {
+    if (redecide_diverted_ && cart.diverted && link == cart.decided_link && !cart.held &&
+        cart.next_link >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
       const int pair = model_.PairIndex(link, cart.dest);
       for (int i : pair >= 0 ? model_.InputsLeaving(pair) : std::vector<int>{}) {
         const network::Link& to = graph_.links()[model_.inputs()[i].to_link];
@@ -327,8 +328,8 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
       if (full && !cart.held) step->blocked_carts += 1.0;
       if (next < 0 && full) {  // admission: wait at the end of the link for room
         if (!cart.held) {
-          // Refused when the cart is too close to the link's end to stop there (a link shorter than the braking
-          // distance): it drives on, and the refusal is counted (route_changes_refused).
+          // Refused when the cart is too close to the link's end to stop there (a link shorter than the
+          // braking distance): it drives on, and the refusal is counted (route_changes_refused).
           const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
           if (hold.status == CommandStatus::kRefused) ++command_refusals_;
           if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);

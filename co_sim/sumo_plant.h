@@ -1,10 +1,11 @@
 #pragma once
 /// \file
-/// The SUMO plants' shared part and the SUMO plant of the node view (SPEC §7, docs/sumo-plant.md): the scenario exported to SUMO, the fleet
-/// driven in-process through libsumo (sumo_bridge/), and the station logic of SPEC §7.2 on top — single bags
-/// released from the realised demand, bag queues, loading with load time and servers, EBS storage, unloading,
-/// per-bag records. Observe() maps the fleet into the node model's Observation (SPEC §7.3) and Step()
-/// realises the first step of a plan as integer decisions with deficit counters (SPEC §7.4).
+/// The SUMO plants' shared part and the SUMO plant of the node view (SPEC §7, docs/sumo-plant.md): the
+/// scenario exported to SUMO, the fleet driven in-process through libsumo (sumo_bridge/), and the station
+/// logic of SPEC §7.2 on top — single bags released from the realised demand, bag queues, loading with load
+/// time and servers, EBS storage, unloading, per-bag records. Observe() maps the fleet into the node model's
+/// Observation (SPEC §7.3) and Step() realises the first step of a plan as integer decisions with deficit
+/// counters (SPEC §7.4).
 ///
 /// libsumo is a process-wide singleton: at most one SumoNodePlant (one SumoSession) exists at a time.
 
@@ -51,7 +52,7 @@ struct BagRecord {
   int demand_pair = -1;  ///< DemandIndex position (origin, destination)
   double arrival_s = 0.0;
   std::string label;  ///< the manifest's bag id; "" for a bag from rates (bags.csv shows `id` then)
-  std::string cart;  ///< the cart it was loaded onto; "" while waiting
+  std::string cart;   ///< the cart it was loaded onto; "" while waiting
   std::optional<double> load_s, ebs_in_s, ebs_out_s, delivery_s;
 };
 
@@ -143,12 +144,12 @@ class SumoPlantBase : public Plant {
   sumo_bridge::GridlockDetector detector_;
   sumo_bridge::GridlockReport gridlock_;
   sumo_bridge::TraversalRecorder traversals_;
-  double t0_s_ = 0.0;  ///< SUMO time at model t = 0 (after spawning)
+  double t0_s_ = 0.0;          ///< SUMO time at model t = 0 (after spawning)
   double spawn_wall_s_ = 0.0;  ///< SUMO's step wall time spent spawning the fleet
   double step_wall_s_ = 0.0;   ///< wall time in Step()
   int step_ = 0;
   int substeps_ = 1;
-  Eigen::VectorXd u_;  ///< the inputs of the current step
+  Eigen::VectorXd u_;          ///< the inputs of the current step
   bool sumo_reroute_ = false;  ///< SumoPlantOptions::sumo_reroute
 
   std::vector<BagRecord> bags_;
@@ -188,8 +189,8 @@ class SumoNodePlant : public SumoPlantBase {
   /// already in handling or leaving), so that SUMO lets them back onto the in-spur together rather than one
   /// per ~1.2 s (docs/sumo-plant.md). Default on; off: the lowest-numbered carts first.
   void set_spread_departures(bool on) { spread_departures_ = on; }
-  /// A cart sent past a full station re-decides its next link while it stands at the end of its track, as soon
-  /// as the station has room again (docs/sumo-plant.md). Default on.
+  /// A cart sent past a full station re-decides its next link while it stands at the end of its track, as
+  /// soon as the station has room again (docs/sumo-plant.md). Default on.
   void set_redecide_diverted(bool on) { redecide_diverted_ = on; }
 
  private:
@@ -210,7 +211,7 @@ class SumoNodePlant : public SumoPlantBase {
     int link = -1;             ///< the link it is (or was last) on, from the fleet's track events
     int prev_link = -1;        ///< the link before `link` (-1: it came from a parking area)
     double last_pos_m = 0.0;   ///< on a track: its position at the last SUMO step
-    double lot_m = 0.0;        ///< parked: where along its parking area's edge it stands (see the constructor)
+    double lot_m = 0.0;  ///< parked: where along its parking area's edge it stands (see the constructor)
   };
 
   void DispatchDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
@@ -238,9 +239,9 @@ class SumoNodePlant : public SumoPlantBase {
   bool spread_departures_ = true;  ///< set_spread_departures
   bool redecide_diverted_ = true;  ///< set_redecide_diverted
   std::vector<Cart> carts_;
-  std::vector<double> dispatch_credit_;  ///< per input (dispatches): the deficit counter, carts
-  std::vector<bool> exported_route_;     ///< per input: a route SUMO has (dispatches: true)
-  std::vector<double> route_credit_;     ///< per input (routes): the smooth round-robin credit
+  std::vector<double> dispatch_credit_;      ///< per input (dispatches): the deficit counter, carts
+  std::vector<bool> exported_route_;         ///< per input: a route SUMO has (dispatches: true)
+  std::vector<double> route_credit_;         ///< per input (routes): the smooth round-robin credit
   std::vector<int> in_link_, out_link_;      ///< per station: its virtual links (-1 when none)
   std::vector<std::vector<int>> ebs_state_;  ///< [station][destination]: the EBS queue state, or -1
   /// Per station: its carts in the Observation + carts committed to its in-spur not yet on it (admission).

@@ -264,10 +264,11 @@ std::string BagsCsv(const SumoPlantBase& plant) {
     const model::DemandPair& p = demand.pairs()[b.demand_pair];
     const std::optional<double> system =
         b.delivery_s ? std::optional<double>(*b.delivery_s - b.arrival_s) : std::nullopt;
-    out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", b.label.empty() ? std::to_string(b.id) : CsvField(b.label), CsvField(s.stations[p.origin_station].id),
-                    CsvField(s.stations[p.destination_station].id), CsvNumber(b.arrival_s), CsvField(b.cart),
-                    opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s), opt(b.delivery_s), opt(system));
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{}\n", b.label.empty() ? std::to_string(b.id) : CsvField(b.label),
+        CsvField(s.stations[p.origin_station].id), CsvField(s.stations[p.destination_station].id),
+        CsvNumber(b.arrival_s), CsvField(b.cart), opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s),
+        opt(b.delivery_s), opt(system));
   }
   return out;
 }

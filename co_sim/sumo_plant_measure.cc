@@ -118,11 +118,11 @@ bool SumoNodePlant::MapMovingCart(int c, model::Observation* o, bool straddling,
 }
 
 // A cart whose front has just entered a track, its rear not yet on it (front less than a cart length past the
-// start), may be one cart more than the track holds: SUMO's jam spacing (length + minGap) fits ⌊length / spacing⌋
-// carts and the front of one more (ch2: 10 fronts on a 15 m lane of capacity 9). Such a cart is counted at the
-// end of the track it came from, as a cart on the junction — only where its track would otherwise be above its
-// capacity (a start above capacity makes the MPC infeasible), the last one in first. Not from a station's
-// out-spur: that would count it in the station (admission).
+// start), may be one cart more than the track holds: SUMO's jam spacing (length + minGap) fits ⌊length /
+// spacing⌋ carts and the front of one more (ch2: 10 fronts on a 15 m lane of capacity 9). Such a cart is
+// counted at the end of the track it came from, as a cart on the junction — only where its track would
+// otherwise be above its capacity (a start above capacity makes the MPC infeasible), the last one in first.
+// Not from a station's out-spur: that would count it in the station (admission).
 void SumoNodePlant::MapStraddlingCarts(const std::vector<int>& candidates, model::Observation* o) const {
   if (candidates.empty()) return;
   std::vector<int> order = candidates;

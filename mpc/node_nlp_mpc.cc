@@ -272,7 +272,8 @@ model::ControlPlan NodeNlpMpc::Plan(const model::Observation& observation, const
   prediction_.nlp_iterations = r.iterations;
   plan.info.iterations += r.iterations;
   if (!r.optimal()) {
-    core::Log(core::LogLevel::kInfo, "step {}: NLP ended {}; LP plan kept", observation.step, solvers::StatusText(r));
+    core::Log(core::LogLevel::kInfo, "step {}: NLP ended {}; LP plan kept", observation.step,
+              solvers::StatusText(r));
     plan.info.status = fmt::format("nlp {}: lp plan", solvers::StatusText(r));
     plan.info.fallback = true;
     return plan;

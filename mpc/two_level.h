@@ -25,8 +25,8 @@ namespace bagflow::mpc {
 ///   x̃(k+1) = x̃(k) + Δt (B₁ d̃(k) + B₂ ũ(k)),  z = x̃ (all queues),
 /// where column i of B₂ takes carts out of queue i and puts them into the queue its shortest-route track
 /// leads to (none at the destination). With a diagonal (decentralised) K and a single demand pair, the
-/// delays are all-pass factors on the path from d̃ to every queue, so the L2 gain is the same with and without
-/// them (docs/l2-two-level.md).
+/// delays are all-pass factors on the path from d̃ to every queue, so the L2 gain is the same with and
+/// without them (docs/l2-two-level.md).
 struct QueueDeviationModel {
   L2System system;  ///< A = I, B₁ (n_x × n_pairs), B₂ (n_x × n_x), C₁ = I, D₁ = 0, D₂ = 0
   std::vector<int> primary_input;  ///< per queue: the model input the feedback acts on

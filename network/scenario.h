@@ -173,8 +173,8 @@ struct ControllerSpec {
   int ilp_iterations = 3;      ///< LP solves per step
   double time_limit_s = 10.0;  ///< per control step
   bool warm_start_from_previous = false;
-  int control_every_steps = 1;     ///< the controller runs every this many model steps
-  int mpc_every_steps = 1;         ///< two-level: its MPC re-solves every this many steps (the feedback every step)
+  int control_every_steps = 1;  ///< the controller runs every this many model steps
+  int mpc_every_steps = 1;  ///< two-level: its MPC re-solves every this many steps (the feedback every step)
   double u_max_carts_per_s = 6.0;  ///< flow bound (node view: per flow and per track; link view: per link)
   NodeCostWeights node;
   VerticalCostWeights vertical;

@@ -289,10 +289,10 @@ void ParseDemand(const Section& root, Scenario* s) {
     const std::filesystem::path base = std::filesystem::path(s->source_path).parent_path();
     s->demand.manifest_path = (manifest.is_absolute() ? manifest : base / manifest).string();
     if (!std::filesystem::is_regular_file(s->demand.manifest_path)) {
-      throw core::InputError(s->source_path,
-                             fmt::format("demand: manifest: '{}' is not a readable file (resolved against the "
-                                         "scenario's folder: '{}')",
-                                         manifest.string(), s->demand.manifest_path));
+      throw core::InputError(
+          s->source_path, fmt::format("demand: manifest: '{}' is not a readable file (resolved against the "
+                                      "scenario's folder: '{}')",
+                                      manifest.string(), s->demand.manifest_path));
     }
     s->demand.manifest = LoadManifest(s->demand.manifest_path);
   }
@@ -302,7 +302,8 @@ void ParseDemand(const Section& root, Scenario* s) {
 void ParseController(const Section& root, Scenario* s) {
   const Section c = root.Child("controller");
   c.AllowOnly({"name", "horizon_steps", "ilp_iterations", "time_limit_s", "warm_start_from_previous",
-               "control_every_steps", "mpc_every_steps", "u_max_carts_per_s", "u_max_carts_per_min", "weights"});
+               "control_every_steps", "mpc_every_steps", "u_max_carts_per_s", "u_max_carts_per_min",
+               "weights"});
   ControllerSpec& spec = s->controller;
   spec.name = c.Get<std::string>("name", spec.name);
   spec.horizon_steps = c.Get<int>("horizon_steps", spec.horizon_steps);

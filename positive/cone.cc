@@ -39,8 +39,8 @@ ScaledCone Scale(const Eigen::MatrixXd& m, const Eigen::VectorXd& p) {
   return s;
 }
 
-/// min 1ᵀ(s⁺ + s⁻) s.t. M̂x̂ + s⁺ − s⁻ = p̂, x̂, s⁺, s⁻ ≥ 0, plus a residual-budget row Σ s ≤ +∞ (tightened in
-/// the second phase). Columns: x̂ (K), s⁺ (n), s⁻ (n).
+/// min 1ᵀ(s⁺ + s⁻) s.t. M̂x̂ + s⁺ − s⁻ = p̂, x̂, s⁺, s⁻ ≥ 0, plus a residual-budget row Σ s ≤ +∞ (tightened
+/// in the second phase). Columns: x̂ (K), s⁺ (n), s⁻ (n).
 solvers::LpProblem BuildResidualLp(const ScaledCone& s) {
   const int n = static_cast<int>(s.m_hat.rows());
   const int k = static_cast<int>(s.m_hat.cols());

@@ -20,10 +20,10 @@ namespace bagflow::positive {
 /// Tolerances and LP settings of the cone LPs.
 struct ConeLpOptions {
   /// p ∈ cone(M) when ‖M̂x̂ − p̂‖₁ ≤ membership_tol at the LP's least-residual x̂ ≥ 0 (recomputed in double
-  /// precision from the returned point), with M̂'s columns and p̂ scaled to unit ∞-norm. Exact memberships give
-  /// residuals ~1e-15; a generator sequence converging to a limit ray (a non-polyhedral cone) gives residuals
-  /// that shrink geometrically with k, so a looser tolerance turns into false memberships at smaller k
-  /// (docs/reachability.md).
+  /// precision from the returned point), with M̂'s columns and p̂ scaled to unit ∞-norm. Exact memberships
+  /// give residuals ~1e-15; a generator sequence converging to a limit ray (a non-polyhedral cone) gives
+  /// residuals that shrink geometrically with k, so a looser tolerance turns into false memberships at
+  /// smaller k (docs/reachability.md).
   double membership_tol = 1e-9;
   /// Passed to every LP solve; tolerances tighter than the backend defaults because membership_tol is small.
   solvers::LpSolveOptions lp{.primal_tolerance = 1e-10, .dual_tolerance = 1e-10};

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-jsonschema
   gnuplot-nox
+  clang-format
 )
 
 missing=()

@@ -202,7 +202,8 @@ void AddSpurs(const Scenario& scenario, const ExportOptions& options, Plan& plan
     }
     std::vector<NodeXy> taken = plan.nodes;
     taken.insert(taken.end(), station_nodes.begin(), station_nodes.end());
-    station_nodes.push_back(StationNode(scenario, *junction->second, st.id, centre, taken, options, junction_at));
+    station_nodes.push_back(
+        StationNode(scenario, *junction->second, st.id, centre, taken, options, junction_at));
     const double speed = scenario.carts.max_speed_mps;
     plan.edges.push_back(
         {st.id + ".in", EdgeKind::kSpurIn, st.junction, st.id, options.spur_length_m, speed, -1, s});
@@ -605,15 +606,16 @@ ExportResult ExportSumo(const Scenario& scenario, const network::NetworkGraph& g
   WriteFile(result.nodes_path, NodesXml(plan, options), result);
   WriteFile(result.edges_path, EdgesXml(plan, options), result);
   WriteFile(result.connections_path, ConnectionsXml(plan), result);
-  internal::RunNetconvert({result.nodes_path, result.edges_path, result.connections_path, result.net_path,
-                           result.netconvert_log_path, options.internal_links, options.netconvert_path,
-                           options.sumo_home},
-                          "");
+  internal::RunNetconvert(
+      {result.nodes_path, result.edges_path, result.connections_path, result.net_path,
+       result.netconvert_log_path, options.internal_links, options.netconvert_path, options.sumo_home},
+      "");
   result.files_written.push_back(result.net_path);
   CheckNet(result);
   WriteFile(result.additional_path, AdditionalXml(scenario, plan), result);
   WriteFile(result.routes_path, RoutesXml(scenario, options), result);
-  WriteFile(result.config_path, internal::SumoConfigXml(name, name + ".rou.xml", scenario.sumo.step_s), result);
+  WriteFile(result.config_path, internal::SumoConfigXml(name, name + ".rou.xml", scenario.sumo.step_s),
+            result);
   return result;
 }
 

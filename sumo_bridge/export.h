@@ -39,8 +39,8 @@ struct ExportOptions {
   /// ring.
   bool station_exit_priority = true;
   /// Node view: a station's node lies to the right of the through direction at its junction (tracks in and
-  /// out), so that, in SUMO's right-hand traffic, entering the in-spur and leaving the out-spur are both right
-  /// turns that cross nothing. False: pointing away from the layout's centre.
+  /// out), so that, in SUMO's right-hand traffic, entering the in-spur and leaving the out-spur are both
+  /// right turns that cross nothing. False: pointing away from the layout's centre.
   bool station_right_side = true;
   double layout_spacing_m =
       40.0;  ///< automatic layout: distance between neighbouring junctions on the circle

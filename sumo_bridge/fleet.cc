@@ -50,7 +50,6 @@ std::string Joined(const std::vector<std::string>& items) {
   return items.empty() ? "none" : fmt::format("{}", fmt::join(items, ", "));
 }
 
-
 // SUMO's shortest path (travel time, its own router) from `from` to `to`, both included; empty when none.
 std::vector<std::string> ShortestEdges(const std::string& from, const std::string& to,
                                        const std::string& vtype) {
@@ -305,8 +304,8 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
   } else {
     // Standing at its hold since an earlier step, with no stop event or command since: it has not moved.
     if (!asked && cart.holding && cart.speed_mps == 0.0) return;
-    // On a long track (over twice what a cart covers in a step) a cart that has not moved back is still on it:
-    // on the next lane it would be at most one step's travel from its start, behind where it was.
+    // On a long track (over twice what a cart covers in a step) a cart that has not moved back is still on
+    // it: on the next lane it would be at most one step's travel from its start, behind where it was.
     if (!asked && was == CartPlace::kOnTrack && books_[index].long_track) {
       const double position =
           Checked("getLanePosition", [&] { return libsumo::Vehicle::getLanePosition(id); });
@@ -317,7 +316,8 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
                                 : Checked("getSpeed", [&] { return libsumo::Vehicle::getSpeed(id); });
         cart.position_m = position;
         cart.holding = (stop_state & kStopStopped) != 0;
-        if (cart.holding && !was_holding) events.held.push_back({id, cart.track, events.time_s, false, index});
+        if (cart.holding && !was_holding)
+          events.held.push_back({id, cart.track, events.time_s, false, index});
         return;
       }
     }
@@ -354,7 +354,8 @@ void SumoFleet::UpdateCart(int index, StepEvents& events) {
     events.unparked.push_back({id, std::move(left_station), t, index});
     books_[index].leaving = true;
   }
-  if (!left_track.empty()) events.left.push_back({id, std::move(left_track), t, cart.place == CartPlace::kParked, index});
+  if (!left_track.empty())
+    events.left.push_back({id, std::move(left_track), t, cart.place == CartPlace::kParked, index});
   if (entered) {
     events.entered.push_back({id, cart.track, t, static_cast<bool>(books_[index].leaving), index});
     books_[index].leaving = false;
@@ -369,8 +370,8 @@ void SumoFleet::VerifyCart(int index) {
   const std::string& id = cart.id;
   std::vector<std::string> wrong;
   const int stop_state = StopStateOf(id);
-  if (stop_state != books_[index].stop_state) wrong.push_back(fmt::format("stop state {} (kept {})", stop_state,
-                                                                    books_[index].stop_state));
+  if (stop_state != books_[index].stop_state)
+    wrong.push_back(fmt::format("stop state {} (kept {})", stop_state, books_[index].stop_state));
   if (cart.place == CartPlace::kOnTrack) {
     const std::string road = libsumo::Vehicle::getRoadID(id);
     const double speed = libsumo::Vehicle::getSpeed(id);
@@ -436,8 +437,8 @@ double SumoFleet::TrackLength(const std::string& track) const {
 bool SumoFleet::SameRouteAhead(int index, const std::vector<std::string>& route) {
   if (!options_.cache_routes) return false;
   const std::vector<std::string>& given = books_[index].route;
-  const auto at = std::find(given.begin() + std::min<std::size_t>(books_[index].route_at, given.size()), given.end(),
-                            route.front());
+  const auto at = std::find(given.begin() + std::min<std::size_t>(books_[index].route_at, given.size()),
+                            given.end(), route.front());
   if (at == given.end()) return false;
   books_[index].route_at = static_cast<int>(at - given.begin());
   return std::equal(at, given.end(), route.begin(), route.end());

@@ -94,7 +94,7 @@ struct StepEvents {
   double time_s = 0.0;
   std::vector<TrackEvent> entered;
   std::vector<TrackEvent> left;
-  std::vector<TrackEvent> held;  ///< began holding (a stop at their track's end) this step
+  std::vector<TrackEvent> held;         ///< began holding (a stop at their track's end) this step
   std::vector<ParkingEvent> parked;     ///< arrived at a parking area (spawning carts not included)
   std::vector<ParkingEvent> unparked;   ///< left a parking area
   std::vector<ParkingEvent> spawned;    ///< inserted by SUMO into their initial stack
@@ -204,14 +204,14 @@ class SumoFleet {
   std::map<std::string, int> index_;  ///< cart id → index
   /// What the fleet keeps of a cart besides its CartState (docs/sumo-bridge.md, "What the fleet asks SUMO").
   struct Book {
-    bool spawning = true;   ///< not yet parked in its initial stack
-    bool leaving = false;   ///< left a parking area, not yet on a lane
-    bool lost = false;      ///< no longer known to SUMO
-    bool commanded = false;  ///< a command since the cart last parked (parked carts are not queried)
-    bool requery = false;   ///< a stop event or a command since the last step: ask its stop state
-    int stop_state = -1;    ///< libsumo's stop state when last asked; -1: not inserted yet
-    int park_stop = -1;     ///< the area (index) of the cart's only stop, set by ApplyRoute; -1: other
-    bool hold_stop = false;  ///< a hold stop (Hold) not cleared yet
+    bool spawning = true;     ///< not yet parked in its initial stack
+    bool leaving = false;     ///< left a parking area, not yet on a lane
+    bool lost = false;        ///< no longer known to SUMO
+    bool commanded = false;   ///< a command since the cart last parked (parked carts are not queried)
+    bool requery = false;     ///< a stop event or a command since the last step: ask its stop state
+    int stop_state = -1;      ///< libsumo's stop state when last asked; -1: not inserted yet
+    int park_stop = -1;       ///< the area (index) of the cart's only stop, set by ApplyRoute; -1: other
+    bool hold_stop = false;   ///< a hold stop (Hold) not cleared yet
     bool long_track = false;  ///< its track is longer than 2 × max_step_m_
     std::vector<std::string> route;  ///< the route last given (ApplyRoute)
     int route_at = 0;                ///< where in it the cart was last seen (SameRouteAhead)
@@ -219,10 +219,10 @@ class SumoFleet {
   std::vector<Book> books_;  ///< per cart
   /// (track, parking edge) → SUMO's shortest edges between them (FleetOptions::cache_routes).
   mutable std::map<std::pair<std::string, std::string>, std::vector<std::string>> tails_;
-  bool full_check_done_ = false;      ///< a per-id fleet check has run (the first step always does one)
-  double max_step_m_ = 0.0;           ///< the farthest a cart moves in one SUMO step
-  double step_s_ = 0.0;               ///< SUMO's step length
-  bool euler_ = true;                 ///< SUMO integrates positions by Euler steps (not ballistic)
+  bool full_check_done_ = false;  ///< a per-id fleet check has run (the first step always does one)
+  double max_step_m_ = 0.0;       ///< the farthest a cart moves in one SUMO step
+  double step_s_ = 0.0;           ///< SUMO's step length
+  bool euler_ = true;             ///< SUMO integrates positions by Euler steps (not ballistic)
   mutable std::map<std::string, double> track_length_;  ///< per track, its lane's length
   int verify_mismatches_ = 0;
   int known_to_sumo_ = 0;

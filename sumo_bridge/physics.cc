@@ -13,8 +13,8 @@
 
 #include "core/error.h"
 #include "core/process.h"
-#include "sumo_bridge/sumo_session.h"
 #include "sumo_bridge/sumo_files.h"
+#include "sumo_bridge/sumo_session.h"
 #include "sumo_bridge/xml.h"
 
 #ifndef BAGFLOW_NETCONVERT_PATH
@@ -289,10 +289,10 @@ std::vector<LaneFlow> MeasureLaneFlows(const network::Scenario& scenario, const 
   Write(base + ".nod.xml", NodesXml(e));
   Write(base + ".edg.xml", EdgesXml(e, options));
   Write(base + ".con.xml", ConnectionsXml(e));
-  internal::RunNetconvert({base + ".nod.xml", base + ".edg.xml", base + ".con.xml", base + ".net.xml",
-                           base + ".netconvert.log", /*internal_links=*/true, options.netconvert_path,
-                           options.sumo_home},
-                          "physics: ");
+  internal::RunNetconvert(
+      {base + ".nod.xml", base + ".edg.xml", base + ".con.xml", base + ".net.xml", base + ".netconvert.log",
+       /*internal_links=*/true, options.netconvert_path, options.sumo_home},
+      "physics: ");
   Write(base + ".rou.xml", RoutesXml(e));
   Write(base + ".add.xml", AdditionalXml(e));
   // The export's route file comes first: it defines the cart's vType "dcv".

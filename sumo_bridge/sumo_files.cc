@@ -10,10 +10,10 @@ namespace bagflow::sumo_bridge::internal {
 
 void RunNetconvert(const NetconvertJob& job, const std::string& what) {
   core::ProcessOptions process;
-  process.argv = {job.netconvert_path.empty() ? BAGFLOW_NETCONVERT_PATH : job.netconvert_path,
-                  "--node-files", job.nodes_path, "--edge-files", job.edges_path, "--connection-files",
-                  job.connections_path, "--output-file", job.net_path, "--no-internal-links",
-                  job.internal_links ? "false" : "true", "--offset.disable-normalization",
+  process.argv = {job.netconvert_path.empty() ? BAGFLOW_NETCONVERT_PATH : job.netconvert_path, "--node-files",
+                  job.nodes_path, "--edge-files", job.edges_path, "--connection-files", job.connections_path,
+                  "--output-file", job.net_path, "--no-internal-links", job.internal_links ? "false" : "true",
+                  "--offset.disable-normalization",
                   "true",  // keep the scenario's coordinates
                   "--default.spreadtype", "right",
                   // Small junctions: the internal lanes add distance the flow model does not have.

@@ -10,8 +10,8 @@ namespace bagflow::sumo_bridge::internal {
 /// netconvert's inputs and output; `log_path` gets its stdout and stderr.
 struct NetconvertJob {
   std::string nodes_path, edges_path, connections_path, net_path, log_path;
-  bool internal_links = true;       ///< false: --no-internal-links (carts jump across junctions)
-  std::string netconvert_path;      ///< "" = the one CMake found (SUMO_NETCONVERT)
+  bool internal_links = true;   ///< false: --no-internal-links (carts jump across junctions)
+  std::string netconvert_path;  ///< "" = the one CMake found (SUMO_NETCONVERT)
   std::string sumo_home = "/usr/share/sumo";
 };
 

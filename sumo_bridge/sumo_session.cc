@@ -1,7 +1,7 @@
 #include "sumo_bridge/sumo_session.h"
 
-#include <chrono>
 #include <unistd.h>
+#include <chrono>
 
 #include <algorithm>
 #include <atomic>

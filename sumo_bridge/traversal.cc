@@ -79,7 +79,8 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
   }
   for (const TrackEvent& e : events.held) {
     const int cart = e.index;
-    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == e.track) traversals_[open_[cart]].held = true;
+    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == e.track)
+      traversals_[open_[cart]].held = true;
   }
 }
 

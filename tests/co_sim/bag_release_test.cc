@@ -74,8 +74,10 @@ TEST(BagRelease, ManifestBagsArriveAtTheirTimesWithTheirIds) {
   Ch2 ch2;
   ch2.scenario.demand.nominal.clear();
   ch2.scenario.demand.initial_bags.clear();
-  ch2.scenario.demand.manifest = {
-      {"tag-1", 0.0, "L1", "U1"}, {"tag-2", 3.25, "L1", "U2"}, {"tag-3", 3.4, "L1", "U2"}, {"tag-4", 41.7, "L2", "U1"}};
+  ch2.scenario.demand.manifest = {{"tag-1", 0.0, "L1", "U1"},
+                                  {"tag-2", 3.25, "L1", "U2"},
+                                  {"tag-3", 3.4, "L1", "U2"},
+                                  {"tag-4", 41.7, "L2", "U1"}};
   const std::vector<ReleasedBag> bags = ReleaseAll(ch2, 1);
   ASSERT_EQ(bags.size(), 4u);  // the rates given to Step include the manifest's average: no bag twice
   for (std::size_t b = 0; b < bags.size(); ++b) {
@@ -111,7 +113,8 @@ TEST(BagRelease, PoissonArrivalsHaveTheRateOnAverageAndFollowTheSeed) {
   // Within a step each pair's bags come in order of arrival, inside the step.
   BagRelease release(ch2.scenario, ch2.demand, ch2.scenario.time.dt_s, 3);
   for (int k = 0; k < ch2.steps(); ++k) {
-    const std::vector<ReleasedBag> step = release.Step(k, model::NominalDemandAtStep(ch2.scenario, ch2.demand, k));
+    const std::vector<ReleasedBag> step =
+        release.Step(k, model::NominalDemandAtStep(ch2.scenario, ch2.demand, k));
     for (std::size_t i = 0; i < step.size(); ++i) {
       EXPECT_GE(step[i].arrival_s, k * ch2.scenario.time.dt_s - 1e-9);
       EXPECT_LE(step[i].arrival_s, (k + 1) * ch2.scenario.time.dt_s + 1e-9);

@@ -69,8 +69,8 @@ TEST(EngineFallback, AFailingControllerFallsBackToSoaAndIsCounted) {
   EXPECT_EQ(reference.kpi.fallbacks, 0);
 }
 
-// The node flow plant, except that from `still_from` on nothing moves and `to_move` carts have somewhere to go
-// (a jam, or an LP's dust of a cart).
+// The node flow plant, except that from `still_from` on nothing moves and `to_move` carts have somewhere to
+// go (a jam, or an LP's dust of a cart).
 class StillPlant : public NodeFlowPlant {
  public:
   StillPlant(const model::NodeModel& m, int still_from, double to_move)
@@ -105,7 +105,8 @@ TEST(EngineGridlock, NothingMovingForGridlockSecondsStopsTheRunAndSaysWhere) {
   ASSERT_TRUE(r.kpi.gridlock_t_s.has_value());
   EXPECT_NEAR(*r.kpi.gridlock_t_s, 30.0, 1e-9);
   EXPECT_THAT(r.kpi.gridlock_where.value_or(""), ::testing::HasSubstr("nothing moved for 10 s"));
-  EXPECT_EQ(r.timeseries.rows.size(), 61u);  // the run stops there: the rows of steps 0 … 59 and its end state
+  EXPECT_EQ(r.timeseries.rows.size(),
+            61u);  // the run stops there: the rows of steps 0 … 59 and its end state
 }
 
 TEST(EngineGridlock, ALeftoverDustOfACartIsNoGridlock) {

@@ -30,7 +30,8 @@ tracks:
   - {id: CA, from: C, to: A, length_m: 30}
 stations:
   - {id: L, kind: loading, junction: A, capacity_carts: 10, load_time_s: 1, store_empty_time_s: 1}
-  - {id: U, kind: unloading, junction: C, capacity_carts: 10, unload_time_s: 1, release_time_s: 1, window_s: [20, 40]}
+  - {id: U, kind: unloading, junction: C, capacity_carts: 10,
+     unload_time_s: 1, release_time_s: 1, window_s: [20, 40]}
   - {id: E, kind: storage, junction: B, capacity_carts: 10, store_time_s: 1, release_time_s: 1}
 demand:
   rates: [{from: L, to: U, bags_per_s: 0.5, start_s: 0, end_s: 10}]

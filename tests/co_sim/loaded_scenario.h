@@ -32,8 +32,8 @@ struct LoadedScenario {
 /// Runs `controller` on `plant` for `steps` model steps with the nominal demand (no engine), calling
 /// `check(k)` after every step.
 template <typename Model, typename Check>
-void RunSteps(const LoadedScenario<Model>& loaded, co_sim::Plant& plant, model::Controller& controller, int steps,
-              Check check) {
+void RunSteps(const LoadedScenario<Model>& loaded, co_sim::Plant& plant, model::Controller& controller,
+              int steps, Check check) {
   for (int k = 0; k < steps; ++k) {
     model::Forecast forecast;
     forecast.first_step = k;

@@ -62,7 +62,8 @@ struct Ch2Run {
 Ch2Run RunCh2(const std::string& dir, const std::string& controller, bool drop) {
   std::string text = test::ReadFile(test::ScenarioPath("ch2-integrated"));
   // Track 3-4 (15 m, capacity 9) down to ⌊0.34 × 9⌋ = 3 carts for the whole run.
-  if (drop) text += "\nfaults:\n  - {kind: capacity_drop, target: \"3-4\", start_s: 0, end_s: 75, factor: 0.34}\n";
+  if (drop)
+    text += "\nfaults:\n  - {kind: capacity_drop, target: \"3-4\", start_s: 0, end_s: 75, factor: 0.34}\n";
   Ch2Run r;
   r.result = RunOnSumo(dir, text, controller);
   r.most_on_3_4 = MostOnTrack(test::ReadFile(dir + "/run/traversals.csv"), "3-4");
@@ -89,12 +90,13 @@ TEST(SumoFaults, HoldsTooLateToStopAreCounted) {
   EXPECT_EQ(dropped.result.kpi.collisions.value_or(-1), 0);
 }
 
-// ch4-robust (link view) cut to 400 s, `controller` on SUMO, link 2 (64 m, capacity 48) down to ⌊0.05 × 48⌋ = 2
-// carts when `drop`: the most carts SUMO had on link 2 at once.
+// ch4-robust (link view) cut to 400 s, `controller` on SUMO, link 2 (64 m, capacity 48) down to ⌊0.05 × 48⌋ =
+// 2 carts when `drop`: the most carts SUMO had on link 2 at once.
 int MostOnLink2(const std::string& dir, const std::string& controller, bool drop) {
-  std::string text = test::Replace(test::ReadFile(test::ScenarioPath("ch4-robust")), "duration_s: 1200",
-                                   "duration_s: 400");
-  if (drop) text += "\nfaults:\n  - {kind: capacity_drop, target: \"2\", start_s: 0, end_s: 400, factor: 0.05}\n";
+  std::string text =
+      test::Replace(test::ReadFile(test::ScenarioPath("ch4-robust")), "duration_s: 1200", "duration_s: 400");
+  if (drop)
+    text += "\nfaults:\n  - {kind: capacity_drop, target: \"2\", start_s: 0, end_s: 400, factor: 0.05}\n";
   const RunResult r = RunOnSumo(dir, text, controller);
   EXPECT_EQ(r.kpi.collisions.value_or(-1), 0);
   EXPECT_FALSE(r.kpi.gridlock);

@@ -32,8 +32,13 @@ RunResult RunClosedLoop(const test::LoadedScenario<Model>& loaded, const Control
   options.horizon_steps = control.horizon.value_or(1);
   options.disturbance =
       model::MakeDisturbance(s, demand, "nominal", core::CeilSteps(s.time.duration_s, s.time.dt_s, 0).steps);
-  const EngineParts parts{&s,        &loaded.graph, &demand, &plant, control.controller.get(),
-                          control.fallback.get(), control.cost.get()};
+  const EngineParts parts{&s,
+                          &loaded.graph,
+                          &demand,
+                          &plant,
+                          control.controller.get(),
+                          control.fallback.get(),
+                          control.cost.get()};
   return RunEngine(parts, options);
 }
 

@@ -75,8 +75,8 @@ TEST(SumoLinkPlant, FleetConstantAndBagsConservedEveryStep) {
 }
 
 // The delay states rebuilt from the carts' entries: a cart dispatched from the CDS at step e is u(k − j) for
-// j = k − e ≤ t_y, so at step 1 the empty sent at step 0 is in past_inputs[0] and not queued yet; it joins the
-// source link's queue at step e + t_y + 1, as in (4.52).
+// j = k − e ≤ t_y, so at step 1 the empty sent at step 0 is in past_inputs[0] and not queued yet; it joins
+// the source link's queue at step e + t_y + 1, as in (4.52).
 TEST(SumoLinkPlant, DispatchedCartsAreDelayStatesUntilTheirTravelTime) {
   const Ch4 ch4(Ch4Text(20));
   SumoLinkPlant plant(ch4.model, {test::FreshTempDir(), 1});
@@ -111,7 +111,8 @@ TEST(SumoLinkPlant, CartsLeaveALinkOnlyWithThePlansOutflow) {
   const int link2 = ch4.graph.LinkIndex("2"), link3 = ch4.graph.LinkIndex("3");
   std::vector<int> into3;
   for (int i = 0; i < ch4.model.num_inputs(); ++i) {
-    if (ch4.model.inputs()[i].from_link == link2 && ch4.model.inputs()[i].to_link == link3) into3.push_back(i);
+    if (ch4.model.inputs()[i].from_link == link2 && ch4.model.inputs()[i].to_link == link3)
+      into3.push_back(i);
   }
   ASSERT_EQ(into3.size(), 2u);  // one per destination
   double queued_on_3 = 0.0;

@@ -41,9 +41,10 @@ std::vector<std::pair<std::string, std::string>> InSpurStates(const std::string&
   return states;
 }
 
-// Spurs to the right of the through direction: entering a station crosses no foe (in ch2 every track → in-spur
-// connection is major). Pointing away from the layout's centre (left of ch2's clockwise ring), `3-4 → U1.in`
-// crossed the out-spur `U1.out → 4-6` and, with the out-spurs' right of way, waited for every leaving cart.
+// Spurs to the right of the through direction: entering a station crosses no foe (in ch2 every track →
+// in-spur connection is major). Pointing away from the layout's centre (left of ch2's clockwise ring), `3-4 →
+// U1.in` crossed the out-spur `U1.out → 4-6` and, with the out-spurs' right of way, waited for every leaving
+// cart.
 TEST(SumoNodeStations, EnteringAStationCrossesNothing) {
   const Ch2 ch2(Ch2Text(10));
   sumo_bridge::ExportOptions options;

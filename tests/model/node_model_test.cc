@@ -25,7 +25,8 @@ tracks:
   - {id: CA, from: C, to: A, length_m: 30}
 stations:
   - {id: L, kind: loading, junction: A, capacity_carts: 10, load_time_s: 1, store_empty_time_s: 2}
-  - {id: U, kind: unloading, junction: C, capacity_carts: 10, unload_time_s: 3, release_time_s: 1, window_s: [5, 50]}
+  - {id: U, kind: unloading, junction: C, capacity_carts: 10,
+     unload_time_s: 3, release_time_s: 1, window_s: [5, 50]}
 demand:
   initial_bags: [{from: L, to: U, bags: 5}]
 controller: {u_max_carts_per_s: 100}

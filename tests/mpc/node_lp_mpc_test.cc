@@ -28,7 +28,8 @@ tracks:
   - {id: BA, from: B, to: A, length_m: 10}
 stations:
   - {id: L, kind: loading, junction: A, capacity_carts: 10, load_time_s: 1, store_empty_time_s: 1}
-  - {id: U, kind: unloading, junction: B, capacity_carts: 10, unload_time_s: 3, release_time_s: 1, window_s: [0, 100]}
+  - {id: U, kind: unloading, junction: B, capacity_carts: 10,
+     unload_time_s: 3, release_time_s: 1, window_s: [0, 100]}
 demand:
   initial_bags: [{from: L, to: U, bags: 0}]
 controller:

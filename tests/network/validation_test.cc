@@ -28,7 +28,8 @@ tracks:
   - {id: BA, from: B, to: A, length_m: 16}
 stations:
   - {id: L, kind: loading, junction: A, capacity_carts: 5, load_time_s: 0.5, store_empty_time_s: 0.5}
-  - {id: U, kind: unloading, junction: B, capacity_carts: 5, unload_time_s: 0.5, release_time_s: 0.5, window_s: [2, 8]}
+  - {id: U, kind: unloading, junction: B, capacity_carts: 5, unload_time_s: 0.5, release_time_s: 0.5,
+     window_s: [2, 8]}
 demand:
   rates:
     - {from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 4}
