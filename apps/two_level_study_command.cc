@@ -23,6 +23,7 @@
 #include "model/demand.h"
 #include "model/disturbance.h"
 #include "model/vertical_model.h"
+#include "model/vertical_plant.h"
 #include "mpc/two_level.h"
 #include "mpc/vertical_lp_mpc.h"
 #include "network/network_graph.h"
@@ -161,7 +162,7 @@ std::vector<Eigen::VectorXd> SimulateQueues(const network::Scenario& s, const mo
                                   : Eigen::VectorXd::Zero(m.num_inputs());
     Eigen::VectorXd demand = model::NominalDemandAtStep(s, m.demand(), k);
     if (disturbance != nullptr) demand += disturbance->At(k, np);
-    plant.Step(demand, u);
+    plant.Advance(demand, u);
     queues.push_back(plant.Queues());
   }
   return queues;

@@ -48,9 +48,9 @@ std::string OutDir(const std::string& name) {
 
 // Forwards to a plant and times Observe(), the measurement's mapping into the model view, which the engine
 // calls outside Step().
-class ObserveTimer : public co_sim::Plant {
+class ObserveTimer : public model::Plant {
  public:
-  explicit ObserveTimer(co_sim::Plant& inner) : inner_(inner) {}
+  explicit ObserveTimer(model::Plant& inner) : inner_(inner) {}
   network::View view() const override { return inner_.view(); }
   std::string kind() const override { return inner_.kind(); }
   model::Observation Observe() const override {
@@ -59,7 +59,7 @@ class ObserveTimer : public co_sim::Plant {
     observe_wall_s_ += SecondsSince(start);
     return o;
   }
-  co_sim::PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand) override {
+  model::PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand) override {
     return inner_.Step(inputs, demand);
   }
   void SetTrackCapacityFactor(int track, double factor) override {
@@ -68,13 +68,13 @@ class ObserveTimer : public co_sim::Plant {
   void SetTrackClosed(int track, bool closed) override { inner_.SetTrackClosed(track, closed); }
   void SetStationOutage(int station, bool out) override { inner_.SetStationOutage(station, out); }
   std::vector<std::string> RecordColumns() const override { return inner_.RecordColumns(); }
-  co_sim::PlantSnapshot Snapshot() const override { return inner_.Snapshot(); }
+  model::PlantSnapshot Snapshot() const override { return inner_.Snapshot(); }
   double bags_arrived() const override { return inner_.bags_arrived(); }
   double bags_delivered() const override { return inner_.bags_delivered(); }
   double observe_wall_s() const { return observe_wall_s_; }
 
  private:
-  co_sim::Plant& inner_;
+  model::Plant& inner_;
   mutable double observe_wall_s_ = 0.0;
 };
 

@@ -45,7 +45,7 @@ BenchResult StepMedian(const Ch4& c, const std::string& name, model::Controller&
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     solves += plan.info.iterations;
     fallbacks += plan.info.fallback ? 1 : 0;
-    plant.Step(f.demand[0] + disturbance.At(k, c.model.num_disturbances()), plan.inputs[0]);
+    plant.Advance(f.demand[0] + disturbance.At(k, c.model.num_disturbances()), plan.inputs[0]);
   }
   return {name,
           Median(step_ms),

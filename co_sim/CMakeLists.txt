@@ -1,7 +1,7 @@
 add_library(bagflow_co_sim
   run_result.cc outputs.cc plots.cc compare.cc travel_time.cc
   # engine sources (lead)
-  engine.cc link_flow_plant.cc node_flow_plant.cc run.cc vertical_flow_plant.cc
+  engine.cc run.cc
   assemble_node.cc assemble_link.cc assemble_vertical.cc
   bag_release.cc sumo_plant_base.cc sumo_plant.cc sumo_plant_measure.cc sumo_link_plant.cc
 )

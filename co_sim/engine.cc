@@ -40,7 +40,7 @@ class KpiAccount {
 
   // A bag is on time when it reaches its station's stack within [open, close) (SPEC §9): steps [k_open,
   // k_close).
-  void Step(int k, const PlantStep& s, const PlantSnapshot& snap) {
+  void Step(int k, const model::PlantStep& s, const model::PlantSnapshot& snap) {
     const auto& dests = p_.graph->destinations();
     for (int z = 0; z < s.delivered_bags.size(); ++z) {
       if (dests[z].cart_class != network::CartClass::kLoaded || s.delivered_bags[z] == 0.0) continue;
@@ -54,7 +54,7 @@ class KpiAccount {
     Observe(snap);
   }
 
-  void Observe(const PlantSnapshot& snap) {
+  void Observe(const model::PlantSnapshot& snap) {
     kpi.peak_ebs = std::max(kpi.peak_ebs, snap.ebs_carts);
     kpi.peak_link_queue = std::max(kpi.peak_link_queue, snap.max_track_carts);
     kpi.capacity_violations += snap.tracks_over_capacity;
@@ -62,6 +62,24 @@ class KpiAccount {
         p_.scenario->view != network::View::kVertical) {
       ++kpi.fleet_violations;
     }
+  }
+
+  // The plant's own figures (model::PlantReport): its bag counts replace the demand's where it has them.
+  void ApplyReport(const model::PlantReport& r, RunResult* result) {
+    if (!r.bags_arrived_by_destination.empty()) {
+      BAGFLOW_ASSERT(r.bags_arrived_by_destination.size() == arrived_.size(),
+                     "{} destinations reported, {} known", r.bags_arrived_by_destination.size(),
+                     arrived_.size());
+      arrived_ = r.bags_arrived_by_destination;
+    }
+    kpi.teleports = r.teleports;
+    kpi.collisions = r.collisions;
+    kpi.route_changes_refused = r.route_changes_refused;
+    kpi.fleet_violations = std::max(kpi.fleet_violations, r.fleet_violations);
+    if (r.bag_system_times_s) kpi.system_time_s = ComputeStats(*r.bag_system_times_s);
+    if (kpi.gridlock && !r.gridlock_detail.empty())
+      kpi.gridlock_where = fmt::format("{}; {}", kpi.gridlock_where.value_or(""), r.gridlock_detail);
+    result->options.sumo_step_s = r.sumo_step_s;
   }
 
   void Finish(double duration_s, RunResult* result) {
@@ -266,10 +284,10 @@ class Engine {
     BAGFLOW_ASSERT(index >= 0, "no plan at step {}", k);
     ++plan_offset_;
     const Eigen::VectorXd q = Demand(k);
-    const PlantSnapshot before = p_.plant->Snapshot();
-    const PlantStep s = p_.plant->Step(plan_.inputs[index], q);
+    const model::PlantSnapshot before = p_.plant->Snapshot();
+    const model::PlantStep s = p_.plant->Step(plan_.inputs[index], q);
     kpis_.Demand(q, p_.scenario->time.dt_s);
-    const PlantSnapshot after = p_.plant->Snapshot();
+    const model::PlantSnapshot after = p_.plant->Snapshot();
     kpis_.Step(k, s, after);
     double stage = std::numeric_limits<double>::quiet_NaN();
     if (p_.cost != nullptr) {
@@ -295,7 +313,7 @@ class Engine {
   // SPEC §8: carts on tracks that do not move for gridlock_s stop the run. On a flow plant an LP's plan may
   // leave a few 1e-8 of a cart behind for good (cheaper than moving them, e.g. at an unloading station after
   // its window): below kDustCarts neither counts as carts to move nor as movement.
-  void Gridlock(int k, const PlantStep& s, const PlantSnapshot& after) {
+  void Gridlock(int k, const model::PlantStep& s, const model::PlantSnapshot& after) {
     constexpr double kDustCarts = 1e-6;
     const bool stuck = s.moved_carts < kDustCarts && after.carts_to_move > kDustCarts;
     still_steps_ = stuck ? still_steps_ + 1 : 0;
@@ -318,10 +336,11 @@ class Engine {
     kpis_.kpi.fallbacks = fallbacks_;
     kpis_.kpi.controller_ms = ComputeStats(controller_ms_);
     if (p_.cost != nullptr) kpis_.kpi.closed_loop_cost = cost_;
+    kpis_.ApplyReport(p_.plant->Report(), &result_);
     kpis_.Finish(end * dt_, &result_);
     result_.kpi = kpis_.kpi;
     // The final state, with no flows.
-    const PlantSnapshot snap = p_.plant->Snapshot();
+    const model::PlantSnapshot snap = p_.plant->Snapshot();
     std::vector<double> row = {double(end), end * dt_};
     row.insert(row.end(), snap.values.begin(), snap.values.end());
     row.resize(result_.timeseries.columns.size(),

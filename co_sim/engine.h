@@ -10,11 +10,11 @@
 
 #include <Eigen/Core>
 
-#include "co_sim/plant.h"
 #include "co_sim/run_result.h"
 #include "model/controller.h"
 #include "model/demand.h"
 #include "model/disturbance.h"
+#include "model/plant.h"
 #include "network/network_graph.h"
 #include "network/scenario.h"
 
@@ -42,7 +42,7 @@ struct EngineParts {
   const network::Scenario* scenario = nullptr;
   const network::NetworkGraph* graph = nullptr;
   const model::DemandIndex* demand = nullptr;
-  Plant* plant = nullptr;
+  model::Plant* plant = nullptr;
   model::Controller* controller = nullptr;
   model::Controller* fallback = nullptr;  ///< SOA of the same view, used when the controller fails
   const StageCost* cost = nullptr;        ///< null: closed_loop_cost is null

@@ -9,20 +9,20 @@
 
 #include "co_sim/assemble.h"
 #include "co_sim/engine.h"
-#include "co_sim/link_flow_plant.h"
-#include "co_sim/node_flow_plant.h"
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
 #include "co_sim/sumo_link_plant.h"
 #include "co_sim/sumo_plant.h"
-#include "co_sim/vertical_flow_plant.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/steps.h"
 #include "model/disturbance.h"
 #include "model/link_model.h"
+#include "model/link_plant.h"
 #include "model/node_model.h"
+#include "model/node_plant.h"
 #include "model/vertical_model.h"
+#include "model/vertical_plant.h"
 #include "mpc/sumo_reroute.h"
 
 namespace bagflow::co_sim {
@@ -35,7 +35,7 @@ struct Assembly {
   std::unique_ptr<model::NodeModel> node_model;
   std::unique_ptr<model::LinkModel> link_model;
   std::unique_ptr<model::VerticalModel> vertical_model;
-  std::unique_ptr<Plant> plant;
+  std::unique_ptr<model::Plant> plant;
   ControllerAssembly control;
 };
 
@@ -52,7 +52,7 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
                   const RunRequest& request, const std::string& sumo_dir, bool reroute, Assembly* a) {
   a->node_model = std::make_unique<model::NodeModel>(model::NodeModel::Build(s, g));
   if (sumo_dir.empty()) {
-    a->plant = std::make_unique<NodeFlowPlant>(*a->node_model);
+    a->plant = std::make_unique<model::NodePlant>(*a->node_model);
   } else {
     a->plant = std::make_unique<SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
   }
@@ -64,7 +64,7 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
                   const RunRequest& request, const std::string& sumo_dir, bool reroute, Assembly* a) {
   a->link_model = std::make_unique<model::LinkModel>(model::LinkModel::Build(s, g));
   if (sumo_dir.empty()) {
-    a->plant = std::make_unique<LinkFlowPlant>(*a->link_model);
+    a->plant = std::make_unique<model::LinkPlant>(*a->link_model);
   } else {
     a->plant = std::make_unique<SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
   }
@@ -75,7 +75,7 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
 void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g,
                       const std::string& controller, const RunRequest& request, Assembly* a) {
   a->vertical_model = std::make_unique<model::VerticalModel>(model::VerticalModel::Build(s, g));
-  a->plant = std::make_unique<VerticalFlowPlant>(*a->vertical_model);
+  a->plant = std::make_unique<model::VerticalPlant>(*a->vertical_model);
   a->control = AssembleVerticalControllers(s, *a->vertical_model, controller, request);
 }
 
@@ -190,14 +190,8 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   result.options.disturbance = request.disturbance;
   result.options.duration_s = scenario.time.duration_s;
   result.options.control_every_steps = scenario.controller.control_every_steps;
-  const auto* sumo = dynamic_cast<const SumoPlantBase*>(a.plant.get());
-  if (sumo != nullptr) ApplySumoKpis(*sumo, &result);
-
   WriteRunDirectory(result, dir);
-  if (sumo != nullptr) {
-    WriteBagsCsv(*sumo, dir + "/bags.csv");
-    sumo_bridge::WriteTraversalsCsv(sumo->traversals(), dir + "/traversals.csv");
-  }
+  a.plant->WriteOutputs(dir);
   if (request.plots) {
     try {
       MakePlots(dir);

@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-#include "co_sim/link_flow_plant.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "model/link_plant.h"
@@ -80,7 +79,7 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
   u_ = Eigen::VectorXd::Zero(num_inputs);
 }
 
-void SumoLinkPlant::Decide(const Eigen::VectorXd& inputs, PlantStep* step) {
+void SumoLinkPlant::Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   // The carts this step's plan has in their links' queues (its Observation's); a cart that nears its link's
   // end later in the step waits for the next step's plan (RouteDecisions).
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
@@ -90,7 +89,7 @@ void SumoLinkPlant::Decide(const Eigen::VectorXd& inputs, PlantStep* step) {
   IssuePermits(inputs);
 }
 
-void SumoLinkPlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
+void SumoLinkPlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
   const sumo_bridge::StepEvents events = StepFleet(moved);
   HandleEvents(events, step);
   FinishHandling(step);
@@ -100,7 +99,7 @@ void SumoLinkPlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
 // SPEC §7.4 at the stations: per gated input a deficit counter gains u·Δt carts; its whole part is commanded
 // and the fraction carried. What cannot be realised (no cart, no bag) is counted unavailable, not carried;
 // a flow into a closed link or out of a station in outage is blocked.
-void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step) {
+void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   const double dt = dt_s();
   const double u_max = scenario_.controller.u_max_carts_per_s;
   const auto& links = graph_.links();
@@ -165,7 +164,7 @@ int SumoLinkPlant::RealiseGated(int input, int count) {
   return done;
 }
 
-void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step) {
+void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::PlantStep* step) {
   const double now = Now();
   for (const sumo_bridge::ParkingEvent& e : events.parked) {
     const int c = e.index;
@@ -209,7 +208,7 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
 // Handled carts leave in the order their handling ended (then by cart index), `servers` of a station at a
 // time: in cart-index order, the CDS's low-numbered carts bound for one loading station took every
 // departure and the carts for the other waited in their handling indefinitely.
-void SumoLinkPlant::FinishHandling(PlantStep* step) {
+void SumoLinkPlant::FinishHandling(model::PlantStep* step) {
   const double now = Now();
   if (next_ready_s_ > now + kEps) return;  // no handling ends yet
   std::vector<int> departing = DepartingByStation();
@@ -317,7 +316,7 @@ bool SumoLinkPlant::Depart(int c) {
 // SPEC §7.4 at the diverges: a cart on a link with a choice gets its next link when it nears the link's end
 // (within what it covers in a model step plus its braking distance); refused changes are retried every SUMO
 // step. A cart released from the EBS gets the successor its release chose.
-void SumoLinkPlant::RouteDecisions(PlantStep* step) {
+void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
   const double dt = dt_s();
   const double decel = scenario_.carts.decel_mps2;
   held_front_.assign(graph_.links().size(), -1.0);  // per link: the position of its held cart, or -1
@@ -467,7 +466,7 @@ int SumoLinkPlant::PairOf(int link, int dest) const {
 // Smooth weighted round robin over the open successors with the plan's first-step route inputs as weights
 // (the realised shares follow them without drift); with no flow commanded, the shortest route. -1 when every
 // successor is closed (the cart keeps SUMO's route).
-int SumoLinkPlant::ChooseSuccessor(int link, int dest, PlantStep* step) {
+int SumoLinkPlant::ChooseSuccessor(int link, int dest, model::PlantStep* step) {
   const auto& inputs = model_.inputs();
   std::vector<int> open;
   double total = 0.0;
@@ -625,15 +624,16 @@ std::vector<int> SumoLinkPlant::WaitingInArrivalOrder() const {
   return all;
 }
 
-std::vector<std::string> SumoLinkPlant::RecordColumns() const { return LinkRecordColumns(scenario_); }
+std::vector<std::string> SumoLinkPlant::RecordColumns() const { return model::LinkRecordColumns(scenario_); }
 
-PlantSnapshot SumoLinkPlant::Snapshot() const {
+model::PlantSnapshot SumoLinkPlant::Snapshot() const {
   const model::Observation o = Observe();
   // Bags waiting before the origin links: those the conveyor has no room for (one state per demand pair).
   Eigen::VectorXd before(demand_.size());
   for (int p = 0; p < demand_.size(); ++p)
     before[p] = static_cast<double>(waiting_[p].size()) - o.state[model_.DemandState(p)];
-  PlantSnapshot snap = LinkViewSnapshot(model_, o.state, before, model::LinkOccupancyOf(model_, o));
+  model::PlantSnapshot snap =
+      model::LinkViewSnapshot(model_, o.state, before, model::LinkOccupancyOf(model_, o));
   FleetTotals(&snap);
   return snap;
 }

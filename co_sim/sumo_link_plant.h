@@ -30,7 +30,7 @@ class SumoLinkPlant : public SumoPlantBase {
   network::View view() const override { return network::View::kLink; }
   model::Observation Observe() const override;
   std::vector<std::string> RecordColumns() const override;
-  PlantSnapshot Snapshot() const override;
+  model::PlantSnapshot Snapshot() const override;
 
   int BagsOnCarts() const override;
   int BagsStored() const override;
@@ -58,17 +58,17 @@ class SumoLinkPlant : public SumoPlantBase {
     int queued_step = -1;      ///< the last step whose Observation had it in its link's queue (Decide)
   };
 
-  void GateDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
+  void GateDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step);
   int RealiseGated(int input, int count);
-  void Decide(const Eigen::VectorXd& inputs, PlantStep* step) override;
-  void SubStep(PlantStep* step, std::vector<bool>* moved) override;
-  void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
-  void FinishHandling(PlantStep* step);
+  void Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) override;
+  void SubStep(model::PlantStep* step, std::vector<bool>* moved) override;
+  void HandleEvents(const sumo_bridge::StepEvents& events, model::PlantStep* step);
+  void FinishHandling(model::PlantStep* step);
   bool Depart(int cart);
   std::vector<int> DepartingByStation();
   int Servers(int station) const;
-  void RouteDecisions(PlantStep* step);
-  int ChooseSuccessor(int link, int dest, PlantStep* step);
+  void RouteDecisions(model::PlantStep* step);
+  int ChooseSuccessor(int link, int dest, model::PlantStep* step);
   void IssuePermits(const Eigen::VectorXd& inputs);
   int PairOf(int link, int dest) const;  ///< the (link, destination) pair with routes, or -1
   int PermitOnLink(int link) const;  ///< a pair of `link` with a permit (or free with carts to send), or -1

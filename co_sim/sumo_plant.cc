@@ -68,7 +68,7 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
   u_ = Eigen::VectorXd::Zero(num_inputs);
 }
 
-void SumoNodePlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
+void SumoNodePlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
   const sumo_bridge::StepEvents events = StepFleet(moved);
   HandleEvents(events, step);
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
@@ -82,7 +82,7 @@ void SumoNodePlant::SubStep(PlantStep* step, std::vector<bool>* moved) {
 
 // SPEC §7.4: per dispatch input a deficit counter gains u·Δt carts; its whole part is commanded and the
 // fraction carried. What cannot be realised (no cart, no bag) is counted unavailable, not carried.
-void SumoNodePlant::DispatchDecisions(const Eigen::VectorXd& inputs, PlantStep* step) {
+void SumoNodePlant::DispatchDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   const double dt = model_.dt_s();
   const double u_max = model_.u_max_carts_per_s();
   for (int i = 0; i < inputs.size(); ++i) {
@@ -162,7 +162,7 @@ void SumoNodePlant::StartHandling(int cart, int station, bool out) {
   c.ready_s = ReserveServer(station, out);
 }
 
-void SumoNodePlant::FinishHandling(PlantStep* step) {
+void SumoNodePlant::FinishHandling(model::PlantStep* step) {
   const double now = Now();
   // Handled carts leave in the order their handling ended (then by cart index), as on the link view's plant.
   std::vector<int> ready;
@@ -229,7 +229,7 @@ int SumoNodePlant::DepartingFrom(int station) const {
 
 // A handled cart leaves: from the EBS by Resume (its route continues), from a stack by Dispatch onto the
 // successor of its out-link chosen as for any diverge, parking at its destination. False: retry later.
-bool SumoNodePlant::Depart(int c, PlantStep* step) {
+bool SumoNodePlant::Depart(int c, model::PlantStep* step) {
   Cart& cart = carts_[c];
   const std::string& id = fleet_->carts()[c].id;
   const network::Destination& dest = graph_.destinations()[cart.dest];
@@ -268,7 +268,7 @@ bool SumoNodePlant::Depart(int c, PlantStep* step) {
   return true;
 }
 
-void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step) {
+void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, model::PlantStep* step) {
   for (const sumo_bridge::ParkingEvent& e : events.parked) {
     const int c = fleet_->CartIndex(e.cart);
     const int st = scenario_.StationIndex(e.station);
@@ -293,7 +293,7 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, PlantSte
 // SPEC §7.4: a cart on a link with a choice gets its next link when it nears the link's end (within what it
 // covers in a model step plus its braking distance — on ch2's short tracks, at entry); refused changes are
 // retried every SUMO step (the fleet counts them).
-void SumoNodePlant::RouteDecisions(PlantStep* step) {
+void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
   const double dt = model_.dt_s();
   const double decel = scenario_.carts.decel_mps2;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
@@ -371,7 +371,7 @@ void SumoNodePlant::RouteDecisions(PlantStep* step) {
 // with the current inputs' relative sizes as weights (the realised shares follow them without drift); with
 // no flow commanded, the shortest route. The in-spur of a station without room is no candidate (admission).
 // -1 when every successor is closed or full.
-int SumoNodePlant::ChooseSuccessor(int pair, int link, PlantStep* step, bool* full) {
+int SumoNodePlant::ChooseSuccessor(int pair, int link, model::PlantStep* step, bool* full) {
   const auto& inputs = model_.inputs();
   std::vector<int> open;
   double total = 0.0;

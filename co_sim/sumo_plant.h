@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "co_sim/bag_release.h"
-#include "co_sim/plant.h"
 #include "co_sim/run_result.h"
 #include "model/demand.h"
 #include "model/node_model.h"
+#include "model/plant.h"
 #include "sumo_bridge/export.h"
 #include "sumo_bridge/fleet.h"
 #include "sumo_bridge/gridlock.h"
@@ -61,19 +61,24 @@ struct BagRecord {
 /// realised demand and their records, station handling on `servers` servers, the gridlock detector, the
 /// traversal records (SPEC §7.5) and the faults' flags. libsumo is a process-wide singleton: at most one
 /// SUMO plant exists at a time.
-class SumoPlantBase : public Plant {
+class SumoPlantBase : public model::Plant {
  public:
   ~SumoPlantBase() override;
 
   std::string kind() const override { return "sumo"; }
   /// One model step: bags released, the view's station decisions (Decide), then Δt / SUMO step SUMO steps
   /// of fleet, events and the view's per-SUMO-step logic (SubStep).
-  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) final;
+  model::PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) final;
   double bags_arrived() const override { return static_cast<double>(bags_.size()); }
   double bags_delivered() const override { return delivered_; }
   void SetTrackCapacityFactor(int track, double factor) override;
   void SetTrackClosed(int track, bool closed) override;
   void SetStationOutage(int station, bool out) override;
+  /// Teleports, collisions, refused commands, bag system times, the fleet check's violations, SUMO's step,
+  /// the bags released per destination (whole bags) and where SUMO's carts halted at a gridlock.
+  model::PlantReport Report() const override;
+  /// bags.csv and traversals.csv (docs/outputs.md).
+  void WriteOutputs(const std::string& dir) const override;
 
   /// Bag conservation: arrived = waiting + on carts (moving or handled) + stored (in an EBS) + delivered.
   int BagsWaiting() const;
@@ -122,17 +127,17 @@ class SumoPlantBase : public Plant {
   /// Kept from the fleet's events: LinkIndex(fleet carts()[c].track) without the look-up.
   int TrackLink(int c) const { return track_link_[c]; }
   /// The view's decisions at the start of a model step (dispatches, gates) and its work after each SUMO step.
-  virtual void Decide(const Eigen::VectorXd& inputs, PlantStep* step) = 0;
-  virtual void SubStep(PlantStep* step, std::vector<bool>* moved) = 0;
+  virtual void Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) = 0;
+  virtual void SubStep(model::PlantStep* step, std::vector<bool>* moved) = 0;
   /// Smooth weighted round robin over the inputs `open` with the plan's inputs `u_` as weights: each call
   /// adds u_i / Σu to every candidate's credit, picks the largest credit and takes 1 from it, so the realised
   /// shares follow the flows without drift. -1 when the plan has no flow over them.
   int RoundRobin(const std::vector<int>& open, std::vector<double>* credit) const;
   /// Fills the snapshot's carts_total and carts_to_move from the fleet.
-  void FleetTotals(PlantSnapshot* snap) const;
+  void FleetTotals(model::PlantSnapshot* snap) const;
   /// Counts a track entry and the cart-metres travelled (`loaded` carts apart).
-  void CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step);
-  void Deliver(int bag, int destination, PlantStep* step);
+  void CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, model::PlantStep* step);
+  void Deliver(int bag, int destination, model::PlantStep* step);
 
   const network::Scenario& scenario_;
   const network::NetworkGraph& graph_;
@@ -176,7 +181,7 @@ class SumoNodePlant : public SumoPlantBase {
   network::View view() const override { return network::View::kNode; }
   model::Observation Observe() const override;
   std::vector<std::string> RecordColumns() const override;
-  PlantSnapshot Snapshot() const override;
+  model::PlantSnapshot Snapshot() const override;
 
   int BagsOnCarts() const override;
   int BagsStored() const override;
@@ -214,20 +219,22 @@ class SumoNodePlant : public SumoPlantBase {
     double lot_m = 0.0;  ///< parked: where along its parking area's edge it stands (see the constructor)
   };
 
-  void DispatchDecisions(const Eigen::VectorXd& inputs, PlantStep* step);
+  void DispatchDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step);
   int RealiseDispatch(int input, int count);
   void StartHandling(int cart, int station, bool out);
-  void FinishHandling(PlantStep* step);
-  bool Depart(int cart, PlantStep* step);
+  void FinishHandling(model::PlantStep* step);
+  bool Depart(int cart, model::PlantStep* step);
   int DepartingFrom(int station) const;
   int Servers(int station) const;
-  void Decide(const Eigen::VectorXd& inputs, PlantStep* step) override { DispatchDecisions(inputs, step); }
-  void SubStep(PlantStep* step, std::vector<bool>* moved) override;
-  void HandleEvents(const sumo_bridge::StepEvents& events, PlantStep* step);
-  void RouteDecisions(PlantStep* step);
+  void Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) override {
+    DispatchDecisions(inputs, step);
+  }
+  void SubStep(model::PlantStep* step, std::vector<bool>* moved) override;
+  void HandleEvents(const sumo_bridge::StepEvents& events, model::PlantStep* step);
+  void RouteDecisions(model::PlantStep* step);
   /// `*full`: a station's in-spur was left out for lack of room while flow was commanded into it (or it was
   /// the only way).
-  int ChooseSuccessor(int pair, int link, PlantStep* step, bool* full);
+  int ChooseSuccessor(int pair, int link, model::PlantStep* step, bool* full);
   void RefreshStationLoad();
   bool Admits(int station) const;
   bool RoomOn(int link) const;
@@ -248,10 +255,6 @@ class SumoNodePlant : public SumoPlantBase {
   std::vector<int> station_load_;
   std::vector<int> track_load_;  ///< per link under a capacity drop: its carts and those committed to it
 };
-
-/// Fills the SUMO-only KPIs of `result` (teleports, collisions, refused route changes, bag system time,
-/// fleet violations seen by the fleet check) and makes the bag counts the plant's integers.
-void ApplySumoKpis(const SumoPlantBase& plant, RunResult* result);
 
 /// bags.csv: one row per bag (docs/sumo-plant.md). Throws core::RuntimeError when it cannot be written.
 void WriteBagsCsv(const SumoPlantBase& plant, const std::string& path);

@@ -111,10 +111,11 @@ void SumoPlantBase::AddBags(const std::vector<ReleasedBag>& released) {
   }
 }
 
-PlantStep SumoPlantBase::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) {
+model::PlantStep SumoPlantBase::Step(const Eigen::VectorXd& inputs,
+                                     const Eigen::VectorXd& demand_bags_per_s) {
   const auto started = std::chrono::steady_clock::now();
   BAGFLOW_ASSERT(inputs.size() == u_.size(), "{} inputs for a plant of {}", inputs.size(), u_.size());
-  PlantStep step;
+  model::PlantStep step;
   step.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(graph_.destinations().size()));
   step.realised_inputs = Eigen::VectorXd::Zero(inputs.size());
   u_ = inputs;
@@ -177,21 +178,21 @@ sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
 
 // The snapshot's fleet figures: every cart (our places; SUMO's count when they agree) and the carts with
 // somewhere to go (on a track or between tracks; SPEC §8).
-void SumoPlantBase::FleetTotals(PlantSnapshot* snap) const {
+void SumoPlantBase::FleetTotals(model::PlantSnapshot* snap) const {
   const sumo_bridge::FleetCounts counts = fleet_->Counts();
   const int places = counts.pending + counts.parked + counts.on_track + counts.between;
   snap->carts_total = places != counts.fleet ? places : counts.known_to_sumo + counts.sumo_pending;
   snap->carts_to_move = counts.on_track + counts.between;
 }
 
-void SumoPlantBase::CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, PlantStep* step) {
+void SumoPlantBase::CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, model::PlantStep* step) {
   const int track = scenario_.TrackIndex(e.track);
   if (track < 0 || e.parking) return;
   ++track_entries_[track];
   (loaded ? step->cart_m_loaded : step->cart_m_empty) += scenario_.tracks[track].length_m;
 }
 
-void SumoPlantBase::Deliver(int bag, int destination, PlantStep* step) {
+void SumoPlantBase::Deliver(int bag, int destination, model::PlantStep* step) {
   bags_[bag].delivery_s = Now();
   step->delivered_bags[destination] += 1.0;
   delivered_ += 1.0;
@@ -220,38 +221,30 @@ void SumoPlantBase::SetTrackClosed(int track, bool closed) {
 
 void SumoPlantBase::SetStationOutage(int station, bool out) { outage_[station] = out; }
 
-void ApplySumoKpis(const SumoPlantBase& plant, RunResult* result) {
-  const sumo_bridge::SumoFleet& fleet = plant.fleet();
-  Kpi& k = result->kpi;
-  k.teleports = fleet.teleports();
-  k.collisions = fleet.collisions();
-  k.route_changes_refused = fleet.refused_route_changes() + plant.command_refusals();
-  k.fleet_violations = std::max(k.fleet_violations, fleet.fleet_violations());
-  std::vector<double> times;
-  for (const BagRecord& b : plant.bags()) {
-    if (b.delivery_s) times.push_back(*b.delivery_s - b.arrival_s);
+model::PlantReport SumoPlantBase::Report() const {
+  model::PlantReport r;
+  r.teleports = fleet_->teleports();
+  r.collisions = fleet_->collisions();
+  r.route_changes_refused = fleet_->refused_route_changes() + command_refusals_;
+  r.fleet_violations = fleet_->fleet_violations();
+  r.bag_system_times_s.emplace();
+  for (const BagRecord& b : bags_) {
+    if (b.delivery_s) r.bag_system_times_s->push_back(*b.delivery_s - b.arrival_s);
   }
-  k.system_time_s = ComputeStats(times);
-  result->options.sumo_step_s = plant.sumo_step_s();
+  r.sumo_step_s = sumo_step_s();
   // Bags are integers on SUMO: totals are the bags released, undelivered the rest.
-  const std::vector<int> arrived = plant.BagsArrivedByDestination();
-  k.bags_total = k.bags_undelivered = 0.0;
-  for (DestinationKpi& d : result->per_destination) {
-    const int z = plant.graph().DestinationIndex(d.id);
-    d.bags_total = z >= 0 ? arrived[z] : 0.0;
-    d.bags_undelivered = std::max(0.0, d.bags_total - d.bags_on_time - d.bags_early - d.bags_late);
-    d.on_time_share = d.bags_total > 0.0 ? std::min(1.0, d.bags_on_time / d.bags_total) : 0.0;
-    k.bags_total += d.bags_total;
-    k.bags_undelivered += d.bags_undelivered;
+  const std::vector<int> arrived = BagsArrivedByDestination();
+  r.bags_arrived_by_destination.assign(arrived.begin(), arrived.end());
+  if (!gridlock_.track.empty()) {
+    r.gridlock_detail = fmt::format("SUMO: most halting on track '{}' ({} carts)", gridlock_.track,
+                                    gridlock_.halting_on_track);
   }
-  k.on_time_share = k.bags_total > 0.0 ? std::min(1.0, k.bags_on_time / k.bags_total) : 0.0;
-  k.loss_share =
-      k.bags_total > 0.0 ? std::clamp((k.bags_late + k.bags_undelivered) / k.bags_total, 0.0, 1.0) : 0.0;
-  if (k.gridlock && !plant.last_gridlock().track.empty()) {
-    k.gridlock_where =
-        fmt::format("{}; SUMO: most halting on track '{}' ({} carts)", k.gridlock_where.value_or(""),
-                    plant.last_gridlock().track, plant.last_gridlock().halting_on_track);
-  }
+  return r;
+}
+
+void SumoPlantBase::WriteOutputs(const std::string& dir) const {
+  WriteBagsCsv(*this, dir + "/bags.csv");
+  sumo_bridge::WriteTraversalsCsv(traversals(), dir + "/traversals.csv");
 }
 
 std::string BagsCsv(const SumoPlantBase& plant) {

@@ -157,7 +157,7 @@ std::vector<std::string> SumoNodePlant::RecordColumns() const {
   return columns;
 }
 
-PlantSnapshot SumoNodePlant::Snapshot() const {
+model::PlantSnapshot SumoNodePlant::Snapshot() const {
   const int num_stations = static_cast<int>(scenario_.stations.size());
   std::vector<double> bags(num_stations, 0.0), stack(num_stations, 0.0), ebs(num_stations, 0.0);
   for (int p = 0; p < model_.demand().size(); ++p)
@@ -171,7 +171,7 @@ PlantSnapshot SumoNodePlant::Snapshot() const {
     if (cs.place != CartPlace::kOnTrack) continue;
     if (const int t = scenario_.TrackIndex(cs.track); t >= 0) on_track[t] += 1.0;
   }
-  PlantSnapshot snap;
+  model::PlantSnapshot snap;
   for (int o : scenario_.StationsOfKind(StationKind::kLoading)) snap.values.push_back(bags[o]);
   for (int st = 0; st < num_stations; ++st) {
     if (model_.StackState(st) >= 0) snap.values.push_back(stack[st]);

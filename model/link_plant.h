@@ -13,6 +13,7 @@
 
 #include "model/controller.h"
 #include "model/link_model.h"
+#include "model/plant.h"
 
 namespace bagflow::model {
 
@@ -62,16 +63,21 @@ struct LinkBalance {
 /// past inputs); index by NetworkGraph link. The plant counts room the same way.
 std::vector<double> LinkOccupancyOf(const LinkModel& model, const Observation& observation);
 
-class LinkPlant {
+class LinkPlant : public Plant {
  public:
   /// Throws core::InputError when the options are invalid.
   explicit LinkPlant(const LinkModel& model, LinkPlantOptions options = {});
 
+  network::View view() const override { return network::View::kLink; }
+  std::string kind() const override { return "flow"; }
   /// Back to the model's x(0) (initial bags beyond an origin link's capacity wait before it), step 0.
   void Reset();
   /// One step: `omega` in bags/s per disturbance entry, `commanded` in carts/s per input (negatives count as
-  /// 0).
-  LinkStepResult Step(const Eigen::VectorXd& omega, const Eigen::VectorXd& commanded);
+  /// 0), with the step's details.
+  LinkStepResult Advance(const Eigen::VectorXd& omega, const Eigen::VectorXd& commanded);
+  /// Advance as the engine sees it: cart-metres counted at entry into a link (carts × its length; route
+  /// inputs carry loaded carts, the others empties).
+  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand_bags_per_s) override;
 
   int step() const { return step_; }
   /// The augmented state ξ = [x; u(t−1); …; u(t−d)] of (4.52), with the inputs as applied.
@@ -83,15 +89,20 @@ class LinkPlant {
   double LinkOccupancy(int link) const;
   LinkBalance Balance() const;
   /// The controller's view: the queues x and the applied inputs u(k−1 … k−d).
-  Observation Observe() const;
+  Observation Observe() const override;
 
-  /// Faults (SPEC §8) by link index: capacity × factor (≥ 0); a closed link takes no inflow and its carts
-  /// wait.
-  void SetLinkCapacityFactor(int link, double factor);
-  void SetLinkClosed(int link, bool closed);
+  /// Faults (docs/engine.md, "Faults"); in the link view a scenario track is the link of the same index:
+  /// capacity × factor (≥ 0); a closed link takes no inflow and its carts wait.
+  void SetTrackCapacityFactor(int track, double factor) override;
+  void SetTrackClosed(int track, bool closed) override;
   /// Station outage: a loading station loads nothing (no flow leaves its origin link), an unloading station
   /// unloads nothing, the depot dispatches nothing.
-  void SetStationOutage(int station, bool out);
+  void SetStationOutage(int station, bool out) override;
+
+  std::vector<std::string> RecordColumns() const override;
+  PlantSnapshot Snapshot() const override;
+  double bags_arrived() const override { return Balance().arrived_bags; }
+  double bags_delivered() const override { return Balance().delivered_bags; }
 
  private:
   std::vector<double> Occupancy() const;
@@ -113,5 +124,14 @@ class LinkPlant {
   double arrived_ = 0.0;
   double delivered_ = 0.0;
 };
+
+/// The link view's timeseries.csv columns (both link-view plants): bag[LS], stack[LS], stack[CDS], ebs[EBS],
+/// track[id].
+std::vector<std::string> LinkRecordColumns(const network::Scenario& scenario);
+/// Their values from the queues x, the bags held before the origin links (per demand pair; may be empty) and
+/// the carts on each link queued and in transit (LinkOccupancyOf). carts_total and carts_to_move are the
+/// caller's.
+PlantSnapshot LinkViewSnapshot(const LinkModel& model, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& waiting_bags, const std::vector<double>& occupancy);
 
 }  // namespace bagflow::model

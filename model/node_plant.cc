@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "core/error.h"
 #include "model/node_occupancy.h"
 
@@ -61,15 +63,21 @@ Observation NodePlant::Observe() const {
   return o;
 }
 
-void NodePlant::SetTrackCapacityFactor(int link, double factor) {
-  BAGFLOW_ASSERT(factor >= 0.0 && link >= 0 && link < static_cast<int>(capacity_factor_.size()));
-  capacity_factor_[link] = factor;
+int NodePlant::LinkOfTrack(int track) const {
+  const auto& links = model_.graph().links();
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+    if (links[l].track == track) return l;
+  }
+  BAGFLOW_ASSERT(false, "track {} has no link", track);
+  return -1;
 }
 
-void NodePlant::SetTrackClosed(int link, bool closed) {
-  BAGFLOW_ASSERT(link >= 0 && link < static_cast<int>(closed_.size()));
-  closed_[link] = closed;
+void NodePlant::SetTrackCapacityFactor(int track, double factor) {
+  BAGFLOW_ASSERT(factor >= 0.0);
+  capacity_factor_[LinkOfTrack(track)] = factor;
 }
+
+void NodePlant::SetTrackClosed(int track, bool closed) { closed_[LinkOfTrack(track)] = closed; }
 
 void NodePlant::SetStationOutage(int station, bool out) {
   BAGFLOW_ASSERT(station >= 0 && station < static_cast<int>(outage_.size()));
@@ -108,7 +116,7 @@ double NodePlant::BagsInSystem() const {
 
 // Carts arriving at the end of virtual in-links enter their stack ((2.5), (2.9)) or EBS queue (2.13); at an
 // unloading station that is the delivery of the bag.
-void NodePlant::ReceiveAtStations(const Eigen::VectorXd& arrivals, NodeStepReport* report) {
+void NodePlant::ReceiveAtStations(const Eigen::VectorXd& arrivals, PlantStep* report) {
   for (int p = 0; p < static_cast<int>(model_.link_dests().size()); ++p) {
     if (arrivals[p] == 0.0) continue;
     const LinkDest& ld = model_.link_dests()[p];
@@ -127,7 +135,7 @@ void NodePlant::ReceiveAtStations(const Eigen::VectorXd& arrivals, NodeStepRepor
 // discharge limit (SPEC §5.2). Flows arriving at the end of a virtual out-link must go on: they are split by
 // the commanded shares (the shortest route when none is commanded).
 Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::VectorXd& arrivals,
-                                    const Eigen::VectorXd& demand_bags_per_s, NodeStepReport* report) const {
+                                    const Eigen::VectorXd& demand_bags_per_s, PlantStep* report) const {
   const double dt = model_.dt_s();
   const double u_max = model_.u_max_carts_per_s();
   const auto& inputs = model_.inputs();
@@ -187,8 +195,7 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
 }
 
 // Scales the requests into each link down to its room; the cut is blocked flow.
-void NodePlant::Admit(const std::vector<double>& room, Eigen::VectorXd* amounts,
-                      NodeStepReport* report) const {
+void NodePlant::Admit(const std::vector<double>& room, Eigen::VectorXd* amounts, PlantStep* report) const {
   std::vector<std::vector<int>> into(room.size());
   for (int i = 0; i < amounts->size(); ++i) into[model_.inputs()[i].to_link].push_back(i);
   for (int l = 0; l < static_cast<int>(room.size()); ++l) {
@@ -248,14 +255,14 @@ void NodePlant::Apply(const Eigen::VectorXd& admitted, const Eigen::VectorXd& ar
   }
 }
 
-NodeStepReport NodePlant::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& demand_bags_per_s) {
+PlantStep NodePlant::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& demand_bags_per_s) {
   const int num_inputs = static_cast<int>(model_.inputs().size());
   BAGFLOW_ASSERT(u.size() == num_inputs, "input size {} != {}", u.size(), num_inputs);
   BAGFLOW_ASSERT(demand_bags_per_s.size() == model_.demand().size(), "demand size {} != {}",
                  demand_bags_per_s.size(), model_.demand().size());
   BAGFLOW_ASSERT(u.allFinite() && demand_bags_per_s.allFinite() && demand_bags_per_s.minCoeff() >= 0.0,
                  "inputs and demand must be finite and demand non-negative");
-  NodeStepReport report;
+  PlantStep report;
   report.delivered_bags = Eigen::VectorXd::Zero(static_cast<int>(model_.graph().destinations().size()));
 
   // Room and travel times are fixed by the state at the start of the step.
@@ -277,11 +284,73 @@ NodeStepReport NodePlant::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& 
   Admit(room, &amounts, &report);
   Apply(amounts, arrivals, delays, demand_bags_per_s);
   report.realised_inputs = amounts / model_.dt_s();
+  CountMovedCarts(&report);
 
   transit_.erase(transit_.begin());
   transit_.push_back(Eigen::VectorXd::Zero(static_cast<int>(model_.link_dests().size())));
   ++step_;
   return report;
+}
+
+// Carts that entered a link (gridlock detection), and the metres of those entering tracks, loaded apart.
+void NodePlant::CountMovedCarts(PlantStep* report) const {
+  const double dt = model_.dt_s();
+  const auto& graph = model_.graph();
+  for (int i = 0; i < report->realised_inputs.size(); ++i) {
+    const double carts = report->realised_inputs[i] * dt;
+    if (carts <= 0.0) continue;
+    report->moved_carts += carts;
+    const NodeInput& in = model_.inputs()[i];
+    const network::Link& to = graph.links()[in.to_link];
+    if (to.kind != LinkKind::kTrack) continue;
+    const bool loaded = graph.destinations()[in.destination].cart_class == network::CartClass::kLoaded;
+    (loaded ? report->cart_m_loaded : report->cart_m_empty) += carts * to.length_m;
+  }
+}
+
+std::vector<std::string> NodePlant::RecordColumns() const {
+  const network::Scenario& s = model_.scenario();
+  std::vector<std::string> columns;
+  for (int o : s.StationsOfKind(StationKind::kLoading))
+    columns.push_back(fmt::format("bag[{}]", s.stations[o].id));
+  for (int st = 0; st < static_cast<int>(s.stations.size()); ++st) {
+    if (model_.StackState(st) >= 0) columns.push_back(fmt::format("stack[{}]", s.stations[st].id));
+  }
+  for (int e : s.StationsOfKind(StationKind::kStorage))
+    columns.push_back(fmt::format("ebs[{}]", s.stations[e].id));
+  for (const network::Track& t : s.tracks) columns.push_back(fmt::format("track[{}]", t.id));
+  return columns;
+}
+
+PlantSnapshot NodePlant::Snapshot() const {
+  const network::Scenario& s = model_.scenario();
+  const NodeOccupancy occupancy(model_, x_, transit_);
+  PlantSnapshot snap;
+  std::vector<double> bags(s.stations.size(), 0.0), ebs(s.stations.size(), 0.0);
+  for (int i = 0; i < static_cast<int>(model_.states().size()); ++i) {
+    const NodeState& st = model_.states()[i];
+    if (st.kind == NodeStateKind::kBagQueue) bags[st.station] += x_[i];
+    if (st.kind == NodeStateKind::kEbsQueue) ebs[st.station] += x_[i];
+  }
+  for (int o : s.StationsOfKind(StationKind::kLoading)) snap.values.push_back(bags[o]);
+  for (int st = 0; st < static_cast<int>(s.stations.size()); ++st) {
+    if (model_.StackState(st) >= 0) snap.values.push_back(x_[model_.StackState(st)]);
+  }
+  for (int e : s.StationsOfKind(StationKind::kStorage)) {
+    snap.values.push_back(ebs[e]);
+    snap.ebs_carts += ebs[e];
+  }
+  const auto& links = model_.graph().links();
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+    if (links[l].kind != LinkKind::kTrack) continue;
+    const double carts = occupancy.Carts(l);
+    snap.values.push_back(carts);
+    if (carts > snap.max_track_carts) snap.max_track_carts = carts, snap.max_track = links[l].id;
+    if (carts > links[l].capacity_carts + 1e-9) ++snap.tracks_over_capacity;
+  }
+  snap.carts_total = CartsTotal();
+  for (int l = 0; l < static_cast<int>(links.size()); ++l) snap.carts_to_move += occupancy.Carts(l);
+  return snap;
 }
 
 }  // namespace bagflow::model

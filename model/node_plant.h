@@ -14,45 +14,44 @@
 
 #include "model/controller.h"
 #include "model/node_model.h"
+#include "model/plant.h"
 
 namespace bagflow::model {
 
-/// What happened during one plant step.
-struct NodeStepReport {
-  double blocked_carts = 0.0;  ///< held back because the link or stack entered had no room (KPI blocked_flow)
-  double unavailable_carts = 0.0;   ///< commanded beyond what was there or beyond u_max (not blocking)
-  Eigen::VectorXd realised_inputs;  ///< the flows that moved, carts/s, in the model's input order
-  Eigen::VectorXd delivered_bags;  ///< per destination: bags unloaded this step (zero for empty destinations)
-};
-
-class NodePlant {
+class NodePlant : public Plant {
  public:
   /// Starts from the scenario's initial carts and waiting bags. `model` must outlive the plant.
   explicit NodePlant(const NodeModel& model);
 
+  network::View view() const override { return network::View::kNode; }
+  std::string kind() const override { return "flow"; }
   int step() const { return step_; }
   const Eigen::VectorXd& state() const { return x_; }
   /// in_transit()[j][pair]: carts reaching the end of a LinkDest at step() + j.
   const std::vector<Eigen::VectorXd>& in_transit() const { return transit_; }
-  Observation Observe() const;
+  Observation Observe() const override;
 
   /// Advances one step with inputs `u` (carts/s, model input order) and realised demand Q(k) (bags/s per
   /// demand pair, nominal plus disturbance). Preconditions (internal errors otherwise): sizes match, entries
-  /// finite.
-  NodeStepReport Step(const Eigen::VectorXd& u, const Eigen::VectorXd& demand_bags_per_s);
+  /// finite. Cart-metres are counted at entry into a track: carts × its length.
+  PlantStep Step(const Eigen::VectorXd& u, const Eigen::VectorXd& demand_bags_per_s) override;
 
-  /// Multiplies a track's capacity (fault "capacity_drop"). Factor ≥ 0.
-  void SetTrackCapacityFactor(int link, double factor);
+  /// Multiplies a track's capacity (fault "capacity_drop"; scenario track index). Factor ≥ 0.
+  void SetTrackCapacityFactor(int track, double factor) override;
   /// Fault "track_closure": no inflow and no outflow (the carts on it wait).
-  void SetTrackClosed(int link, bool closed);
+  void SetTrackClosed(int track, bool closed) override;
   /// Fault "station_outage": the station neither dispatches nor accepts carts.
-  void SetStationOutage(int station, bool out);
+  void SetStationOutage(int station, bool out) override;
+
+  /// timeseries.csv: bag[loading station], stack[station], ebs[storage], track[id].
+  std::vector<std::string> RecordColumns() const override;
+  PlantSnapshot Snapshot() const override;
 
   /// Carts in stacks, the EBS, track queues and in transit: equals the fleet at every step.
   double CartsTotal() const;
   /// Bags that have arrived (waiting at t = 0 plus demand so far).
-  double bags_arrived() const { return bags_arrived_; }
-  double bags_delivered() const { return bags_delivered_; }
+  double bags_arrived() const override { return bags_arrived_; }
+  double bags_delivered() const override { return bags_delivered_; }
   /// Bags waiting at loading stations plus bags on loaded carts: bags_arrived − bags_delivered.
   double BagsInSystem() const;
   /// Carts on a track, queued and in transit.
@@ -61,10 +60,12 @@ class NodePlant {
   double TrackQueue(int link) const;
 
  private:
-  void ReceiveAtStations(const Eigen::VectorXd& arrivals, NodeStepReport* report);
+  void ReceiveAtStations(const Eigen::VectorXd& arrivals, PlantStep* report);
   Eigen::VectorXd Requests(const Eigen::VectorXd& u, const Eigen::VectorXd& arrivals,
-                           const Eigen::VectorXd& demand_bags_per_s, NodeStepReport* report) const;
-  void Admit(const std::vector<double>& room, Eigen::VectorXd* amounts, NodeStepReport* report) const;
+                           const Eigen::VectorXd& demand_bags_per_s, PlantStep* report) const;
+  void Admit(const std::vector<double>& room, Eigen::VectorXd* amounts, PlantStep* report) const;
+  void CountMovedCarts(PlantStep* report) const;
+  int LinkOfTrack(int track) const;
   void Apply(const Eigen::VectorXd& admitted, const Eigen::VectorXd& arrivals, const std::vector<int>& delays,
              const Eigen::VectorXd& demand_bags_per_s);
   int DemandPairOf(int station, int destination) const;

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs the reference runs (ch2 and ch4 on both plants with static, soa and the MPCs; ch3 on the flow plant)
-# and prints one line per run and output file: "<run> <file> <sha-256>", plus the run's fallback count. Two
-# builds whose fingerprints agree produce byte-identical bags.csv, timeseries.csv and traversals.csv: the check
-# that a refactoring changed no behaviour.
+# and prints one line per run and output file: "<run> <file> <sha-256>" (summary.json without its wall-clock
+# times and provenance), plus the run's fallback count. Two builds whose fingerprints agree produce
+# byte-identical bags.csv, timeseries.csv and traversals.csv and the same KPIs: the check that a refactoring
+# changed no behaviour.
 #
 #   bash scripts/fingerprint.sh [BAGFLOW] > before.txt   # … change the code, rebuild …
 #   bash scripts/fingerprint.sh [BAGFLOW] > after.txt && diff before.txt after.txt
@@ -36,9 +37,14 @@ for r in "${runs[@]}"; do
     if [ -f "$dir/$f" ]; then echo "$name $f $(sha256sum <"$dir/$f" | cut -d' ' -f1)"; fi
   done
   python3 - "$dir/summary.json" "$name" <<'PY'
-import json, sys
+import hashlib, json, sys
 s = json.load(open(sys.argv[1]))
 k = s["kpi"]
+# summary.json without what may differ between builds: wall-clock times and provenance.
+bare = {key: value for key, value in s.items() if key not in ("provenance", "status")}
+bare["kpi"] = {key: value for key, value in k.items() if key != "controller_ms"}
+digest = hashlib.sha256(json.dumps(bare, sort_keys=True).encode()).hexdigest()
+print(f"{sys.argv[2]} summary.json {digest}")
 print(f"{sys.argv[2]} kpi fallbacks={k['fallbacks']} delivered={k['bags_delivered']:.6g} "
       f"on_time={k['bags_on_time']:.6g} cost={k['closed_loop_cost']}")
 PY

@@ -7,9 +7,9 @@
 
 #include "co_sim/costs.h"
 #include "co_sim/engine.h"
-#include "co_sim/node_flow_plant.h"
-#include "co_sim/vertical_flow_plant.h"
+#include "model/node_plant.h"
 #include "model/vertical_model.h"
+#include "model/vertical_plant.h"
 #include "mpc/node_heuristics.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
@@ -50,7 +50,7 @@ struct Ch2 {
 
 TEST(EngineFallback, AFailingControllerFallsBackToSoaAndIsCounted) {
   Ch2 c;
-  NodeFlowPlant plant(c.model);
+  model::NodePlant plant(c.model);
   FailingController failing(c.model, {3, 7, 8});
   mpc::NodeSoaController soa(c.model);
   NodeStageCost cost(c.model);
@@ -62,7 +62,7 @@ TEST(EngineFallback, AFailingControllerFallsBackToSoaAndIsCounted) {
   EXPECT_FALSE(r.controller_log[4].fallback);
   // The run goes on with SOA's plans: the same result as SOA throughout (SOA plans one step, so nothing to
   // shift).
-  NodeFlowPlant plant2(c.model);
+  model::NodePlant plant2(c.model);
   mpc::NodeSoaController soa2(c.model);
   const RunResult reference = RunEngine({&c.scenario, &c.graph, &c.demand, &plant2, &soa2, &soa2, &cost}, {});
   EXPECT_NEAR(r.kpi.bags_delivered, reference.kpi.bags_delivered, 1e-9);
@@ -71,17 +71,17 @@ TEST(EngineFallback, AFailingControllerFallsBackToSoaAndIsCounted) {
 
 // The node flow plant, except that from `still_from` on nothing moves and `to_move` carts have somewhere to
 // go (a jam, or an LP's dust of a cart).
-class StillPlant : public NodeFlowPlant {
+class StillPlant : public model::NodePlant {
  public:
   StillPlant(const model::NodeModel& m, int still_from, double to_move)
-      : NodeFlowPlant(m), still_from_(still_from), to_move_(to_move) {}
-  PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand) override {
-    PlantStep s = NodeFlowPlant::Step(inputs, demand);
+      : model::NodePlant(m), still_from_(still_from), to_move_(to_move) {}
+  model::PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand) override {
+    model::PlantStep s = model::NodePlant::Step(inputs, demand);
     if (step_++ >= still_from_) s.moved_carts = 0.0;
     return s;
   }
-  PlantSnapshot Snapshot() const override {
-    PlantSnapshot snap = NodeFlowPlant::Snapshot();
+  model::PlantSnapshot Snapshot() const override {
+    model::PlantSnapshot snap = model::NodePlant::Snapshot();
     if (step_ > still_from_) snap.carts_to_move = to_move_;
     return snap;
   }
@@ -125,7 +125,7 @@ TEST(EngineGridlock, ALeftoverDustOfACartIsNoGridlock) {
 TEST(EngineFallback, ControllerBudgetFaultForcesFallbacksInsideItsInterval) {
   Ch2 c;
   c.scenario.faults.push_back({network::FaultKind::kControllerBudget, "", 5.0, 10.0, 0.0});  // 0 s budget
-  NodeFlowPlant plant(c.model);
+  model::NodePlant plant(c.model);
   mpc::NodeSoaController soa(c.model);
   const RunResult r = RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &soa, &soa, nullptr}, {});
   EXPECT_EQ(r.kpi.fallbacks, 10);  // steps 10 … 19 at Δt = 0.5 s
@@ -161,7 +161,7 @@ TEST(EngineVertical, TheVerticalFlowPlantRunsInClosedLoopAndDeliversEveryBag) {
   const network::NetworkGraph g = network::NetworkGraph::Build(s);
   const model::DemandIndex demand = model::DemandIndex::Build(s, g);
   const model::VerticalModel m = model::VerticalModel::Build(s, g);
-  VerticalFlowPlant plant(m);
+  model::VerticalPlant plant(m);
   ShortestRouteVertical controller(m);
   const RunResult r = RunEngine({&s, &g, &demand, &plant, &controller, &controller, nullptr}, {});
   EXPECT_NEAR(r.kpi.bags_total, 10.0 + 1.5 * 30 * 1.41421356, 1e-6);

@@ -3,9 +3,9 @@
 
 #include <string>
 
-#include "co_sim/plant.h"
 #include "model/controller.h"
 #include "model/demand.h"
+#include "model/plant.h"
 #include "network/network_graph.h"
 #include "network/scenario.h"
 #include "network/scenario_loader.h"
@@ -32,7 +32,7 @@ struct LoadedScenario {
 /// Runs `controller` on `plant` for `steps` model steps with the nominal demand (no engine), calling
 /// `check(k)` after every step.
 template <typename Model, typename Check>
-void RunSteps(const LoadedScenario<Model>& loaded, co_sim::Plant& plant, model::Controller& controller,
+void RunSteps(const LoadedScenario<Model>& loaded, model::Plant& plant, model::Controller& controller,
               int steps, Check check) {
   for (int k = 0; k < steps; ++k) {
     model::Forecast forecast;

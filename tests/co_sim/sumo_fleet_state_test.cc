@@ -25,7 +25,7 @@ namespace {
 // Runs `controller` on `plant` in closed loop for the scenario's duration, as RunScenario assembles it.
 template <typename Model>
 RunResult RunClosedLoop(const test::LoadedScenario<Model>& loaded, const ControllerAssembly& control,
-                        Plant& plant) {
+                        model::Plant& plant) {
   const network::Scenario& s = loaded.scenario;
   const model::DemandIndex demand = model::DemandIndex::Build(s, loaded.graph);
   EngineOptions options;

@@ -45,7 +45,7 @@ TEST(SumoNodePlant, FleetConstantAndBagsConservedEveryStep) {
   SumoNodePlant plant(ch2.model, {test::FreshTempDir(), 1});
   const int fleet = ch2.scenario.carts.fleet;
   RunStatic(ch2, plant, 60, [&](int k) {
-    const PlantSnapshot snap = plant.Snapshot();
+    const model::PlantSnapshot snap = plant.Snapshot();
     ASSERT_EQ(snap.carts_total, fleet) << "step " << k;
     ASSERT_TRUE(plant.fleet().Counts().Consistent()) << "step " << k;
     ASSERT_EQ(plant.bags_arrived(),

@@ -239,7 +239,7 @@ TEST(LinkPlant, InflowJoinsTheQueueAfterTheLinkDelay) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(m.num_inputs());
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(1);
   u[route] = 2.0;
-  LinkStepResult r = plant.Step(none, u);
+  LinkStepResult r = plant.Advance(none, u);
   EXPECT_DOUBLE_EQ(r.applied[route], 2.0);
   EXPECT_DOUBLE_EQ(plant.Queues()[xo], 8.0);
   EXPECT_DOUBLE_EQ(plant.Queues()[xs], 8.0);
@@ -247,7 +247,7 @@ TEST(LinkPlant, InflowJoinsTheQueueAfterTheLinkDelay) {
   for (int t = 1; t <= 3; ++t) {
     EXPECT_DOUBLE_EQ(plant.Queues()[xn], 0.0) << "t " << t;
     EXPECT_DOUBLE_EQ(plant.LinkOccupancy(m.graph().LinkIndex("n")), 2.0) << "t " << t;  // in transit
-    plant.Step(none, u);
+    plant.Advance(none, u);
   }
   EXPECT_DOUBLE_EQ(plant.Queues()[xn], 2.0);  // (4.35): q(t − 3) joined x_n
   const Observation obs = plant.Observe();
@@ -273,7 +273,7 @@ TEST(LinkPlant, FollowsTheModelWhenNothingIsClippedOrBlocked) {
     u[pass] = t >= 3 ? 0.5 : 0.0;
     u[unload] = t >= 5 ? 0.5 : 0.0;
     u[dispatch] = t >= 7 ? 0.5 : 0.0;
-    const LinkStepResult r = plant.Step(omega, u);
+    const LinkStepResult r = plant.Advance(omega, u);
     EXPECT_DOUBLE_EQ(r.clipped_carts, 0.0) << "t " << t;
     EXPECT_DOUBLE_EQ(r.blocked_carts, 0.0) << "t " << t;
     delivered += r.delivered_bags.sum();
@@ -293,14 +293,14 @@ TEST(LinkPlant, FullLinkBlocksInflowAndReportsIt) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(m.num_inputs());
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(1);
   u[route] = 4.0;
-  LinkStepResult r = plant.Step(none, u);
+  LinkStepResult r = plant.Advance(none, u);
   EXPECT_DOUBLE_EQ(r.applied[route], 4.0);
   EXPECT_DOUBLE_EQ(r.blocked_carts, 0.0);
-  r = plant.Step(none, u);
+  r = plant.Advance(none, u);
   EXPECT_DOUBLE_EQ(r.applied[route], 1.0);
   EXPECT_DOUBLE_EQ(r.blocked_carts, 3.0);
   for (int t = 2; t < 10; ++t) {
-    r = plant.Step(none, u);
+    r = plant.Advance(none, u);
     EXPECT_DOUBLE_EQ(r.applied[route], 0.0) << "t " << t;
     EXPECT_DOUBLE_EQ(r.blocked_carts, 4.0) << "t " << t;
     EXPECT_DOUBLE_EQ(plant.LinkOccupancy(n), 5.0);
@@ -321,13 +321,13 @@ TEST(LinkPlant, RoutesNeedBagsAndEmptyCarts) {
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(1);
   u[route] = 1.0;
   u[dispatch] = 3.0;
-  LinkStepResult r = plant.Step(none, u);
+  LinkStepResult r = plant.Advance(none, u);
   EXPECT_DOUBLE_EQ(r.applied[route], 0.0);
   EXPECT_DOUBLE_EQ(r.clipped_carts, 1.0);
   EXPECT_DOUBLE_EQ(r.applied[dispatch], 3.0);
-  r = plant.Step(none, u);
+  r = plant.Advance(none, u);
   EXPECT_DOUBLE_EQ(r.applied[route], 0.0);
-  r = plant.Step(none, u);  // the first empties reach s during t = 2 and are used in the same step
+  r = plant.Advance(none, u);  // the first empties reach s during t = 2 and are used in the same step
   EXPECT_DOUBLE_EQ(r.applied[route], 1.0);
   EXPECT_DOUBLE_EQ(plant.Queues()[State(m, "x[s]")], 2.0);
   // Bags beyond the origin link's room wait before it, still counted.
@@ -336,7 +336,7 @@ TEST(LinkPlant, RoutesNeedBagsAndEmptyCarts) {
   LinkPlant p2(small.model);
   EXPECT_DOUBLE_EQ(p2.Queues()[State(small.model, "x[o, US]")], 4.0);
   EXPECT_DOUBLE_EQ(p2.waiting_bags()[0], 6.0);
-  r = p2.Step(Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Zero(small.model.num_inputs()));
+  r = p2.Advance(Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Zero(small.model.num_inputs()));
   EXPECT_DOUBLE_EQ(r.blocked_bags, 7.0);
   EXPECT_NEAR(p2.Balance().BagResidual(), 0.0, 1e-12);
 }
@@ -352,7 +352,7 @@ TEST_F(Ch4Model, PlantConservesCartsAndBagsOverLongRandomRuns) {
     Eigen::VectorXd u(m.num_inputs()), omega(m.num_disturbances());
     for (int i = 0; i < u.size(); ++i) u[i] = flow(rng);
     for (int p = 0; p < omega.size(); ++p) omega[p] = rate(rng);
-    const LinkStepResult r = plant.Step(omega, u);
+    const LinkStepResult r = plant.Advance(omega, u);
     blocked += r.blocked_carts;
     clipped += r.clipped_carts;
     delivered += r.delivered_bags.sum();

@@ -131,7 +131,7 @@ TEST(NodePlant, StacksAndBagQueuesEvolveAsEquations23And24) {
   EXPECT_DOUBLE_EQ(plant.bags_arrived(), 5.5);
   // A dispatch beyond the bags there is clipped, not blocked: 3.5 + 0.5 available, 10 commanded.
   u[f.Input("dispatch[L, U]")] = 10.0;
-  const NodeStepReport r = plant.Step(u, q);
+  const PlantStep r = plant.Step(u, q);
   EXPECT_DOUBLE_EQ(plant.state()[bags], 0.0);
   EXPECT_DOUBLE_EQ(plant.state()[stack], 0.0);  // 4 carts for 4 bags
   EXPECT_DOUBLE_EQ(r.unavailable_carts, 6.0);
@@ -147,7 +147,7 @@ TEST(NodePlant, FullTrackBlocksAndTheCartWaitsInItsStack) {
   u[f.Input("q[L.out → AB, U]")] = 1.0;
   plant.Step(u, f.NoDemand());  // 5 loaded carts onto L's out-link
   u[f.Input("dispatch[L, U]")] = 0.0;
-  const NodeStepReport r = plant.Step(u, f.NoDemand());  // they reach its end; AB takes 2
+  const PlantStep r = plant.Step(u, f.NoDemand());  // they reach its end; AB takes 2
   EXPECT_DOUBLE_EQ(r.blocked_carts, 3.0);
   EXPECT_DOUBLE_EQ(plant.TrackCarts(f.graph.LinkIndex("AB")), 2.0);
   // The 3 blocked carts are back in L's stack with their bags back in the queue.

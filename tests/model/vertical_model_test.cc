@@ -1,4 +1,5 @@
 #include "model/vertical_model.h"
+#include "model/vertical_plant.h"
 
 #include <random>
 #include <string>
@@ -153,7 +154,7 @@ TEST(VerticalPlant, FollowsTheModelWhenNothingIsClippedAndReportsDeliveries) {
   for (int k = 0; k < 20; ++k) {
     u[oa] = 0.6;                 // 0.3 carts a step leave O, 0.2 bags a step arrive
     u[ad] = k >= 3 ? 0.5 : 0.0;  // A has carts from step 3 on
-    const VerticalStepResult r = plant.Step(demand, u);
+    const VerticalStepResult r = plant.Advance(demand, u);
     EXPECT_DOUBLE_EQ(r.clipped_carts, 0.0);
     EXPECT_DOUBLE_EQ(r.blocked_carts, 0.0);
     delivered += r.delivered_carts[0];
@@ -173,14 +174,14 @@ TEST(VerticalPlant, OutflowIsClippedToWhatIsThere) {
   const int oa = Input(b.model, "q[O → A, D]");
   Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   u[oa] = 20.0;  // 10 carts asked for, 5 there
-  const VerticalStepResult r = plant.Step(Eigen::VectorXd::Zero(1), u);
+  const VerticalStepResult r = plant.Advance(Eigen::VectorXd::Zero(1), u);
   EXPECT_DOUBLE_EQ(r.applied[oa], 10.0);
   EXPECT_DOUBLE_EQ(r.clipped_carts, 5.0);
   EXPECT_DOUBLE_EQ(r.blocked_carts, 0.0);
   EXPECT_DOUBLE_EQ(plant.Queues()[State(b.model, "x[O, D]")], 0.0);
   // Negative commands count as zero.
   u[oa] = -3.0;
-  EXPECT_DOUBLE_EQ(plant.Step(Eigen::VectorXd::Zero(1), u).applied[oa], 0.0);
+  EXPECT_DOUBLE_EQ(plant.Advance(Eigen::VectorXd::Zero(1), u).applied[oa], 0.0);
 }
 
 TEST(VerticalPlant, FullNodeBlocksInflowAndReportsIt) {
@@ -193,12 +194,12 @@ TEST(VerticalPlant, FullNodeBlocksInflowAndReportsIt) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   u[oa] = 4.0;  // 2 carts a step
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(1);
-  VerticalStepResult r = plant.Step(none, u);
+  VerticalStepResult r = plant.Advance(none, u);
   EXPECT_DOUBLE_EQ(r.applied[oa], 4.0);
-  r = plant.Step(none, u);  // 2 in transit: room for 1
+  r = plant.Advance(none, u);  // 2 in transit: room for 1
   EXPECT_DOUBLE_EQ(r.applied[oa], 2.0);
   EXPECT_DOUBLE_EQ(r.blocked_carts, 1.0);
-  r = plant.Step(none, u);  // full: the 2 carts left at O wait there
+  r = plant.Advance(none, u);  // full: the 2 carts left at O wait there
   EXPECT_DOUBLE_EQ(r.applied[oa], 0.0);
   EXPECT_DOUBLE_EQ(r.blocked_carts, 2.0);
   EXPECT_DOUBLE_EQ(plant.Queues()[State(b.model, "x[O, D]")], 2.0);
@@ -213,7 +214,7 @@ TEST(VerticalPlant, BagsBeyondAFullOriginWaitBeforeIt) {
   VerticalPlant plant(b.model, options);
   EXPECT_DOUBLE_EQ(plant.Queues()[State(b.model, "x[O, D]")], 2.0);
   EXPECT_DOUBLE_EQ(plant.waiting_bags()[0], 3.0);
-  const VerticalStepResult r = plant.Step(Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Zero(2));
+  const VerticalStepResult r = plant.Advance(Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Zero(2));
   EXPECT_DOUBLE_EQ(r.admitted_demand[0], 0.0);
   EXPECT_DOUBLE_EQ(r.blocked_bags, 4.0);  // 3 initial + 1 new
   const VerticalBalance bal = plant.Balance();
@@ -230,13 +231,13 @@ TEST(VerticalPlant, TrackOccupancyLimitCountsCartsInTransit) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   u[oa] = 2.0;  // 1 cart a step
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(1);
-  EXPECT_DOUBLE_EQ(plant.Step(none, u).applied[oa], 2.0);
-  EXPECT_DOUBLE_EQ(plant.Step(none, u).applied[oa], 2.0);
-  const VerticalStepResult r = plant.Step(none, u);  // 2 carts on the track
+  EXPECT_DOUBLE_EQ(plant.Advance(none, u).applied[oa], 2.0);
+  EXPECT_DOUBLE_EQ(plant.Advance(none, u).applied[oa], 2.0);
+  const VerticalStepResult r = plant.Advance(none, u);  // 2 carts on the track
   EXPECT_DOUBLE_EQ(r.applied[oa], 0.0);
   EXPECT_DOUBLE_EQ(r.blocked_carts, 1.0);
   // Next step the first cart leaves the track, so one may enter.
-  EXPECT_DOUBLE_EQ(plant.Step(none, u).applied[oa], 2.0);
+  EXPECT_DOUBLE_EQ(plant.Advance(none, u).applied[oa], 2.0);
 }
 
 TEST(VerticalPlant, ObservationHoldsQueuesAndCartsInTransit) {
@@ -245,7 +246,7 @@ TEST(VerticalPlant, ObservationHoldsQueuesAndCartsInTransit) {
   const int oa = Input(b.model, "q[O → A, D]");
   Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   u[oa] = 4.0;
-  plant.Step(Eigen::VectorXd::Zero(1), u);
+  plant.Advance(Eigen::VectorXd::Zero(1), u);
   const Observation obs = plant.Observe();
   EXPECT_EQ(obs.view, network::View::kVertical);
   EXPECT_EQ(obs.step, 1);
@@ -274,7 +275,7 @@ TEST(VerticalPlant, ConservesBagsOverLongRandomRuns) {
     for (int k = 0; k < 2000; ++k) {
       Eigen::VectorXd u(m.num_inputs());
       for (int i = 0; i < u.size(); ++i) u[i] = flow(rng);
-      const VerticalStepResult r = plant.Step(Eigen::VectorXd::Constant(1, rate(rng)), u);
+      const VerticalStepResult r = plant.Advance(Eigen::VectorXd::Constant(1, rate(rng)), u);
       blocked += r.blocked_carts;
       const VerticalBalance bal = plant.Balance();
       ASSERT_NEAR(bal.arrived_bags,

@@ -187,7 +187,7 @@ TEST(LinkMpc, HardTerminalBoxIsRecursivelyFeasibleOnTheDemandFreeTail) {
       if (!plan.info.fallback && first_feasible < 0) first_feasible = k;
       if (plan.info.fallback && first_feasible >= 0) ++failures_after;
     }
-    plant.Step(f.demand[0], plan.inputs[0]);
+    plant.Advance(f.demand[0], plan.inputs[0]);
   }
   RecordProperty("first_feasible_step", first_feasible);
   ASSERT_GE(first_feasible, tail) << "the hard box never became feasible on the tail";

@@ -6,7 +6,6 @@
 
 #include "co_sim/costs.h"
 #include "co_sim/engine.h"
-#include "co_sim/node_flow_plant.h"
 #include "co_sim/run.h"
 #include "model/demand.h"
 #include "model/node_plant.h"
@@ -214,7 +213,7 @@ TEST(NodeLpMpc, PlantReplaysTheIlpPredictionAtAFixedPoint) {
     if (returned > 1e-9) continue;
     ++checked;
     for (int j = 0; j < 8; ++j) {
-      const model::NodeStepReport r = plant.Step(plan.inputs[j], f.Forecast(start + j, 1).demand[0]);
+      const model::PlantStep r = plant.Step(plan.inputs[j], f.Forecast(start + j, 1).demand[0]);
       EXPECT_LT(r.blocked_carts, 1e-6) << "k = " << start << " j " << j;
       for (int s = 0; s < plant.state().size(); ++s) {
         EXPECT_NEAR(plant.state()[s], pred.solution.states[j + 1][s], 1e-6)
@@ -291,7 +290,7 @@ TEST(NodeLpMpc, InfeasibleStartFallsBackAndIsCounted) {
   ASSERT_FALSE(plan.inputs.empty());  // SOA's plan: there is no previous plan
   EXPECT_EQ(plan.inputs[0].size(), static_cast<int>(f.model.inputs().size()));
   // In closed loop: every control step falls back, and the engine counts each.
-  co_sim::NodeFlowPlant plant(f.model);
+  model::NodePlant plant(f.model);
   OverfullStack overfull(f, stack);
   NodeSoaController soa(f.model);
   co_sim::NodeStageCost cost(f.model);

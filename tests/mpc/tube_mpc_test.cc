@@ -81,7 +81,7 @@ Loop RunClosedLoop(const Ch4& c, LinkTubeMpc& mpc, unsigned seed) {
         if (f.demand[0][p] > 0.0) omega[p] += c.omega_max[p] * unit(rng);
       }
     }
-    loop.delivered += plant.Step(omega, u).delivered_bags.sum();
+    loop.delivered += plant.Advance(omega, u).delivered_bags.sum();
   }
   return loop;
 }

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "model/demand.h"
 #include "model/disturbance.h"
+#include "model/vertical_plant.h"
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
@@ -158,8 +159,8 @@ std::vector<Eigen::VectorXd> SlowLoop(const Ch3& f, model::Controller& c, int ev
   for (int k = 0; k < 100; ++k) {
     if (k % every == 0)
       plan = c.Plan(plant.Observe(), model::NominalForecast(f.scenario, f.model.demand(), k, 12));
-    plant.Step(model::NominalDemandAtStep(f.scenario, f.model.demand(), k) + d.At(k, 1),
-               plan.inputs.at(k - plan.first_step));
+    plant.Advance(model::NominalDemandAtStep(f.scenario, f.model.demand(), k) + d.At(k, 1),
+                  plan.inputs.at(k - plan.first_step));
     out.push_back(plant.Queues());
   }
   return out;

@@ -11,6 +11,7 @@
 #include "co_sim/run.h"
 #include "core/error.h"
 #include "model/demand.h"
+#include "model/vertical_plant.h"
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
@@ -142,7 +143,7 @@ TEST(VerticalLpMpc, SwitchingAuxiliariesEqualAbsoluteChangesAtTheOptimum) {
       }
       total_switching += s.switching[j].sum();
     }
-    plant.Step(model::NominalDemandAtStep(f.scenario, f.demand, k), plan.inputs[0]);
+    plant.Advance(model::NominalDemandAtStep(f.scenario, f.demand, k), plan.inputs[0]);
   }
   EXPECT_GT(total_switching, 1.0);  // the check is not vacuous: the flows do change
 }
