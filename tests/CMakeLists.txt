@@ -1,5 +1,5 @@
 # Tests live in tests/<layer>/; each folder has its own CMakeLists.txt calling bagflow_add_test.
-# BAGFLOW_SOURCE_DIR lets tests find scenarios/ and the shared reference data.
+# BAGFLOW_SOURCE_DIR lets tests find scenarios/, docs/ and the reference data in tests/data/.
 add_library(bagflow_test_util STATIC common/test_util.cc)
 bagflow_target_defaults(bagflow_test_util)
 target_link_libraries(bagflow_test_util PUBLIC GTest::gtest)

@@ -1,5 +1,5 @@
-// `bagflow export-sumo` at the command line: the physics report (SPEC §7.1), --no-physics, --json, and bad
-// input exiting 2.
+// `bagflow export-sumo` at the command line: the physics report (docs/sumo-export.md), --no-physics, --json,
+// and bad input exiting 2.
 #include <string>
 #include <vector>
 

@@ -1,4 +1,4 @@
-// The engine on the flow plants with the heuristic baselines (issue 4): SOA's split by hand, faults, seeded
+// The engine on the flow plants with the heuristic baselines: SOA's split by hand, faults, seeded
 // reproducibility, bag accounting.
 #include <cmath>
 #include <filesystem>

@@ -1,4 +1,4 @@
-// The run directory (SPEC §9, docs/outputs.md): summary.json with every key and its schema, the CSV files,
+// The run directory (docs/outputs.md): summary.json with every key and its schema, the CSV files,
 // reading back, ComputeStats, and the gnuplot plots.
 #include "co_sim/outputs.h"
 #include "tests/co_sim/schema_check.h"
@@ -562,7 +562,7 @@ TEST(Schema, IsStrictExceptInOptions) {
   const std::string dir = FreshTempDir();
   const Json good = Json::parse(SummaryJson(HandFlowRun()));
   Json extra_option = good;
-  extra_option["options"]["time_limit_s"] = 1.0;  // SPEC §9: options is open ("…")
+  extra_option["options"]["time_limit_s"] = 1.0;  // docs/outputs.md: options is open
   EXPECT_EQ(ValidateAgainstSchema(extra_option.dump(), dir, "extra-option").exit_code, 0);
 
   auto expect_invalid = [&](const std::string& name, const std::function<void(Json&)>& change) {

@@ -8,7 +8,8 @@ namespace bagflow::core {
 namespace {
 
 TEST(CeilSteps, SnapsNearIntegersBeforeRounding) {
-  // SPEC §3: 40 m / (√2 m/s · √2 s) is 20 steps, although 40 / (1.41421356 · 1.41421356) is 20.0000001.
+  // docs/design.md, "Time steps and rounding": 40 m / (√2 m/s · √2 s) is 20 steps, although
+  // 40 / (1.41421356 · 1.41421356) is 20.0000001.
   const double v = 1.41421356, dt = 1.41421356;
   const StepCount c = CeilSteps(40.0 / v, dt);
   EXPECT_EQ(c.steps, 20);

@@ -1,4 +1,4 @@
-// The layering of SPEC §2 and STYLE.md, checked on the source tree: a layer includes only the layers below
+// The layering of docs/architecture.md, checked on the source tree: a layer includes only the layers below
 // it, and vendor headers stop at a .cc file of their own layer.
 #include <filesystem>
 #include <fstream>

@@ -64,7 +64,8 @@ class Ch4Model : public ::testing::Test {
 Built* Ch4Model::built_ = nullptr;
 
 // The thesis (§4.6) reports n = 47, n_u = 106, n_d = 848 for its Fig. 4.61. On the reconstruction of
-// SPEC §10.3, counting x_{n,d} and q_{x→y,d} only where the link lies in P_d as (4.25) and (4.35) say:
+// docs/design.md, "ch4-robust", counting x_{n,d} and q_{x→y,d} only where the link lies in P_d as (4.25) and
+// (4.35) say:
 //  - 36 loaded (link, destination) pairs: 11 links reach both US1 and US2 (1, 2, 3, 4, 7, 10, 11, 12, 13,
 //    14, 15), 7 only US1 (5, 6, 9, 19, 21, 25, 18), 7 only US2 (8, 16, 17, 20, 22, 24, 23); plus the source
 //    links 27, 28 and the CDS: n = 39;

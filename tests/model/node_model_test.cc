@@ -1,4 +1,4 @@
-// The node model C2 as a plant: hand-computed tiny cases and invariants (issue 3).
+// The node model as a plant: hand-computed tiny cases and invariants.
 #include "model/node_model.h"
 
 #include <random>

@@ -1,4 +1,4 @@
-// bagflow compare (issue 5, SPEC §9): rows per combination and compare.csv's exact header.
+// bagflow compare (docs/outputs.md, "compare.csv"): rows per combination and compare.csv's exact header.
 #include "co_sim/compare.h"
 
 #include <gtest/gtest.h>
@@ -96,7 +96,7 @@ TEST(Compare, RobustnessTableNormalisesByMpc) {
       FakeRow("tb-mpc", "V", 431.88, 150, 0.003, 2), FakeRow("mpc", "V", 431.88, 200, 0.0069, 0)};
   FillNormalisedColumns(s, &rows);
   EXPECT_EQ(ReferenceController(rows), "mpc");
-  EXPECT_NEAR(*rows[0].normalised_demand, 1.0, 1e-12);  // SPEC §10.3: 354 nominal bags
+  EXPECT_NEAR(*rows[0].normalised_demand, 1.0, 1e-12);  // docs/design.md, "ch4-robust": 354 nominal bags
   EXPECT_NEAR(*rows[2].normalised_demand, 1.22, 1e-12);
   EXPECT_NEAR(*rows[0].cost_normalised, 0.9, 1e-12);
   EXPECT_NEAR(*rows[1].cost_normalised, 1.0, 1e-12);

@@ -1,4 +1,4 @@
-// The link-view MPC's LP (issue 10; thesis (4.10), SPEC §5.5): hand-checkable small cases on a five-link
+// The link-view MPC's LP (thesis (4.10); docs/tube-mpc.md): hand-checkable small cases on a five-link
 // network, the prediction against the model's own step, the terminal box hard and soft, options, and the
 // recursive feasibility of the hard terminal box on ch4-robust's demand-free tail.
 #include "mpc/link_mpc.h"
@@ -153,7 +153,8 @@ TEST(LinkMpc, TerminalIngredientsExistOnCh4) {
   const LinkTerminalDesign& t = mpc.terminal();
   ASSERT_TRUE(t.feasible) << t.status;
   EXPECT_GT(t.cost_weight, 0.0);
-  EXPECT_GT(t.box_scale, 1.0);  // SPEC §5.5: p_f ≥ 10·1 is not possible on (4.52), but a box ≥ s·1 is
+  // p_f ≥ 10·1 is not possible on (4.52), a box ≥ s·1 is (docs/design.md, "Positive systems and tube MPC").
+  EXPECT_GT(t.box_scale, 1.0);
   EXPECT_LT(t.box_scale, 10.0);
   for (int s = 0; s < c.b.model.num_queue_states(); ++s) EXPECT_LE(t.box[s], c.b.model.x_max()[s] + 1e-9);
   std::printf(
@@ -163,8 +164,8 @@ TEST(LinkMpc, TerminalIngredientsExistOnCh4) {
 }
 
 // Recursive feasibility (§4.4.3, Prop 4.5/4.6): over the demand-free tail (ω̄ = 0, and no disturbance either,
-// SPEC §10.3 draws it only while nominal demand is on) the MPC with the hard box, once feasible, stays
-// feasible. The run gets there with the soft box.
+// docs/design.md, "Disturbances I–VII" draws it only while nominal demand is on) the MPC with the hard box,
+// once feasible, stays feasible. The run gets there with the soft box.
 TEST(LinkMpc, HardTerminalBoxIsRecursivelyFeasibleOnTheDemandFreeTail) {
   const Ch4 c;
   const model::LinkModel& m = c.b.model;
@@ -173,7 +174,7 @@ TEST(LinkMpc, HardTerminalBoxIsRecursivelyFeasibleOnTheDemandFreeTail) {
   hard_options.terminal_box = TerminalBox::kHard;
   LinkMpc hard(m, hard_options);
   model::LinkPlant plant(m);
-  const int tail = 720;  // the last nominal demand ends at 720 s (SPEC §10.3)
+  const int tail = 720;  // the last nominal demand ends at 720 s (docs/design.md, "ch4-robust")
   int first_feasible = -1, failures_after = 0, hard_steps = 0;
   for (int k = 0; k < c.Steps(); ++k) {
     const model::Forecast f = c.Forecast(k, 25);

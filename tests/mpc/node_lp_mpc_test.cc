@@ -1,4 +1,4 @@
-// LP-MPC and ILP-MPC on the node model (issue 5): a hand-derived toy, ILP(1) = LP, the prediction against the
+// LP-MPC and ILP-MPC on the node model: a hand-derived toy, ILP(1) = LP, the prediction against the
 // model's equations and the plant, the infeasible start's fallback, options.
 #include "mpc/node_lp_mpc.h"
 

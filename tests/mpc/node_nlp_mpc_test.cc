@@ -1,4 +1,4 @@
-// NLP-MPC on the node model (issue 6): the exact re-simulation against the ILP's fixed point, the NLP plan's
+// NLP-MPC on the node model: the exact re-simulation against the ILP's fixed point, the NLP plan's
 // exact-model cost against the LP plan's within the relaxation's bound, the fallbacks, options.
 #include "mpc/node_nlp_mpc.h"
 

@@ -1,4 +1,4 @@
-// TB-MPC and TB-MPC with optimised tube base on ch4-robust (issue 10; thesis §4.4.2, (4.16), (4.21)):
+// TB-MPC and TB-MPC with optimised tube base on ch4-robust (thesis §4.4.2, (4.16), (4.21)):
 // bounds kept under seeded random disturbances in W over whole runs, the tube around the nominal trajectory
 // without disturbance, and the optimised base within x − p ≤ v ≤ x.
 #include "mpc/tube_mpc.h"

@@ -1,4 +1,4 @@
-// The two-level controller `two-level` (thesis §3.5–3.6; SPEC §5.4 C10, §10.2) on ch3-single-od: the queue
+// The two-level controller `two-level` (thesis §3.5–3.6; docs/l2-two-level.md) on ch3-single-od: the queue
 // deviation model, the synthesis it runs (γ and the certificate), the nominal run reproducing vlp's exactly,
 // and under `perturbed` the origin queue kept closer to the nominal trajectory than vlp alone, with the
 // achieved γ within the promised one.
@@ -140,7 +140,7 @@ TEST(TwoLevel, KeepsTheOriginCloserToTheNominalTrajectoryThanVlpAlone) {
   EXPECT_GT(vlp_l2, 0.5);  // the perturbation is felt at all
   EXPECT_LT(two_l2, vlp_l2 - 1e-3);
   EXPECT_LE(two_linf, vlp_linf + 1e-6);
-  const double d_norm = std::sqrt(4.02);  // SPEC §10.2: Σ d̃² = 4.02
+  const double d_norm = std::sqrt(4.02);  // docs/design.md, "ch3-single-od": Σ d̃² = 4.02
   EXPECT_LE(two_all / d_norm, 2.0);
   // Every bag still arrives; the feedback does not cost on-time share beyond round-off.
   EXPECT_NEAR(r.two_level.kpi.on_time_share, r.vlp.kpi.on_time_share, 1e-3);

@@ -1,4 +1,4 @@
-// The vertical-queue LP-MPC `vlp` (issue 6; thesis §3.3, (3.5)–(3.13)): the weights (3.6) and (3.8), a
+// The vertical-queue LP-MPC `vlp` (thesis §3.3, (3.5)–(3.13)): the weights (3.6) and (3.8), a
 // hand-derived toy, the switching penalty's auxiliary variables at the optimum, options, and ch3-single-od's
 // closed loop delivering ≥ 95 % inside its window.
 #include "mpc/vertical_lp_mpc.h"
@@ -148,7 +148,7 @@ TEST(VerticalLpMpc, SwitchingAuxiliariesEqualAbsoluteChangesAtTheOptimum) {
   EXPECT_GT(total_switching, 1.0);  // the check is not vacuous: the flows do change
 }
 
-// The Must-show of issue 6: ≥ 95 % of the bags inside [40, 70) steps, nominal and perturbed demand.
+// ≥ 95 % of the bags inside [40, 70) steps, nominal and perturbed demand.
 TEST(VerticalLpMpc, Ch3ClosedLoopDeliversInsideTheWindow) {
   const Fixture f = Fixture::Ch3();
   for (const char* disturbance : {"nominal", "perturbed"}) {

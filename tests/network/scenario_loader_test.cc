@@ -29,7 +29,7 @@ TEST(LoadScenario, Ch2Integrated) {
   EXPECT_EQ(s.carts.initial_by_station.at("U1"), 90);
   EXPECT_DOUBLE_EQ(s.time.dt_s, 0.5);
   EXPECT_DOUBLE_EQ(s.time.duration_s, 75.0);
-  // Default capacity ⌊length / (1.5 + 0.1)⌋: 15 m → 9, 10 m → 6 (SPEC §10.1).
+  // Default capacity ⌊length / (1.5 + 0.1)⌋: 15 m → 9, 10 m → 6 (docs/design.md, "ch2-integrated").
   EXPECT_EQ(s.tracks[s.TrackIndex("2-3")].capacity_carts, 9);
   EXPECT_EQ(s.tracks[s.TrackIndex("4-6")].capacity_carts, 6);
   EXPECT_FALSE(s.tracks[0].capacity_given);

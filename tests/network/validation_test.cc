@@ -1,4 +1,5 @@
-// Every rule that rejects a scenario, with the message asserted (SPEC §3).
+// Every rule that rejects a scenario, with the message asserted (docs/scenario-format.md, "Validation
+// rules").
 #include <fstream>
 #include <regex>
 

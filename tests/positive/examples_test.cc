@@ -1,4 +1,4 @@
-// The reference systems of thesis ch. 5 (shared/reference/chapter5-examples.md) and the cases where the
+// The reference systems of thesis ch. 5 (tests/data/chapter5-examples.md) and the cases where the
 // implementation departs from or extends the thesis (docs/reachability.md).
 #include <cmath>
 

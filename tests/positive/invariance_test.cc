@@ -1,6 +1,6 @@
 // Prop 4.1 against brute-force simulation, Thm 4.2's LP and its reduced / soft forms on seeded random
 // positive systems (each solution re-checked by simulation, independently of the LP), infeasible budgets as
-// values, and one synthesis on ch4-robust's link model (SPEC §10.3).
+// values, and one synthesis on ch4-robust's link model (docs/design.md, "ch4-robust").
 #include "positive/invariance.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The Ipopt NLP backend (issue 6): small NLPs with known optima (HS071 with the exact Hessian and with
+// The Ipopt NLP backend: small NLPs with known optima (HS071 with the exact Hessian and with
 // L-BFGS, Rosenbrock), the dual sign convention, statuses (infeasible, iteration limit) and bad input.
 #include <gtest/gtest.h>
 

@@ -33,8 +33,8 @@ const TrackCapacity& CapacityOf(const ExportResult& r, const std::string& track)
   return *it;
 }
 
-// The ch4-robust transitions of SPEC §10.3 written out by hand: the successor list without the origin links 1
-// and 11 (bag conveyors), plus the two loading transitions 27→2 and 28→12.
+// The ch4-robust transitions of docs/design.md, "ch4-robust" written out by hand: the successor list without
+// the origin links 1 and 11 (bag conveyors), plus the two loading transitions 27→2 and 28→12.
 std::set<std::pair<std::string, std::string>> Ch4ExpectedConnections() {
   return {{"2", "3"},   {"2", "7"},   {"3", "4"},   {"4", "5"},   {"4", "8"},   {"5", "6"},   {"6", "18"},
           {"7", "15"},  {"8", "24"},  {"24", "16"}, {"12", "13"}, {"12", "10"}, {"13", "14"}, {"14", "16"},
@@ -44,8 +44,8 @@ std::set<std::pair<std::string, std::string>> Ch4ExpectedConnections() {
 }
 
 TEST(SumoLaneCapacity, IsTheFloorOfLengthOverCartSpace) {
-  EXPECT_EQ(SumoLaneCapacity(64, 1.2, 0.1), 49);  // 49.23 (SPEC §10.3)
-  EXPECT_EQ(SumoLaneCapacity(15, 1.5, 0.1), 9);   // 9.375 (SPEC §10.1)
+  EXPECT_EQ(SumoLaneCapacity(64, 1.2, 0.1), 49);  // 49.23 (docs/design.md, "ch4-robust")
+  EXPECT_EQ(SumoLaneCapacity(15, 1.5, 0.1), 9);   // 9.375 (docs/design.md, "ch2-integrated")
   EXPECT_EQ(SumoLaneCapacity(10, 1.5, 0.1), 6);   // 6.25
   EXPECT_EQ(SumoLaneCapacity(4.8, 1.5, 0.1), 3);  // 2.9999999999999996 in floating point: snaps to 3
   EXPECT_EQ(SumoLaneCapacity(1.0, 1.5, 0.1), 0);
