@@ -1,5 +1,5 @@
 # ch2-integrated: the integrated routing / line-balancing / empty-cart problem of thesis ch. 2, after Fig. 2.9
-# and Table 2.1 (SPEC §10.1). A ring 2-3-4-6-10-11-12-7-2 with a two-way chord 3<->11; loading stations L1 (at
+# and Table 2.1 (docs/design.md, "ch2-integrated"). A ring 2-3-4-6-10-11-12-7-2 with a two-way chord 3<->11; loading stations L1 (at
 # junction 2) and L2 (10), unloading stations U1 (4) and U2 (12), the EBS at 7. Free flow is 2-3 steps a track.
 name: ch2-integrated
 description: "Thesis ch. 2 (Fig. 2.9, Table 2.1): 2 loading, 2 unloading stations, one EBS, 159 carts, 95 bags"
@@ -64,7 +64,7 @@ demand:                     # 95 bags
     - {from: L2, to: U1, bags_per_s: 0.8, start_s: 0, end_s: 25}
     - {from: L2, to: U2, bags_per_s: 1.2, start_s: 10, end_s: 35}
 
-controller:                 # the default controller (SPEC §5): ILP-MPC, N_p = 8, 3 LP solves per step
+controller:                 # the default controller (docs/design.md): ILP-MPC, N_p = 8, 3 LP solves per step
   name: ilp
   horizon_steps: 8
   ilp_iterations: 3

@@ -1,6 +1,6 @@
-# ch3-single-od: the single origin-destination network of thesis ch. 3, after Fig. 3.4 and Table 3.1 (SPEC
-# §10.2). Vertical-queue view: origin 1, destination 5, junctions 2, 3, 4; every track 40 m, so at
-# v = dt = sqrt(2) a track is 20 steps after snapping (shortest route 2 tracks, alternatives 3).
+# ch3-single-od: the single origin-destination network of thesis ch. 3, after Fig. 3.4 and Table 3.1
+# (docs/design.md, "ch3-single-od"). Vertical-queue view: origin 1, destination 5, junctions 2, 3, 4; every
+# track 40 m, so at v = dt = sqrt(2) a track is 20 steps after snapping (shortest route 2 tracks, alternatives 3).
 # Carts appear at the origin and leave at the destination (assumption A2): no fleet, no return. Flow plant only.
 name: ch3-single-od
 description: "Thesis ch. 3 (Fig. 3.4, Table 3.1): one origin, one destination, 6 tracks of 20 steps"

@@ -1,6 +1,7 @@
-# ch4-robust: the link-density network of thesis ch. 4, after Fig. 4.61 and section 4.6 (SPEC §10.3).
-# Link view: origin links 1 (LS1) and 11 (LS2); source links 27 (-> LS1) and 28 (-> LS2); destination links 18
-# (US1) and 23 (US2); EBS link 15; CDS link 26; all others are network links. Only the listed successors exist.
+# ch4-robust: the link-density network of thesis ch. 4, after Fig. 4.61 and section 4.6 (docs/design.md,
+# "ch4-robust"). Link view: origin links 1 (LS1) and 11 (LS2); source links 27 (-> LS1) and 28 (-> LS2);
+# destination links 18 (US1) and 23 (US2); EBS link 15; CDS link 26; all others are network links. Only the
+# listed successors exist.
 # Every link 64 m at 8 m/s and dt = 1 s: 8 steps a link. Junction ids J1..J22 are derived from the successor
 # relation (the end of a link is the start of each successor); 27's empties join origin link 1 at its downstream
 # node (J2), 28's at J14. In SUMO the origin links are bag conveyors, not edges: an empty cart on 27 takes a bag

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages bagflow needs (SPEC §11). Idempotent: packages already present are skipped,
+# Installs the Debian 12 packages bagflow needs (docs/design.md, "Dependencies"). Idempotent: packages already present are skipped,
 # and apt is only touched when something is missing.
 set -euo pipefail
 
