@@ -136,7 +136,7 @@ int RunSynthFeedback(const SynthArgs& args) {
                g.dropped_states > 0 ? fmt::format(" without the {} empty-cart queues", g.dropped_states) : "",
                nu, g.system.num_disturbances());
     fmt::print(
-        "units: z in carts/m, u and omega per minute (SPEC 5.5); U = {} carts/min per input, M = I, Y2 {}\n",
+        "units: z in carts/m, u and omega per minute (thesis); U = {} carts/min per input, M = I, Y2 {}\n",
         args.control_budget_per_min, args.y2_zero ? "= 0" : "free");
     fmt::print("feedback (Thm 4.2, {}):\n", positive::ToString(o.control));
     PrintLp(f.lp);
