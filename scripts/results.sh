@@ -16,8 +16,9 @@
 #
 #   bash scripts/results.sh            # BUILD_DIR=build by default; SKIP_DEPS=1 skips scripts/install-deps.sh
 #
-# Duration: about 14 minutes on the development machine (2 cores, shared with two other engineers' builds
-# while it ran; an idle machine is faster). results/timings.tsv records each step's wall time.
+# Duration: about 9 minutes (530 s) on the development machine, 2 cores shared with two other engineers' builds
+# while it ran (load average 3.5–6); most of it is ch4-robust on the flow plant (40 runs), ch2's NLP-MPC and
+# the benchmarks. results/timings.tsv records each step's wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${SKIP_DEPS:-0}" != 1 ]; then bash scripts/install-deps.sh; fi
@@ -114,5 +115,7 @@ run_bench() { "$bench" --json >"$out/bench.jsonl"; }
 step bench run_bench
 
 printf '%s\t%d\n' total "$(($(date +%s) - start_all))" >>"$out/timings.tsv"
+# The printed tables name the temporary run directories; keep the names relative.
+find "$out" -name '*.txt' -exec sed -i "s|$work/||g" {} +
 python3 scripts/results_summary.py readme "$out" >"$out/README.md"
 echo "results: written to $out/ (summary: $out/README.md)" >&2
