@@ -1,4 +1,5 @@
-// The bagflow command-line tool (SPEC §9). Exit codes: 0 ok, 1 runtime failure, 2 bad input.
+// The bagflow command-line tool. Exit codes: 0 ok, 1 runtime failure or internal error, 2 bad input, 130 a
+// run interrupted (its outputs written).
 #include <cstdio>
 #include <exception>
 
@@ -37,6 +38,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const core::RuntimeError& e) {
     std::fprintf(stderr, "bagflow: failed: %s\n", e.what());
+    return 1;
+  } catch (const core::InternalError& e) {  // a bug: what() starts "internal error"
+    std::fprintf(stderr, "bagflow: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bagflow: failed: %s\n", e.what());

@@ -1,13 +1,14 @@
 // Benches of LP-MPC and ILP-MPC on ch2-integrated (issue 5): median controller time per closed-loop step on
 // the flow plant, its growth with N_p, and warm against cold re-solves.
-#include <chrono>
 #include <memory>
 
 #include "bench/bench.h"
 #include "bench/benches.h"
+#include "co_sim/engine.h"
 #include "model/demand.h"
 #include "model/node_model.h"
 #include "model/node_plant.h"
+#include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
 #include "mpc/node_nlp_mpc.h"
 #include "network/scenario_loader.h"
@@ -36,16 +37,16 @@ struct LoopTimes {
 LoopTimes ClosedLoop(const Ch2& c, model::Controller& mpc, int horizon_steps) {
   model::NodePlant plant(c.model);
   const int steps = static_cast<int>(c.scenario.time.duration_s / c.scenario.time.dt_s + 0.5);
+  mpc::NodeSoaController soa(c.model);
+  co_sim::PlanSupervisor supervisor(mpc, soa);  // the engine's fallback
   LoopTimes t;
   for (int k = 0; k < steps; ++k) {
     const model::Forecast f = model::NominalForecast(c.scenario, c.demand, k, horizon_steps);
-    const auto start = std::chrono::steady_clock::now();
-    const model::ControlPlan plan = mpc.Plan(plant.Observe(), f);
-    t.step_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    t.solves += plan.info.iterations;
-    t.fallbacks += plan.info.fallback ? 1 : 0;
-    plant.Step(plan.inputs[0], f.demand[0]);
+    const co_sim::ControlStep& step = supervisor.Step(plant.Observe(), f);
+    t.step_ms.push_back(step.solve_ms);
+    t.solves += step.plan.info.iterations;
+    t.fallbacks += step.plan.info.fallback ? 1 : 0;
+    plant.Step(step.plan.inputs[0], f.demand[0]);
   }
   return t;
 }

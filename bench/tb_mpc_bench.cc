@@ -2,15 +2,16 @@
 // TB-MPC (and, for comparison, MPC and TB-MPC with optimised base) on the flow plant under disturbance
 // scenario V, N_h = 25, every LP warm-started.
 #include <algorithm>
-#include <chrono>
 #include <memory>
 
 #include "bench/bench.h"
 #include "bench/benches.h"
+#include "co_sim/engine.h"
 #include "model/demand.h"
 #include "model/disturbance.h"
 #include "model/link_model.h"
 #include "model/link_plant.h"
+#include "mpc/link_heuristics.h"
 #include "mpc/link_mpc.h"
 #include "mpc/tube_mpc.h"
 #include "network/scenario_loader.h"
@@ -37,15 +38,15 @@ BenchResult StepMedian(const Ch4& c, const std::string& name, model::Controller&
   const model::DisturbanceSequence disturbance = model::MakeDisturbance(c.scenario, c.demand, "V", c.Steps());
   std::vector<double> step_ms;
   int solves = 0, fallbacks = 0;
+  mpc::LinkSoaController soa(c.model);
+  co_sim::PlanSupervisor supervisor(mpc, soa);  // the engine's fallback
   for (int k = 0; k < c.Steps(); ++k) {
     const model::Forecast f = model::NominalForecast(c.scenario, c.demand, k, horizon);
-    const auto start = std::chrono::steady_clock::now();
-    const model::ControlPlan plan = mpc.Plan(plant.Observe(), f);
-    step_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    solves += plan.info.iterations;
-    fallbacks += plan.info.fallback ? 1 : 0;
-    plant.Advance(f.demand[0] + disturbance.At(k, c.model.num_disturbances()), plan.inputs[0]);
+    const co_sim::ControlStep& step = supervisor.Step(plant.Observe(), f);
+    step_ms.push_back(step.solve_ms);
+    solves += step.plan.info.iterations;
+    fallbacks += step.plan.info.fallback ? 1 : 0;
+    plant.Advance(f.demand[0] + disturbance.At(k, c.model.num_disturbances()), step.plan.inputs[0]);
   }
   return {name,
           Median(step_ms),

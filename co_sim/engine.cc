@@ -20,22 +20,23 @@ namespace {
 
 using network::FaultKind;
 
-// Accumulates the KPIs of SPEC §9 step by step.
+// Bags per destination, as the KPIs count them.
+struct DestinationBags {
+  double arrived = 0.0;  // initial bags plus the demand so far (or the plant's count)
+  double on_time = 0.0, early = 0.0, late = 0.0;
+};
+
+// Accumulates the KPIs (docs/outputs.md) step by step.
 class KpiAccount {
  public:
-  KpiAccount(const EngineParts& parts) : p_(parts) {
-    const int num_dest = static_cast<int>(parts.graph->destinations().size());
-    on_time_.assign(num_dest, 0.0);
-    early_.assign(num_dest, 0.0);
-    late_.assign(num_dest, 0.0);
-    arrived_.assign(num_dest, 0.0);
+  KpiAccount(const EngineParts& parts) : p_(parts), bags_(parts.graph->destinations().size()) {
     const Eigen::VectorXd initial = model::InitialBags(*parts.scenario, *parts.demand);
     for (int i = 0; i < parts.demand->size(); ++i)
-      arrived_[parts.demand->pairs()[i].destination] += initial[i];
+      bags_[parts.demand->pairs()[i].destination].arrived += initial[i];
   }
 
   void Demand(const Eigen::VectorXd& q, double dt) {
-    for (int i = 0; i < q.size(); ++i) arrived_[p_.demand->pairs()[i].destination] += q[i] * dt;
+    for (int i = 0; i < q.size(); ++i) bags_[p_.demand->pairs()[i].destination].arrived += q[i] * dt;
   }
 
   // A bag is on time when it reaches its station's stack within [open, close) (SPEC §9): steps [k_open,
@@ -44,9 +45,10 @@ class KpiAccount {
     const auto& dests = p_.graph->destinations();
     for (int z = 0; z < s.delivered_bags.size(); ++z) {
       if (dests[z].cart_class != network::CartClass::kLoaded || s.delivered_bags[z] == 0.0) continue;
-      (k < dests[z].open_step    ? early_
-       : k < dests[z].close_step ? on_time_
-                                 : late_)[z] += s.delivered_bags[z];
+      DestinationBags& b = bags_[z];
+      (k < dests[z].open_step    ? b.early
+       : k < dests[z].close_step ? b.on_time
+                                 : b.late) += s.delivered_bags[z];
     }
     kpi.blocked_flow += s.blocked_carts;
     kpi.cart_km_loaded += s.cart_m_loaded / 1000.0;
@@ -67,10 +69,10 @@ class KpiAccount {
   // The plant's own figures (model::PlantReport): its bag counts replace the demand's where it has them.
   void ApplyReport(const model::PlantReport& r, RunResult* result) {
     if (!r.bags_arrived_by_destination.empty()) {
-      BAGFLOW_ASSERT(r.bags_arrived_by_destination.size() == arrived_.size(),
+      BAGFLOW_ASSERT(r.bags_arrived_by_destination.size() == bags_.size(),
                      "{} destinations reported, {} known", r.bags_arrived_by_destination.size(),
-                     arrived_.size());
-      arrived_ = r.bags_arrived_by_destination;
+                     bags_.size());
+      for (std::size_t z = 0; z < bags_.size(); ++z) bags_[z].arrived = r.bags_arrived_by_destination[z];
     }
     kpi.teleports = r.teleports;
     kpi.collisions = r.collisions;
@@ -87,13 +89,14 @@ class KpiAccount {
     const auto& stations = p_.scenario->stations;
     for (int z = 0; z < static_cast<int>(dests.size()); ++z) {
       if (dests[z].cart_class != network::CartClass::kLoaded) continue;
+      const DestinationBags& b = bags_[z];
       DestinationKpi d;
       d.id = dests[z].id;
-      d.bags_total = arrived_[z];
-      d.bags_on_time = on_time_[z];
-      d.bags_early = early_[z];
-      d.bags_late = late_[z];
-      d.bags_undelivered = std::max(0.0, arrived_[z] - on_time_[z] - early_[z] - late_[z]);
+      d.bags_total = b.arrived;
+      d.bags_on_time = b.on_time;
+      d.bags_early = b.early;
+      d.bags_late = b.late;
+      d.bags_undelivered = std::max(0.0, b.arrived - b.on_time - b.early - b.late);
       d.on_time_share = d.bags_total > 0.0 ? std::min(1.0, d.bags_on_time / d.bags_total) : 0.0;
       if (stations[dests[z].station].window) {
         d.window_open_s = stations[dests[z].station].window->open_s;
@@ -118,7 +121,7 @@ class KpiAccount {
 
  private:
   const EngineParts& p_;
-  std::vector<double> on_time_, early_, late_, arrived_;
+  std::vector<DestinationBags> bags_;  // per NetworkGraph destination
 };
 
 int StepOf(double t_s, double dt_s) { return core::CeilSteps(t_s, dt_s, 0).steps; }
@@ -126,21 +129,30 @@ int StepOf(double t_s, double dt_s) { return core::CeilSteps(t_s, dt_s, 0).steps
 class Engine {
  public:
   Engine(const EngineParts& parts, const EngineOptions& options)
-      : p_(parts), o_(options), dt_(parts.scenario->time.dt_s), kpis_(parts) {
+      : p_(parts),
+        o_(options),
+        dt_(parts.scenario->time.dt_s),
+        kpis_(parts),
+        supervisor_(*parts.controller, *parts.fallback) {
     num_steps_ = StepOf(parts.scenario->time.duration_s, dt_);
     surge_.assign(parts.scenario->stations.size() + 1, 1.0);
   }
 
-  RunResult Run() {
+  RunResult Run(RunResult* partial) {
     Schedule();
     columns_ = p_.plant->RecordColumns();
     result_.timeseries.columns = {"step", "t_s"};
     result_.timeseries.columns.insert(result_.timeseries.columns.end(), columns_.begin(), columns_.end());
     for (int z : LoadedDestinations()) result_.timeseries.columns.push_back("inflow[" + Dest(z).id + "]");
     result_.timeseries.columns.insert(result_.timeseries.columns.end(), {"blocked", "cost"});
-    kpis_.Observe(p_.plant->Snapshot());
-    while (!queue_.empty() && !stopped_) Handle(queue_.Pop());
-    Finish();
+    try {
+      kpis_.Observe(p_.plant->Snapshot());
+      while (!queue_.empty() && !stopped_) Handle(queue_.Pop());
+      Finish();
+    } catch (...) {
+      if (partial != nullptr) KeepPartial(partial);
+      throw;
+    }
     return std::move(result_);
   }
 
@@ -224,52 +236,21 @@ class Engine {
     return model::NominalForecast(*p_.scenario, *p_.demand, k, o_.horizon_steps);
   }
 
-  // Plans, falling back (SPEC §5) to the previous plan shifted, then to SOA, when the controller fails or
-  // exceeds a controller-budget fault.
+  // Plans; the supervisor falls back (docs/engine.md) when the controller fails or exceeds a
+  // controller-budget fault.
   void Control(int k) {
-    const model::Observation obs = p_.plant->Observe();
-    const model::Forecast forecast = MakeForecast(k);
-    model::ControlPlan plan;
-    std::string failure;
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      plan = p_.controller->Plan(obs, forecast);
-    } catch (const std::exception& e) {
-      failure = e.what();
-    }
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (failure.empty() && ms > budget_s_ * 1000.0)
-      failure = fmt::format("time budget {} s exceeded", budget_s_);
-    if (failure.empty() && plan.inputs.empty()) failure = "empty plan";
-    bool fallback = plan.info.fallback;
-    if (!failure.empty()) {
+    const ControlStep& step = supervisor_.Step(p_.plant->Observe(), MakeForecast(k), budget_s_);
+    const model::SolveInfo& info = step.plan.info;
+    if (!step.failure.empty()) {
       core::Log(core::LogLevel::kWarning, "step {}: controller {} failed ({}); falling back", k,
-                p_.controller->name(), failure);
-      fallback = true;
-      plan = Fallback(obs, forecast, k);
-      plan.info.status = "fallback: " + failure;
+                p_.controller->name(), step.failure);
     }
-    if (fallback) ++fallbacks_;
-    plan.info.solve_ms = ms;
-    controller_ms_.push_back(ms);
+    if (info.fallback) ++fallbacks_;
+    controller_ms_.push_back(step.solve_ms);
+    const std::string status = step.failure.empty() ? model::StatusText(info) : "fallback: " + step.failure;
     result_.controller_log.push_back(
-        {k, k * dt_, ms, plan.info.status, plan.info.objective, plan.info.iterations, fallback});
-    plan_ = std::move(plan);
+        {k, k * dt_, step.solve_ms, status, info.objective, info.iterations, info.fallback});
     plan_offset_ = 0;
-  }
-
-  model::ControlPlan Fallback(const model::Observation& obs, const model::Forecast& forecast, int k) {
-    const int shift = k - plan_.first_step;
-    if (!plan_.inputs.empty() && shift >= 0 && shift + 1 < static_cast<int>(plan_.inputs.size())) {
-      model::ControlPlan shifted;
-      shifted.first_step = k;
-      shifted.inputs.assign(plan_.inputs.begin() + shift, plan_.inputs.end());
-      shifted.info.objective = std::numeric_limits<double>::quiet_NaN();
-      return shifted;
-    }
-    BAGFLOW_ASSERT(p_.fallback != nullptr, "no fallback controller");
-    return p_.fallback->Plan(obs, forecast);
   }
 
   Eigen::VectorXd Demand(int k) const {
@@ -280,12 +261,13 @@ class Engine {
   }
 
   void PlantStepAt(int k) {
-    const int index = std::min(plan_offset_, static_cast<int>(plan_.inputs.size()) - 1);
+    const model::ControlPlan& plan = supervisor_.in_force();
+    const int index = std::min(plan_offset_, static_cast<int>(plan.inputs.size()) - 1);
     BAGFLOW_ASSERT(index >= 0, "no plan at step {}", k);
     ++plan_offset_;
     const Eigen::VectorXd q = Demand(k);
     const model::PlantSnapshot before = p_.plant->Snapshot();
-    const model::PlantStep s = p_.plant->Step(plan_.inputs[index], q);
+    const model::PlantStep s = p_.plant->Step(plan.inputs[index], q);
     kpis_.Demand(q, p_.scenario->time.dt_s);
     const model::PlantSnapshot after = p_.plant->Snapshot();
     kpis_.Step(k, s, after);
@@ -308,6 +290,17 @@ class Engine {
     BAGFLOW_ASSERT(!pending_row_.empty() && pending_row_[0] == k, "no plant step recorded for step {}", k);
     result_.timeseries.rows.push_back(std::move(pending_row_));
     pending_row_.clear();
+    if (!stopped_ && o_.interrupted && o_.interrupted()) {
+      core::Log(core::LogLevel::kWarning, "interrupted at t = {} s", (k + 1) * dt_);
+      Stop(k, RunStatus::kInterrupted);
+    }
+  }
+
+  // Ends the run after step k's row.
+  void Stop(int k, RunStatus status) {
+    result_.status = status;
+    stopped_ = true;
+    last_step_ = k + 1;
   }
 
   // SPEC §8: carts on tracks that do not move for gridlock_s stop the run. On a flow plant an LP's plan may
@@ -325,12 +318,12 @@ class Engine {
         fmt::format("track '{}' ({} carts), nothing moved for {} s", after.max_track,
                     core::FormatNumber(after.max_track_carts), core::FormatNumber(still_steps_ * dt_));
     core::Log(core::LogLevel::kWarning, "gridlock at t = {} s: {}", *kpi.gridlock_t_s, *kpi.gridlock_where);
+    Stop(k, RunStatus::kGridlock);
     Record(k);
-    stopped_ = true;
-    last_step_ = k + 1;
   }
 
   void Finish() {
+    finishing_ = true;
     if (o_.progress) std::fprintf(stderr, "\r\n");
     const int end = stopped_ ? last_step_ : num_steps_;
     kpis_.kpi.fallbacks = fallbacks_;
@@ -349,6 +342,21 @@ class Engine {
     result_.seed = o_.seed;
   }
 
+  // The run so far, after a failure: the rows recorded and the KPIs as far as they can be had.
+  void KeepPartial(RunResult* partial) {
+    if (!stopped_) {
+      stopped_ = true;
+      last_step_ = static_cast<int>(result_.timeseries.rows.size());
+    }
+    try {
+      if (!finishing_) Finish();  // a failure inside Finish leaves the result as far as it got
+    } catch (const std::exception& e) {
+      core::Log(core::LogLevel::kWarning, "the failed run's KPIs are incomplete: {}", e.what());
+    }
+    result_.status = RunStatus::kFailed;
+    *partial = std::move(result_);
+  }
+
   const EngineParts& p_;
   const EngineOptions& o_;
   const double dt_;
@@ -360,21 +368,93 @@ class Engine {
   std::vector<double> controller_ms_;
   std::vector<double> surge_;  ///< per loading station, and the last for all pairs
   double budget_s_ = std::numeric_limits<double>::infinity();
-  model::ControlPlan plan_;
-  int plan_offset_ = 0;
+  PlanSupervisor supervisor_;  ///< holds the plan in force
+  int plan_offset_ = 0;        ///< steps since the plan in force was made
   double cost_ = 0.0;
   int fallbacks_ = 0;
   std::vector<double> pending_row_;
   int still_steps_ = 0;
   bool stopped_ = false;
+  bool finishing_ = false;
   int last_step_ = 0;
 };
 
 }  // namespace
 
-RunResult RunEngine(const EngineParts& parts, const EngineOptions& options) {
-  BAGFLOW_ASSERT(parts.scenario && parts.graph && parts.demand && parts.plant && parts.controller);
-  return Engine(parts, options).Run();
+std::string EngineOptions::Validate() const {
+  if (seed < 0) return fmt::format("seed {} must be >= 0", seed);
+  if (horizon_steps < 1) return fmt::format("horizon_steps {} must be >= 1", horizon_steps);
+  for (std::size_t k = 0; k < disturbance.per_step.size(); ++k) {
+    if (!disturbance.per_step[k].allFinite())
+      return fmt::format("disturbance '{}': step {} is not finite", disturbance.name, k);
+  }
+  return "";
+}
+
+RunResult RunEngine(const EngineParts& parts, const EngineOptions& options, RunResult* partial) {
+  if (const std::string error = options.Validate(); !error.empty())
+    throw core::InputError("engine options", error);
+  BAGFLOW_ASSERT(parts.scenario && parts.graph && parts.demand && parts.plant && parts.controller &&
+                 parts.fallback);
+  return Engine(parts, options).Run(partial);
+}
+
+PlanSupervisor::PlanSupervisor(model::Controller& controller, model::Controller& baseline)
+    : controller_(controller), baseline_(baseline) {}
+
+const ControlStep& PlanSupervisor::Step(const model::Observation& observation,
+                                        const model::Forecast& forecast, double budget_s) {
+  ControlStep step;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    step.plan = controller_.Plan(observation, forecast);
+  } catch (const core::RuntimeError& e) {
+    step.failure = e.what();  // a failure outside the model: fall back
+  } catch (const std::exception& e) {
+    throw core::InternalError(fmt::format("internal error in controller '{}' at step {}: {}",
+                                          controller_.name(), observation.step, e.what()));
+  }
+  step.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const model::SolveInfo& info = step.plan.info;
+  if (step.failure.empty() && !model::Succeeded(info.status)) step.failure = model::StatusText(info);
+  if (step.failure.empty() && step.solve_ms > budget_s * 1000.0)
+    step.failure = fmt::format("time budget {} s exceeded", budget_s);
+  if (step.failure.empty() && step.plan.inputs.empty()) step.failure = "empty plan";
+  if (step.failure.empty()) {
+    BAGFLOW_ASSERT(step.plan.first_step == observation.step,
+                   "controller '{}' planned from step {} at step {}", controller_.name(),
+                   step.plan.first_step, observation.step);
+  } else {
+    model::SolveInfo failed = info;
+    step.plan = Fallback(observation, forecast);
+    step.plan.info.status = failed.status;
+    step.plan.info.reason = step.failure;
+    step.plan.info.iterations = failed.iterations;
+  }
+  step.plan.info.solve_ms = step.solve_ms;
+  last_ = std::move(step);
+  return last_;
+}
+
+// The plan in force shifted, when it was made at an earlier step (shift ≥ 1) and still covers this step and
+// the next (shift + 1 < its length); else the baseline's. Either way a fallback, with no objective.
+model::ControlPlan PlanSupervisor::Fallback(const model::Observation& observation,
+                                            const model::Forecast& forecast) {
+  model::ControlPlan plan;
+  model::FallbackKind kind = model::FallbackKind::kShifted;
+  const model::ControlPlan& in_force = last_.plan;
+  const int shift = observation.step - in_force.first_step;
+  if (!in_force.inputs.empty() && shift >= 1 && shift + 1 < static_cast<int>(in_force.inputs.size())) {
+    plan.first_step = observation.step;
+    plan.inputs.assign(in_force.inputs.begin() + shift, in_force.inputs.end());
+  } else {
+    kind = model::FallbackKind::kBaseline;
+    plan = baseline_.Plan(observation, forecast);
+  }
+  controller_.OnFallback(observation, kind, &plan);
+  plan.info.fallback = true;
+  plan.info.objective = std::numeric_limits<double>::quiet_NaN();
+  return plan;
 }
 
 }  // namespace bagflow::co_sim

@@ -137,6 +137,18 @@ Json DestinationsJson(const std::vector<DestinationKpi>& destinations) {
   return j;
 }
 
+Json ProvenanceJson(const Provenance& p) {
+  Json j = Json::object();
+  j["bagflow_commit"] = p.bagflow_commit;
+  j["sumo_version"] = p.sumo_version;
+  j["clp_version"] = p.clp_version;
+  j["ipopt_version"] = p.ipopt_version;
+  Json files = Json::object();
+  for (const auto& [path, sha256] : p.files) files[path] = sha256;
+  j["files"] = files;
+  return j;
+}
+
 // ---- summary.json: reading -------------------------------------------------------------------------------
 
 // Typed access to one JSON object, with errors naming the file and the key's path ("kpi.bags_total").
@@ -261,6 +273,18 @@ DestinationKpi ReadDestination(const ObjectReader& r, const std::string& id) {
     d.window_close_s = (*w)[1].get<double>();
   }
   return d;
+}
+
+Provenance ReadProvenance(const ObjectReader& r) {
+  Provenance p;
+  p.bagflow_commit = r.String("bagflow_commit");
+  p.sumo_version = r.String("sumo_version");
+  p.clp_version = r.String("clp_version");
+  p.ipopt_version = r.String("ipopt_version");
+  const ObjectReader files = r.Object("files");
+  for (const auto& [path, value] : r.Get("files").items())
+    p.files.emplace_back(path, files.String(path.c_str()));
+  return p;
 }
 
 // ---- CSV
@@ -464,6 +488,8 @@ std::string SummaryJson(const RunResult& result) {
   j["options"] = OptionsJson(result.options);
   j["kpi"] = KpiJson(result.kpi);
   j["per_destination"] = DestinationsJson(result.per_destination);
+  j["status"] = ToString(result.status);
+  j["provenance"] = ProvenanceJson(result.provenance);
   return j.dump(2) + "\n";
 }
 
@@ -486,6 +512,14 @@ RunResult ParseSummaryJson(const std::string& text, const std::string& where) {
   for (const auto& [id, value] : top.Get("per_destination").items()) {
     result.per_destination.push_back(ReadDestination(destinations.Object(id.c_str()), id));
   }
+  if (top.Find("status") != nullptr) {  // read when present, so that any run directory can be reported
+    const std::string status = top.String("status");
+    const std::optional<RunStatus> parsed = ParseRunStatus(status);
+    if (!parsed)
+      top.Fail("status", fmt::format("'{}' must be completed, interrupted, failed or gridlock", status));
+    result.status = *parsed;
+  }
+  if (top.Find("provenance") != nullptr) result.provenance = ReadProvenance(top.Object("provenance"));
   return result;
 }
 

@@ -34,7 +34,8 @@ RunResult ReadRunDirectory(const std::string& dir);
 /// per_destination in the order of `result.per_destination` (scenario order), nullopt written as null.
 std::string SummaryJson(const RunResult& result);
 /// Parses summary.json text into the summary part of a RunResult (timeseries and controller_log stay empty).
-/// `where` names the source in error messages. Unknown keys are ignored (validation is the schema's job).
+/// `where` names the source in error messages. Unknown keys are ignored (validation is the schema's job);
+/// `status` and `provenance` are read when present (else completed, and unknown provenance).
 RunResult ParseSummaryJson(const std::string& text, const std::string& where);
 
 /// The text of timeseries.csv: the header row, then one row per time step.

@@ -11,6 +11,7 @@
 #include "co_sim/engine.h"
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
+#include "co_sim/provenance.h"
 #include "co_sim/sumo_link_plant.h"
 #include "co_sim/sumo_plant.h"
 #include "core/error.h"
@@ -79,6 +80,17 @@ void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g
   a->control = AssembleVerticalControllers(s, *a->vertical_model, controller, request);
 }
 
+// After an internal error: the run so far, with status failed, so that nothing recorded is lost.
+void WriteFailedRun(const RunResult& partial, model::Plant& plant, const std::string& dir) {
+  try {
+    WriteRunDirectory(partial, dir);
+    plant.WriteOutputs(dir);
+    core::Log(core::LogLevel::kWarning, "the run failed; its outputs so far are in {}", dir);
+  } catch (const std::exception& e) {
+    core::Log(core::LogLevel::kWarning, "the failed run's outputs are incomplete: {}", e.what());
+  }
+}
+
 std::string DefaultRunDir(const network::Scenario& s, const std::string& plant, const std::string& controller,
                           const std::string& disturbance) {
   std::string dir = fmt::format("runs/{}-{}-{}", s.name, plant, controller);
@@ -95,6 +107,7 @@ std::string RunRequest::Validate() const {
   if (horizon_steps && *horizon_steps < 1) return fmt::format("--horizon {} must be >= 1", *horizon_steps);
   if (ilp_iterations && *ilp_iterations < 1)
     return fmt::format("--ilp-iterations {} must be >= 1", *ilp_iterations);
+  if (seed < 0) return fmt::format("--seed {} must be >= 0", seed);
   return "";
 }
 
@@ -169,6 +182,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   options.seed = request.seed;
   options.horizon_steps = a.control.horizon.value_or(1);
   options.progress = request.progress;
+  options.interrupted = request.interrupted;
   const int num_steps = core::CeilSteps(scenario.time.duration_s, scenario.time.dt_s, 0).steps;
   options.disturbance = model::MakeDisturbance(scenario, demand, request.disturbance, num_steps);
   EngineParts parts{&scenario,
@@ -178,18 +192,31 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
                     a.control.controller.get(),
                     a.control.fallback.get(),
                     a.control.cost.get()};
-  RunResult result = RunEngine(parts, options);
-
-  result.scenario = scenario.name;
-  result.plant = plant;
-  result.controller = controller;
-  result.options.view = ToString(scenario.view);
-  result.options.dt_s = scenario.time.dt_s;
-  result.options.horizon = a.control.horizon;
-  result.options.ilp_iterations = a.control.ilp_iterations;
-  result.options.disturbance = request.disturbance;
-  result.options.duration_s = scenario.time.duration_s;
-  result.options.control_every_steps = scenario.controller.control_every_steps;
+  // The run's names, options and provenance, which the engine leaves to its caller.
+  auto describe = [&](RunResult* r) {
+    r->scenario = scenario.name;
+    r->plant = plant;
+    r->controller = controller;
+    r->options.view = ToString(scenario.view);
+    r->options.dt_s = scenario.time.dt_s;
+    r->options.horizon = a.control.horizon;
+    r->options.ilp_iterations = a.control.ilp_iterations;
+    r->options.disturbance = request.disturbance;
+    r->options.duration_s = scenario.time.duration_s;
+    r->options.control_every_steps = scenario.controller.control_every_steps;
+    r->provenance = MakeProvenance(scenario);
+  };
+  RunResult result, partial;
+  try {
+    result = RunEngine(parts, options, &partial);
+  } catch (...) {
+    if (partial.status == RunStatus::kFailed) {
+      describe(&partial);
+      WriteFailedRun(partial, *a.plant, dir);
+    }
+    throw;
+  }
+  describe(&result);
   WriteRunDirectory(result, dir);
   a.plant->WriteOutputs(dir);
   if (request.plots) {

@@ -3,6 +3,7 @@
 /// One closed-loop run from a scenario file: builds the view's model, plant and controller, runs the engine
 /// and writes the run directory (SPEC §9). `bagflow run` is a thin layer over RunScenario.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,8 @@ struct RunRequest {
   std::optional<int> ilp_iterations;  ///< overrides the scenario's LP solves per step
   bool plots = true;
   bool progress = false;
+  /// Asked after every step; true ends the run there, its outputs written with status interrupted.
+  std::function<bool()> interrupted;
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
 };
@@ -30,7 +33,8 @@ std::vector<std::string> ControllersForView(network::View view);
 
 /// Runs `scenario` as requested and writes the run directory (when `out_dir` is not empty after defaults).
 /// Throws core::InputError for a controller or plant the scenario's view does not have (naming what it has),
-/// core::RuntimeError when the outputs cannot be written.
+/// core::RuntimeError when the outputs cannot be written. An internal error (core::InternalError) propagates
+/// after the run so far is written with status failed.
 RunResult RunScenario(const network::Scenario& scenario, const RunRequest& request, std::string* run_dir);
 
 /// The KPI table printed by `bagflow run`.

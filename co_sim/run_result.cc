@@ -26,4 +26,25 @@ std::optional<Stats> ComputeStats(std::vector<double> values) {
   return stats;
 }
 
+std::string_view ToString(RunStatus status) {
+  switch (status) {
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kInterrupted:
+      return "interrupted";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kGridlock:
+      return "gridlock";
+  }
+  return "unknown";
+}
+
+std::optional<RunStatus> ParseRunStatus(std::string_view text) {
+  for (RunStatus s :
+       {RunStatus::kCompleted, RunStatus::kInterrupted, RunStatus::kFailed, RunStatus::kGridlock})
+    if (ToString(s) == text) return s;
+  return std::nullopt;
+}
+
 }  // namespace bagflow::co_sim

@@ -1,12 +1,13 @@
 #pragma once
 /// \file
-/// Everything a closed-loop run produces (SPEC §9), as data: the summary (scenario, plant, controller, seed,
-/// options, KPIs, per-destination counts), the per-step time series and the controller log. The engine fills
-/// it; co_sim/outputs.h writes it into a run directory (summary.json, timeseries.csv, controller.csv, plots).
-/// docs/outputs.md is the public contract of those files.
+/// Everything a closed-loop run produces, as data: the summary (scenario, plant, controller, seed, options,
+/// KPIs, per-destination counts, how the run ended and its provenance), the per-step time series and the
+/// controller log. The engine fills it; co_sim/outputs.h writes it into a run directory (summary.json,
+/// timeseries.csv, controller.csv, plots). docs/outputs.md is the public contract of those files.
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -92,6 +93,30 @@ struct ControllerRecord {
   bool fallback = false;
 };
 
+/// How a run ended (summary.json's `status`).
+enum class RunStatus {
+  kCompleted,    ///< ran the scenario's duration
+  kInterrupted,  ///< stopped on request (SIGINT, SIGTERM)
+  kFailed,       ///< ended by an internal error: the outputs hold the run so far
+  kGridlock,     ///< stopped on a gridlock (docs/engine.md)
+};
+/// "completed", "interrupted", "failed", "gridlock".
+std::string_view ToString(RunStatus status);
+/// The status named by `text` (as ToString writes it); nullopt for any other text.
+std::optional<RunStatus> ParseRunStatus(std::string_view text);
+
+/// Where a run came from (summary.json's `provenance`): the code, the libraries it ran on and the input
+/// files, so that a result can be traced and re-run.
+struct Provenance {
+  std::string bagflow_commit = "unknown";  ///< git commit of the build, "-dirty" with local changes
+  std::string sumo_version;                ///< libsumo's, e.g. "1.15.0"
+  std::string clp_version;
+  std::string ipopt_version;
+  /// (path, SHA-256 in lower-case hex) of the scenario file as given, then of every file it references,
+  /// by the path bagflow read it from.
+  std::vector<std::pair<std::string, std::string>> files;
+};
+
 struct RunResult {
   std::string scenario;
   std::string plant;       ///< "flow" or "sumo"
@@ -102,6 +127,8 @@ struct RunResult {
   std::vector<DestinationKpi> per_destination;  ///< in scenario order
   TimeSeries timeseries;
   std::vector<ControllerRecord> controller_log;
+  RunStatus status = RunStatus::kCompleted;
+  Provenance provenance;
 };
 
 }  // namespace bagflow::co_sim

@@ -9,6 +9,7 @@
 #include "core/clock.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "mpc/plan_status.h"
 
 namespace bagflow::mpc {
 namespace {
@@ -64,34 +65,18 @@ std::vector<Eigen::VectorXd> HistoryOf(const model::LinkModel& m, const model::O
   return h;
 }
 
-model::ControlPlan ShiftedOrSoa(const model::ControlPlan& previous, const model::Observation& obs,
-                                const model::Forecast& forecast, model::Controller& soa,
-                                const std::string& status) {
-  model::ControlPlan plan;
-  const int shift = obs.step - previous.first_step;
-  if (!previous.inputs.empty() && shift >= 1 && shift + 1 < static_cast<int>(previous.inputs.size())) {
-    plan.first_step = obs.step;
-    plan.inputs.assign(previous.inputs.begin() + shift, previous.inputs.end());
-  } else {
-    plan = soa.Plan(obs, forecast);
-  }
-  plan.info.status = status;
-  plan.info.fallback = true;
-  plan.info.objective = std::numeric_limits<double>::quiet_NaN();
-  return plan;
-}
-
 }  // namespace internal
 
-std::string SolveLinkMpcStep(LinkMpcProblem& problem, const LinkMpcOptions& options,
-                             LinkMpcPrediction* prediction) {
+model::SolveInfo SolveLinkMpcStep(LinkMpcProblem& problem, const LinkMpcOptions& options,
+                                  LinkMpcPrediction* prediction) {
   const auto start = Clock::now();
   std::vector<bool> soft_passes;
   if (options.terminal_box == TerminalBox::kHard || options.terminal_box == TerminalBox::kAuto)
     soft_passes.push_back(false);
   if (options.terminal_box == TerminalBox::kSoft || options.terminal_box == TerminalBox::kAuto)
     soft_passes.push_back(true);
-  std::string failure = "time_limit";
+  model::SolveInfo info;
+  info.status = model::PlanStatus::kTimeLimit;  // when no time is left for a solve
   prediction->solves = 0;
   for (const bool soft : soft_passes) {
     const double left_s = options.time_limit_s - SecondsSince(start);
@@ -104,19 +89,20 @@ std::string SolveLinkMpcStep(LinkMpcProblem& problem, const LinkMpcOptions& opti
     if (!options.lp_warm_start) problem.ResetBasis();
     const solvers::SolveResult result = problem.Solve(lp);
     ++prediction->solves;
+    info = SolveInfoOf(result);
     if (result.optimal()) {
       prediction->solution = problem.Extract(result);
       prediction->soft_terminal = soft;
-      return "";
+      if (soft && options.terminal_box == TerminalBox::kAuto) info.reason = "soft terminal box";
+      return info;
     }
-    failure = solvers::StatusText(result);
     problem.ResetBasis();  // a basis from a failed solve is no good start
   }
-  return failure;
+  return info;
 }
 
 LinkMpc::LinkMpc(const model::LinkModel& model, const LinkMpcOptions& options)
-    : model_(model), options_(options), cost_(model), soa_(model) {
+    : model_(model), options_(options), cost_(model) {
   if (const std::string error = options.Validate(); !error.empty())
     throw core::InputError("link MPC options", error);
   terminal_ = DesignLinkTerminal(model, options.terminal);
@@ -132,23 +118,17 @@ model::ControlPlan LinkMpc::Plan(const model::Observation& obs, const model::For
   const Eigen::VectorXd x = obs.state.cwiseMax(0.0);
   problem_->SetStep(obs.step, x, x, history, history, forecast);
   LinkMpcPrediction found;
-  const std::string failure = SolveLinkMpcStep(*problem_, options_, &found);
-  if (!failure.empty()) {
-    core::Log(core::LogLevel::kInfo, "step {}: mpc failed ({}); falling back", obs.step, failure);
-    model::ControlPlan plan = internal::ShiftedOrSoa(previous_, obs, forecast, soa_, failure);
-    plan.info.iterations = found.solves;
+  model::ControlPlan plan;
+  plan.first_step = obs.step;
+  plan.info = SolveLinkMpcStep(*problem_, options_, &found);
+  plan.info.iterations = found.solves;
+  if (!model::Succeeded(plan.info.status)) {
+    plan.info.objective = std::numeric_limits<double>::quiet_NaN();
     return plan;
   }
   prediction_ = std::move(found);
-  model::ControlPlan plan;
-  plan.first_step = obs.step;
   plan.inputs = prediction_.solution.inputs;
-  plan.info.status = prediction_.soft_terminal && options_.terminal_box == TerminalBox::kAuto
-                         ? "optimal (soft terminal box)"
-                         : "optimal";
   plan.info.objective = prediction_.solution.objective;
-  plan.info.iterations = prediction_.solves;
-  previous_ = plan;
   return plan;
 }
 

@@ -15,7 +15,6 @@
 #include "model/controller.h"
 #include "model/link_cost.h"
 #include "model/link_model.h"
-#include "mpc/link_heuristics.h"
 #include "mpc/link_mpc_design.h"
 #include "mpc/link_mpc_problem.h"
 #include "network/scenario.h"
@@ -55,10 +54,11 @@ struct LinkMpcPrediction {
   int solves = 0;
 };
 
-/// Solves one step of a LinkMpcProblem with the terminal policy of `options`; fills `prediction` when
-/// optimal and returns "" then, else the failure ("infeasible", …).
-std::string SolveLinkMpcStep(LinkMpcProblem& problem, const LinkMpcOptions& options,
-                             LinkMpcPrediction* prediction);
+/// Solves one step of a LinkMpcProblem with the terminal policy of `options` and returns how it went:
+/// kOptimal (reason "soft terminal box" when kAuto fell back to the soft box) with `prediction` filled, else
+/// the last solve's failure (kTimeLimit when no time was left for a solve).
+model::SolveInfo SolveLinkMpcStep(LinkMpcProblem& problem, const LinkMpcOptions& options,
+                                  LinkMpcPrediction* prediction);
 
 class LinkMpc : public model::Controller {
  public:
@@ -68,8 +68,8 @@ class LinkMpc : public model::Controller {
 
   std::string name() const override { return "mpc"; }
   network::View view() const override { return network::View::kLink; }
-  /// (4.10) from the observed x(k) and u(k−1 … k−d). A failed solve is reported in info (status, fallback)
-  /// and the plan is the previous one shifted, else SOA's.
+  /// (4.10) from the observed x(k) and u(k−1 … k−d). A failed solve gives its status and no inputs (the
+  /// engine falls back).
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
 
   const LinkMpcOptions& options() const { return options_; }
@@ -83,9 +83,7 @@ class LinkMpc : public model::Controller {
   model::LinkCost cost_;
   LinkTerminalDesign terminal_;
   std::unique_ptr<LinkMpcProblem> problem_;
-  LinkSoaController soa_;
   LinkMpcPrediction prediction_;
-  model::ControlPlan previous_;
 };
 
 namespace internal {
@@ -94,10 +92,6 @@ void ApplyTerminal(const LinkTerminalDesign& design, const LinkMpcOptions& optio
                    const Eigen::VectorXd& inverse_box, LinkMpcConstraints* constraints);
 /// past[τ − 1] = u(k − τ), τ = 1 … d, from an observation (missing lags are zero).
 std::vector<Eigen::VectorXd> HistoryOf(const model::LinkModel& model, const model::Observation& observation);
-/// SPEC §5's fallback: the previous plan shifted when it covers this step and the next, else `soa`'s plan.
-model::ControlPlan ShiftedOrSoa(const model::ControlPlan& previous, const model::Observation& observation,
-                                const model::Forecast& forecast, model::Controller& soa,
-                                const std::string& status);
 }  // namespace internal
 
 }  // namespace bagflow::mpc

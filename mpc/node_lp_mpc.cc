@@ -9,6 +9,7 @@
 #include "core/clock.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "mpc/plan_status.h"
 
 namespace bagflow::mpc {
 namespace {
@@ -38,7 +39,7 @@ std::string NodeLpMpcOptions::Validate() const {
 }
 
 NodeLpMpc::NodeLpMpc(const model::NodeModel& model, const NodeLpMpcOptions& options)
-    : model_(model), options_(options), cost_(model), soa_(model) {
+    : model_(model), options_(options), cost_(model) {
   if (const std::string error = options.Validate(); !error.empty())
     throw core::InputError("LP-MPC options", error);
   problem_ = std::make_unique<NodeLpProblem>(model_, cost_, options.horizon_steps, options.return_penalty);
@@ -46,9 +47,9 @@ NodeLpMpc::NodeLpMpc(const model::NodeModel& model, const NodeLpMpcOptions& opti
 
 // Iteration 1: A-LP at x(k); or, with footnote 3's option, along the previous prediction shifted by one step.
 FrozenDelays NodeLpMpc::InitialDelays(const model::Observation& observation) const {
-  const int shift = observation.step - previous_.first_step;
+  const int shift = observation.step - prediction_step_;
   const auto& states = prediction_.solution.states;
-  if (!options_.warm_start_from_previous_plan || previous_.info.fallback || states.empty() || shift < 1)
+  if (!options_.warm_start_from_previous_plan || states.empty() || shift < 1)
     return problem_->DelaysAt(observation.state);
   std::vector<Eigen::VectorXd> shifted{observation.state};  // x_(0)(k) = x(k)
   for (int j = 1; j < options_.horizon_steps; ++j) {
@@ -63,12 +64,12 @@ model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const 
   problem_->SetStep(observation, forecast);
   FrozenDelays delays = InitialDelays(observation);
   NodeLpPrediction found;
-  std::string failure;
+  model::SolveInfo failure;  // of the first solve, when it fails
   int solves = 0;
   for (int i = 1; i <= options_.ilp_iterations; ++i) {
     const double left_s = options_.time_limit_s - SecondsSince(start);
     if (left_s <= 0.0) {
-      if (i == 1) failure = "time_limit";
+      if (i == 1) failure.status = model::PlanStatus::kTimeLimit;
       break;
     }
     problem_->SetDelays(delays);
@@ -81,7 +82,7 @@ model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const 
     ++solves;
     if (!result.optimal()) {
       // Keep the last optimal iteration's plan; only a failed first solve is a failure.
-      if (i == 1) failure = solvers::StatusText(result);
+      if (i == 1) failure = SolveInfoOf(result);
       core::Log(core::LogLevel::kInfo, "step {}: LP solve {} ended {}", observation.step, i,
                 solvers::StatusText(result));
       problem_->ResetBasis();  // a basis from a failed solve is no good start
@@ -94,39 +95,21 @@ model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const 
     if (next == delays) break;  // a fixed point: further solves would return the same LP
     delays = std::move(next);
   }
-  if (!failure.empty()) {
-    model::ControlPlan plan = Fallback(observation, forecast, failure);
+  model::ControlPlan plan;
+  plan.first_step = observation.step;
+  if (!model::Succeeded(failure.status)) {
+    plan.info = failure;
+    plan.info.objective = std::numeric_limits<double>::quiet_NaN();
     plan.info.iterations = solves;
     return plan;
   }
   found.solves = solves;
   prediction_ = std::move(found);
-  model::ControlPlan plan;
-  plan.first_step = observation.step;
+  prediction_step_ = observation.step;
   plan.inputs = prediction_.solution.inputs;
-  plan.info.status = "optimal";
+  plan.info.status = model::PlanStatus::kOptimal;
   plan.info.objective = prediction_.solution.objective;
   plan.info.iterations = solves;
-  previous_ = plan;
-  return plan;
-}
-
-// SPEC §5: the previous plan shifted when it still covers this step and the next, else SOA.
-model::ControlPlan NodeLpMpc::Fallback(const model::Observation& observation, const model::Forecast& forecast,
-                                       const std::string& status) {
-  core::Log(core::LogLevel::kWarning, "step {}: {} failed ({}); falling back", observation.step, name(),
-            status);
-  model::ControlPlan plan;
-  const int shift = observation.step - previous_.first_step;
-  if (!previous_.inputs.empty() && shift >= 1 && shift + 1 < static_cast<int>(previous_.inputs.size())) {
-    plan.first_step = observation.step;
-    plan.inputs.assign(previous_.inputs.begin() + shift, previous_.inputs.end());
-  } else {
-    plan = soa_.Plan(observation, forecast);
-  }
-  plan.info.status = status;
-  plan.info.fallback = true;
-  plan.info.objective = std::numeric_limits<double>::quiet_NaN();
   return plan;
 }
 

@@ -13,7 +13,6 @@
 #include "model/controller.h"
 #include "model/node_cost.h"
 #include "model/node_model.h"
-#include "mpc/node_heuristics.h"
 #include "mpc/node_lp_problem.h"
 #include "network/scenario.h"
 
@@ -55,8 +54,8 @@ class NodeLpMpc : public model::Controller {
   network::View view() const override { return network::View::kNode; }
   /// Solves up to ilp_iterations LPs; iteration 1 freezes the travel times at x(k) (A-LP), iteration i at
   /// the trajectory of iteration i − 1 (2.30), stopping early when they no longer change. A failed first
-  /// solve is reported in info (status, fallback = true) and the plan is the previous one shifted, else
-  /// SOA's.
+  /// solve gives its status and no inputs (the engine falls back); a later failed solve keeps the plan of
+  /// the iteration before.
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
 
   const NodeLpMpcOptions& options() const { return options_; }
@@ -66,16 +65,13 @@ class NodeLpMpc : public model::Controller {
 
  private:
   FrozenDelays InitialDelays(const model::Observation& observation) const;
-  model::ControlPlan Fallback(const model::Observation& observation, const model::Forecast& forecast,
-                              const std::string& status);
 
   const model::NodeModel& model_;
   NodeLpMpcOptions options_;
   model::NodeCost cost_;
   std::unique_ptr<NodeLpProblem> problem_;
-  NodeSoaController soa_;
   NodeLpPrediction prediction_;
-  model::ControlPlan previous_;  ///< the last plan returned (for the shifted fallback)
+  int prediction_step_ = -1;  ///< the step of prediction_ (footnote 3's warm start), -1 before the first
 };
 
 }  // namespace bagflow::mpc

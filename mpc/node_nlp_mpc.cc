@@ -259,7 +259,7 @@ model::ControlPlan NodeNlpMpc::Plan(const model::Observation& observation, const
   const auto start = Clock::now();
   prediction_ = {};
   model::ControlPlan plan = lp_mpc_.Plan(observation, forecast);
-  if (plan.info.fallback) return plan;  // the LP-MPC's own fallback (previous plan shifted, or SOA)
+  if (!model::Succeeded(plan.info.status)) return plan;  // no LP plan: the engine falls back
   const NodeLpSolution& lp = lp_mpc_.last_prediction().solution;
   prediction_.lp_cost = lp.objective;
   prediction_.lp_exact_cost = nlp_->Replay(lp.primal).cost;
@@ -274,7 +274,8 @@ model::ControlPlan NodeNlpMpc::Plan(const model::Observation& observation, const
   if (!r.optimal()) {
     core::Log(core::LogLevel::kInfo, "step {}: NLP ended {}; LP plan kept", observation.step,
               solvers::StatusText(r));
-    plan.info.status = fmt::format("nlp {}: lp plan", solvers::StatusText(r));
+    // §2.3.4 starts the NLP from the LP-MPC's plan, an optimal plan of this step's LP: it stands in.
+    plan.info.reason = fmt::format("nlp {}: lp plan", solvers::StatusText(r));
     plan.info.fallback = true;
     return plan;
   }
@@ -288,8 +289,8 @@ model::ControlPlan NodeNlpMpc::Plan(const model::Observation& observation, const
   for (int j = 0; j < p.horizon_steps(); ++j)
     plan.inputs[j] = r.primal.segment(p.InputCol(0, j), m).cwiseMax(0.0).cwiseMin(model_.u_max_carts_per_s());
   plan.info.objective = r.objective;
-  plan.info.status = fmt::format("optimal; smoothed={:.6g}; exact={:.6g}; lp={:.6g}; lp_exact={:.6g}",
-                                 r.objective, exact.cost, lp.objective, prediction_.lp_exact_cost);
+  plan.info.reason = fmt::format("smoothed={:.6g}; exact={:.6g}; lp={:.6g}; lp_exact={:.6g}", r.objective,
+                                 exact.cost, lp.objective, prediction_.lp_exact_cost);
   return plan;
 }
 

@@ -66,9 +66,10 @@ class NodeNlpMpc : public model::Controller {
   std::string name() const override { return "nlp"; }
   network::View view() const override { return network::View::kNode; }
   /// Plans with the LP-MPC, then solves the smoothed NLP from its plan. info.objective is the smoothed cost;
-  /// info.status is "optimal; smoothed=…; exact=…; lp=…; lp_exact=…" (the exact costs by NodeExactReplay).
-  /// The LP-MPC's fallback is returned as it is; a failed NLP solve returns the LP plan with fallback = true
-  /// and status "nlp <status>: lp plan".
+  /// info.status is kOptimal with the reason "smoothed=…; exact=…; lp=…; lp_exact=…" (the exact costs by
+  /// NodeExactReplay). A failed LP-MPC solve is returned as it is (no inputs: the engine falls back); a
+  /// failed NLP solve returns the LP-MPC's plan, optimal for this step's LP, as the controller's own
+  /// stand-in: fallback = true, reason "nlp <status>: lp plan".
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
 
   /// Replays the LP column vector `columns` (as set by the last Plan) with exact delays.

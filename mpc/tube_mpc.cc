@@ -53,7 +53,7 @@ std::string LinkTubeMpcOptions::Validate() const {
 }
 
 LinkTubeMpc::LinkTubeMpc(const model::LinkModel& model, const LinkTubeMpcOptions& options)
-    : model_(model), options_(options), cost_(model), soa_(model) {
+    : model_(model), options_(options), cost_(model) {
   if (const std::string error = options.Validate(); !error.empty())
     throw core::InputError("TB-MPC options", error);
   tube_ = DesignLinkTube(model, options.tube);
@@ -178,10 +178,12 @@ Eigen::VectorXd LinkTubeMpc::Feedback(const Eigen::VectorXd& nominal, const Eige
 model::ControlPlan LinkTubeMpc::Plan(const model::Observation& obs, const model::Forecast& forecast) {
   const model::LinkModel& m = model_;
   const int n = m.num_queue_states(), nu = m.num_inputs(), d = m.delay_depth();
-  const Eigen::VectorXd xi = m.Augment(obs.state.cwiseMax(0.0), internal::HistoryOf(m, obs));
-  const Eigen::VectorXd nominal = NominalBase(obs, xi);
+  held_.step = obs.step;
+  held_.xi = m.Augment(obs.state.cwiseMax(0.0), internal::HistoryOf(m, obs));
+  held_.base = NominalBase(obs, held_.xi);
+  const Eigen::VectorXd& xi = held_.xi;
   // TB-MPC: the base is the nominal state; (4.21): any v with ξ − p ≤ v ≤ ξ (the empties stay at ξ).
-  Eigen::VectorXd lower = nominal, upper = nominal;
+  Eigen::VectorXd lower = held_.base, upper = held_.base;
   if (options_.optimise_base) {
     upper = xi;
     lower = (xi - tube_.p).cwiseMax(0.0);
@@ -195,12 +197,20 @@ model::ControlPlan LinkTubeMpc::Plan(const model::Observation& obs, const model:
   if (options_.optimise_base && options_.charge_error) base_cost = -ErrorCost(obs.step);
   problem_->SetStep(obs.step, lower.head(n), upper.head(n), h_lower, h_upper, forecast, base_cost);
   LinkMpcPrediction found;
-  const std::string failure = SolveLinkMpcStep(*problem_, options_.mpc, &found);
-  if (!failure.empty()) return Fallback(obs, forecast, xi, nominal, failure);
+  model::ControlPlan plan;
+  plan.first_step = obs.step;
+  plan.info = SolveLinkMpcStep(*problem_, options_.mpc, &found);
+  plan.info.iterations = found.solves;
+  if (!model::Succeeded(plan.info.status)) {
+    plan.info.objective = std::numeric_limits<double>::quiet_NaN();
+    return plan;  // the nominal in force stays; OnFallback applies the feedback to the engine's plan
+  }
 
   const LinkMpcSolution& sol = found.solution;
   Eigen::VectorXd base = m.Augment(sol.states[0], {});
   for (int tau = 1; tau <= d; ++tau) base.segment(m.DelayState(0, tau), nu) = sol.history[tau - 1];
+  superseded_ = std::move(prediction_);
+  superseded_step_ = prediction_step_;
   prediction_ = std::move(found);
   prediction_step_ = obs.step;
   last_.step = obs.step;
@@ -208,44 +218,36 @@ model::ControlPlan LinkTubeMpc::Plan(const model::Observation& obs, const model:
   last_.error = xi - base;
   last_.nominal_input = prediction_.solution.inputs[0];
   last_.applied = Feedback(last_.nominal_input, last_.error);
-  model::ControlPlan plan;
-  plan.first_step = obs.step;
   plan.inputs = prediction_.solution.inputs;  // later steps: the nominal ū (the feedback needs ξ then)
   plan.inputs[0] = last_.applied;
-  plan.info.status = prediction_.soft_terminal && options_.mpc.terminal_box == TerminalBox::kAuto
-                         ? "optimal (soft terminal box)"
-                         : "optimal";
   plan.info.objective = prediction_.solution.objective;
-  plan.info.iterations = prediction_.solves;
   return plan;
 }
 
-// SPEC §5: the previous nominal plan shifted, with the feedback on the shifted nominal state, while it lasts;
-// else SOA, and the nominal system restarts from the next observation.
-model::ControlPlan LinkTubeMpc::Fallback(const model::Observation& obs, const model::Forecast& forecast,
-                                         const Eigen::VectorXd& xi, const Eigen::VectorXd& base,
-                                         const std::string& status) {
-  core::Log(core::LogLevel::kInfo, "step {}: {} failed ({}); falling back", obs.step, name(), status);
-  model::ControlPlan plan;
-  const int shift = obs.step - prediction_step_;
-  const auto& inputs = prediction_.solution.inputs;
-  if (prediction_step_ >= 0 && shift >= 1 && shift + 1 < static_cast<int>(inputs.size())) {
-    plan.first_step = obs.step;
-    plan.inputs.assign(inputs.begin() + shift, inputs.end());
-    last_.step = obs.step;
-    last_.base = base;
-    last_.error = xi - base;
-    last_.nominal_input = inputs[shift];
-    last_.applied = Feedback(inputs[shift], last_.error);
-    plan.inputs[0] = last_.applied;
-  } else {
-    plan = soa_.Plan(obs, forecast);
-    prediction_step_ = -1;
+// The engine's shifted plan is the nominal ū in force from this step on: the feedback acts on it around the
+// shifted nominal state, and the nominal system keeps moving along that prediction (4.14). After SOA the
+// nominal system restarts from the next observation.
+void LinkTubeMpc::OnFallback(const model::Observation& obs, model::FallbackKind kind,
+                             model::ControlPlan* plan) {
+  if (prediction_step_ == obs.step) {  // this step's plan was discarded (controller budget)
+    prediction_ = std::move(superseded_);
+    prediction_step_ = superseded_step_;
   }
-  plan.info.status = status;
-  plan.info.fallback = true;
-  plan.info.objective = std::numeric_limits<double>::quiet_NaN();
-  return plan;
+  if (kind == model::FallbackKind::kBaseline || plan->inputs.empty()) {
+    prediction_step_ = -1;
+    return;
+  }
+  if (held_.step != obs.step) {  // Plan did not get as far as the base
+    held_.step = obs.step;
+    held_.xi = model_.Augment(obs.state.cwiseMax(0.0), internal::HistoryOf(model_, obs));
+    held_.base = NominalBase(obs, held_.xi);
+  }
+  last_.step = obs.step;
+  last_.base = held_.base;
+  last_.error = held_.xi - held_.base;
+  last_.nominal_input = plan->inputs[0];
+  last_.applied = Feedback(plan->inputs[0], last_.error);
+  plan->inputs[0] = last_.applied;
 }
 
 }  // namespace bagflow::mpc

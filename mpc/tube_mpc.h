@@ -16,7 +16,6 @@
 #include "model/controller.h"
 #include "model/link_cost.h"
 #include "model/link_model.h"
-#include "mpc/link_heuristics.h"
 #include "mpc/link_mpc.h"
 #include "mpc/link_mpc_design.h"
 #include "mpc/link_mpc_problem.h"
@@ -66,7 +65,13 @@ class LinkTubeMpc : public model::Controller {
 
   std::string name() const override { return options_.optimise_base ? "tb-mpc-opt" : "tb-mpc"; }
   network::View view() const override { return network::View::kLink; }
+  /// A failed solve gives its status and no inputs; the nominal in force stays (the engine falls back).
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
+  /// A shifted plan is the nominal ū in force: its first input gets the feedback u = ū + K(ξ − ξ̄) on the
+  /// shifted nominal state ξ̄ (4.16), and the nominal system keeps moving along the prediction it came from;
+  /// after the baseline (SOA) the nominal system restarts from the next observation.
+  void OnFallback(const model::Observation& observation, model::FallbackKind kind,
+                  model::ControlPlan* plan) override;
 
   const LinkTubeMpcOptions& options() const { return options_; }
   const LinkTubeDesign& tube() const { return tube_; }
@@ -88,9 +93,6 @@ class LinkTubeMpc : public model::Controller {
   /// cₑ of `charge_error` at `step`.
   Eigen::VectorXd ErrorCost(int step) const;
   Eigen::VectorXd Feedback(const Eigen::VectorXd& nominal_input, const Eigen::VectorXd& error);
-  model::ControlPlan Fallback(const model::Observation& obs, const model::Forecast& forecast,
-                              const Eigen::VectorXd& xi, const Eigen::VectorXd& base,
-                              const std::string& status);
 
   const model::LinkModel& model_;
   LinkTubeMpcOptions options_;
@@ -100,9 +102,15 @@ class LinkTubeMpc : public model::Controller {
   LinkMpcConstraints constraints_;
   Eigen::SparseMatrix<double> closed_loop_transpose_;  ///< (A + B₂K)ᵀ over ξ
   std::unique_ptr<LinkMpcProblem> problem_;
-  LinkSoaController soa_;
-  LinkMpcPrediction prediction_;
-  int prediction_step_ = -1;  ///< the step of prediction_
+  LinkMpcPrediction prediction_;  ///< the nominal in force
+  int prediction_step_ = -1;      ///< the step of prediction_ (-1: none; ξ̄ starts at ξ)
+  LinkMpcPrediction superseded_;  ///< the nominal in force before this step's solve
+  int superseded_step_ = -1;
+  /// This step's ξ and nominal base ξ̄, computed before the solve; OnFallback's feedback acts on them.
+  struct {
+    int step = -1;
+    Eigen::VectorXd xi, base;
+  } held_;
   LinkTubeStep last_;
   int tube_exits_ = 0, clamps_ = 0;
 };

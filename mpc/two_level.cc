@@ -1,6 +1,7 @@
 #include "mpc/two_level.h"
 
 #include <algorithm>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -145,8 +146,8 @@ Eigen::VectorXd TwoLevelController::ApplyFeedback(const Eigen::VectorXd& nominal
   return u;
 }
 
-model::ControlPlan TwoLevelController::Plan(const model::Observation& observation,
-                                            const model::Forecast& forecast) {
+// x*(k) as an observation, moving x* to this step first (on the first call: the observed state).
+model::Observation TwoLevelController::NominalObservation(const model::Observation& observation) {
   if (nominal_step_ < 0) {
     nominal_ = StateFromObservation(observation);
     nominal_step_ = observation.step;
@@ -155,13 +156,19 @@ model::ControlPlan TwoLevelController::Plan(const model::Observation& observatio
   model::Observation nominal_observation = observation;
   nominal_observation.state = nominal_.head(model_.num_queues());
   nominal_observation.in_transit = model_.InTransit(nominal_);
+  return nominal_observation;
+}
+
+model::ControlPlan TwoLevelController::Plan(const model::Observation& observation,
+                                            const model::Forecast& forecast) {
+  const model::Observation nominal_observation = NominalObservation(observation);
   const int held = observation.step - nominal_plan_.first_step;
   model::ControlPlan plan;
   if (last_mpc_step_ < 0 || observation.step - last_mpc_step_ >= options_.mpc_every_steps ||
       held >= static_cast<int>(nominal_plan_.inputs.size())) {
-    nominal_plan_ = mpc_->Plan(nominal_observation, forecast);
+    plan = mpc_->Plan(nominal_observation, forecast);
     last_mpc_step_ = observation.step;
-    plan = nominal_plan_;
+    if (model::Succeeded(plan.info.status)) nominal_plan_ = plan;  // else OnFallback gives the nominal
   } else {
     // Between MPC solves: the last nominal plan from this step on.
     plan = nominal_plan_;
@@ -175,8 +182,25 @@ model::ControlPlan TwoLevelController::Plan(const model::Observation& observatio
     const Eigen::VectorXd deviation = MeasuredQueues(observation) - MeasuredQueues(nominal_observation);
     plan.inputs[0] = ApplyFeedback(plan.inputs[0], deviation);  // K = 0 when the synthesis failed
   }
-  if (!synthesis_.feasible()) plan.info.status += "; feedback off";
+  if (!synthesis_.feasible())
+    plan.info.reason = plan.info.reason.empty() ? "feedback off" : plan.info.reason + "; feedback off";
   return plan;
+}
+
+// The engine's plan becomes u* from this step on (x* advances along it), and the feedback acts on it as on
+// any nominal input.
+void TwoLevelController::OnFallback(const model::Observation& observation, model::FallbackKind kind,
+                                    model::ControlPlan* plan) {
+  const model::Observation nominal_observation = NominalObservation(observation);
+  nominal_plan_ = *plan;
+  nominal_plan_.info = {};  // followed between MPC solves as the controller's own plan
+  nominal_plan_.info.reason = "fallback plan followed";
+  nominal_plan_.info.objective = std::numeric_limits<double>::quiet_NaN();
+  mpc_->OnFallback(nominal_observation, kind, &nominal_plan_);
+  if (!plan->inputs.empty()) {
+    const Eigen::VectorXd deviation = MeasuredQueues(observation) - MeasuredQueues(nominal_observation);
+    plan->inputs[0] = ApplyFeedback(plan->inputs[0], deviation);
+  }
 }
 
 }  // namespace bagflow::mpc

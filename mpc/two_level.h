@@ -68,6 +68,10 @@ class TwoLevelController : public model::Controller {
   /// demand; the plan's first input gets the feedback on the queue deviations; x* then advances by (3.4a)
   /// with u*(k) and the forecast's d*(k).
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
+  /// The engine's plan becomes the nominal u* (x* advances along it, the MPC takes it as the plan in force)
+  /// and its first input gets the feedback, as the MPC's own plan would.
+  void OnFallback(const model::Observation& observation, model::FallbackKind kind,
+                  model::ControlPlan* plan) override;
 
   const L2SynthesisResult& synthesis() const { return synthesis_; }
   const QueueDeviationModel& deviation_model() const { return deviation_; }
@@ -78,6 +82,7 @@ class TwoLevelController : public model::Controller {
 
  private:
   Eigen::VectorXd StateFromObservation(const model::Observation& observation) const;
+  model::Observation NominalObservation(const model::Observation& observation);
   Eigen::VectorXd MeasuredQueues(const model::Observation& observation) const;
   Eigen::VectorXd ApplyFeedback(const Eigen::VectorXd& nominal_input, const Eigen::VectorXd& deviation) const;
   void AdvanceNominal(int to_step);

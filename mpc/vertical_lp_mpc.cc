@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "mpc/plan_status.h"
 
 namespace bagflow::mpc {
 namespace {
@@ -261,37 +262,26 @@ model::ControlPlan VerticalLpMpc::Plan(const model::Observation& observation,
   if (!options_.lp_warm_start) backend_->ResetBasis();
   const solvers::SolveResult result = backend_->Solve(lp);
   model::ControlPlan plan;
+  plan.first_step = observation.step;
   if (!result.optimal()) {
     backend_->ResetBasis();  // a basis from a failed solve is no good start
-    plan = Fallback(observation, solvers::StatusText(result));
+    plan.info = SolveInfoOf(result);
+    plan.info.objective = std::numeric_limits<double>::quiet_NaN();
   } else {
     solution_ = Extract(result, previous_input);
-    plan.first_step = observation.step;
     plan.inputs = solution_.inputs;
-    plan.info.status = "optimal";
+    plan.info.status = model::PlanStatus::kOptimal;
     plan.info.objective = solution_.objective;
+    previous_ = plan;
   }
   plan.info.iterations = 1;
-  previous_ = plan;
   return plan;
 }
 
-// SPEC §5: the previous plan shifted when it still covers this step and the next, else hold (zero flows).
-model::ControlPlan VerticalLpMpc::Fallback(const model::Observation& observation,
-                                           const std::string& status) const {
-  core::Log(core::LogLevel::kWarning, "step {}: vlp failed ({}); falling back", observation.step, status);
-  model::ControlPlan plan;
-  plan.first_step = observation.step;
-  const int shift = observation.step - previous_.first_step;
-  if (!previous_.inputs.empty() && shift >= 1 && shift + 1 < static_cast<int>(previous_.inputs.size())) {
-    plan.inputs.assign(previous_.inputs.begin() + shift, previous_.inputs.end());
-  } else {
-    plan.inputs.assign(options_.horizon_steps, Eigen::VectorXd::Zero(model_.num_inputs()));
-  }
-  plan.info.status = status;
-  plan.info.fallback = true;
-  plan.info.objective = std::numeric_limits<double>::quiet_NaN();
-  return plan;
+// q(k − 1) of the next step is what the engine applies instead.
+void VerticalLpMpc::OnFallback(const model::Observation& /*observation*/, model::FallbackKind /*kind*/,
+                               model::ControlPlan* plan) {
+  previous_ = *plan;
 }
 
 model::ControlPlan VerticalHoldController::Plan(const model::Observation& observation,

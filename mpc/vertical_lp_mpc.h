@@ -91,10 +91,11 @@ class VerticalLpMpc : public model::Controller {
 
   std::string name() const override { return "vlp"; }
   network::View view() const override { return network::View::kVertical; }
-  /// Solves (3.13). On a failed solve the plan is the previous one shifted when it still covers this step
-  /// and the next, else zero flows (hold every cart where it is: always feasible in the vertical view), with
-  /// info.fallback = true.
+  /// Solves (3.13). A failed solve gives its status and no inputs (the engine falls back).
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
+  /// Takes the engine's plan as the one in force: its input at k − 1 enters the switching cost at k.
+  void OnFallback(const model::Observation& observation, model::FallbackKind kind,
+                  model::ControlPlan* plan) override;
 
   const VerticalLpMpcOptions& options() const { return options_; }
   const VerticalCost& cost() const { return cost_; }
@@ -109,7 +110,6 @@ class VerticalLpMpc : public model::Controller {
   void SetStep(const model::Observation& observation, const model::Forecast& forecast,
                const Eigen::VectorXd& previous_input);
   VerticalLpSolution Extract(const solvers::SolveResult& result, const Eigen::VectorXd& previous_input) const;
-  model::ControlPlan Fallback(const model::Observation& observation, const std::string& status) const;
 
   const model::VerticalModel& model_;
   VerticalLpMpcOptions options_;
@@ -117,7 +117,7 @@ class VerticalLpMpc : public model::Controller {
   std::unique_ptr<Layout> layout_;
   std::unique_ptr<solvers::LpBackend> backend_;
   VerticalLpSolution solution_;
-  model::ControlPlan previous_;  ///< the last plan returned
+  model::ControlPlan previous_;  ///< the plan in force: the last one returned, or the engine's fallback
 };
 
 /// Zero flows: every cart stays in its queue. The engine's last-resort fallback in the vertical view (there

@@ -196,11 +196,20 @@ struct FaultSpec {
   double factor = 1.0;  ///< capacity drop and demand surge multiplier; controller budget in s
 };
 
+/// A file a scenario was read from, with the SHA-256 of its bytes (the provenance of a run).
+struct SourceFile {
+  std::string path;    ///< as given (the scenario) or as resolved (the files it references)
+  std::string sha256;  ///< 64 lower-case hex digits
+};
+
 /// A whole scenario.
 struct Scenario {
   std::string name;
   std::string description;
   std::string source_path;  ///< the file it was loaded from ("" when built in code)
+  /// The scenario's text (under source_path), then every file it references (demand.manifest_path), as
+  /// read; empty when built in code.
+  std::vector<SourceFile> source_files;
   View view = View::kNode;
   std::vector<Junction> junctions;
   std::vector<Track> tracks;

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/sha256.h"
 
 namespace bagflow::network {
 namespace {
@@ -295,6 +296,7 @@ void ParseDemand(const Section& root, Scenario* s) {
                                       manifest.string(), s->demand.manifest_path));
     }
     s->demand.manifest = LoadManifest(s->demand.manifest_path);
+    s->source_files.push_back({s->demand.manifest_path, core::Sha256OfFile(s->demand.manifest_path)});
   }
   if (d.Has("disturbance")) ParseDisturbance(d.Child("disturbance"), &s->demand.disturbance);
 }
@@ -393,6 +395,7 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
     throw core::InputError(source_name, fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, e.msg));
   }
   Scenario scenario = ParseScenario(doc, source_name);
+  scenario.source_files.insert(scenario.source_files.begin(), {source_name, core::Sha256Hex(yaml_text)});
   ValidateScenario(scenario);
   return scenario;
 }

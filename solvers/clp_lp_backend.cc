@@ -39,6 +39,7 @@
 #include <exception>
 #include <vector>
 
+#include <ClpConfig.h>
 #include <fmt/format.h>
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
@@ -562,5 +563,7 @@ void ClpLpBackend::FillPoint(SolveResult& result) const {
 }  // namespace
 
 std::unique_ptr<LpBackend> MakeClpBackend() { return std::make_unique<ClpLpBackend>(); }
+
+std::string ClpVersion() { return CLP_VERSION; }
 
 }  // namespace bagflow::solvers

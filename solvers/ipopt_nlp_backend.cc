@@ -1,4 +1,5 @@
 // The Ipopt NLP backend (solvers/nlp_backend.h). Ipopt's headers stop here.
+#include <IpoptConfig.h>
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
@@ -253,5 +254,7 @@ SolveResult SolveNlpIpopt(const NlpProblem& problem, const NlpSolveOptions& opti
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
+
+std::string IpoptVersion() { return IPOPT_VERSION; }
 
 }  // namespace bagflow::solvers

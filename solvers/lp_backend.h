@@ -147,6 +147,9 @@ class LpBackend {
 /// COIN-OR Clp.
 std::unique_ptr<LpBackend> MakeClpBackend();
 
+/// The version of the Clp bagflow was built with, e.g. "1.17.6" (its CLP_VERSION).
+std::string ClpVersion();
+
 /// Builds `problem` on a fresh Clp backend and solves it once.
 SolveResult SolveLp(const LpProblem& problem, const LpSolveOptions& options = {});
 

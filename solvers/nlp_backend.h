@@ -54,6 +54,9 @@ struct NlpSolveOptions {
   std::string Validate() const;
 };
 
+/// The version of the Ipopt bagflow was built with, e.g. "3.11.9" (its IPOPT_VERSION).
+std::string IpoptVersion();
+
 /// Solves `problem` with Ipopt from problem.x_start. Throws core::InputError when the problem or the options
 /// are invalid; a failure inside Ipopt is reported as CallStatus::kBackendError, never thrown.
 /// SolveResult's fields: primal = x; row_activity = g(x); row_duals and reduced_costs in the LP backend's

@@ -1,12 +1,16 @@
 // The engine with controllers made for the test: fallbacks when a controller fails, and the vertical view's
 // flow plant driven in closed loop.
+#include <cmath>
+#include <functional>
 #include <stdexcept>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "co_sim/costs.h"
 #include "co_sim/engine.h"
+#include "core/error.h"
 #include "model/node_plant.h"
 #include "model/vertical_model.h"
 #include "model/vertical_plant.h"
@@ -17,23 +21,25 @@
 namespace bagflow::co_sim {
 namespace {
 
-// SOA that throws at chosen steps, as a failing MPC would.
+// SOA that fails at chosen steps by calling `fail`, which throws: by default a runtime failure, as a failing
+// solver library would.
 class FailingController : public model::Controller {
  public:
-  FailingController(const model::NodeModel& m, std::vector<int> fail_at)
-      : soa_(m), fail_at_(std::move(fail_at)) {}
+  FailingController(
+      const model::NodeModel& m, std::vector<int> fail_at,
+      std::function<void()> fail = [] { throw core::RuntimeError("solver exploded"); })
+      : soa_(m), fail_at_(std::move(fail_at)), fail_(std::move(fail)) {}
   std::string name() const override { return "failing"; }
   network::View view() const override { return network::View::kNode; }
   model::ControlPlan Plan(const model::Observation& obs, const model::Forecast& f) override {
-    if (std::find(fail_at_.begin(), fail_at_.end(), obs.step) != fail_at_.end()) {
-      throw std::runtime_error("solver exploded");
-    }
+    if (std::find(fail_at_.begin(), fail_at_.end(), obs.step) != fail_at_.end()) fail_();
     return soa_.Plan(obs, f);
   }
 
  private:
   mpc::NodeSoaController soa_;
   std::vector<int> fail_at_;
+  std::function<void()> fail_;
 };
 
 struct Ch2 {
@@ -105,6 +111,7 @@ TEST(EngineGridlock, NothingMovingForGridlockSecondsStopsTheRunAndSaysWhere) {
   ASSERT_TRUE(r.kpi.gridlock_t_s.has_value());
   EXPECT_NEAR(*r.kpi.gridlock_t_s, 30.0, 1e-9);
   EXPECT_THAT(r.kpi.gridlock_where.value_or(""), ::testing::HasSubstr("nothing moved for 10 s"));
+  EXPECT_EQ(r.status, RunStatus::kGridlock);
   EXPECT_EQ(r.timeseries.rows.size(),
             61u);  // the run stops there: the rows of steps 0 … 59 and its end state
 }
@@ -132,6 +139,163 @@ TEST(EngineFallback, ControllerBudgetFaultForcesFallbacksInsideItsInterval) {
   EXPECT_FALSE(r.kpi.closed_loop_cost.has_value());
 }
 
+// Plans of three steps whose every input is (j + 1) · 0.001 carts/s at step j of the plan, so that the input
+// applied tells which plan and which step of it the engine used; at chosen steps it reports an infeasible
+// solve and plans nothing. It records the engine's fallbacks as it sees them.
+class MarkedPlans : public model::Controller {
+ public:
+  MarkedPlans(const model::NodeModel& m, std::vector<int> fail_at) : m_(m), fail_at_(std::move(fail_at)) {}
+  std::string name() const override { return "marked"; }
+  network::View view() const override { return network::View::kNode; }
+  model::ControlPlan Plan(const model::Observation& obs, const model::Forecast&) override {
+    model::ControlPlan plan;
+    plan.first_step = obs.step;
+    if (std::find(fail_at_.begin(), fail_at_.end(), obs.step) != fail_at_.end()) {
+      plan.info.status = model::PlanStatus::kInfeasible;
+      return plan;
+    }
+    plan.info.status = model::PlanStatus::kOptimal;
+    for (int j = 0; j < 3; ++j)
+      plan.inputs.push_back(Eigen::VectorXd::Constant(m_.inputs().size(), 0.001 * (j + 1)));
+    return plan;
+  }
+  void OnFallback(const model::Observation& obs, model::FallbackKind kind, model::ControlPlan*) override {
+    fallbacks.emplace_back(obs.step, kind);
+  }
+  std::vector<std::pair<int, model::FallbackKind>> fallbacks;
+
+ private:
+  const model::NodeModel& m_;
+  std::vector<int> fail_at_;
+};
+
+// The baseline for MarkedPlans: one step of 0.0005 carts/s everywhere.
+class MarkedBaseline : public model::Controller {
+ public:
+  explicit MarkedBaseline(const model::NodeModel& m) : m_(m) {}
+  std::string name() const override { return "baseline"; }
+  network::View view() const override { return network::View::kNode; }
+  model::ControlPlan Plan(const model::Observation& obs, const model::Forecast&) override {
+    model::ControlPlan plan;
+    plan.first_step = obs.step;
+    plan.inputs = {Eigen::VectorXd::Constant(m_.inputs().size(), 0.0005)};
+    return plan;
+  }
+
+ private:
+  const model::NodeModel& m_;
+};
+
+// The node flow plant, recording the first entry of every input it is given.
+class RecordingPlant : public model::NodePlant {
+ public:
+  using model::NodePlant::NodePlant;
+  model::PlantStep Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& demand) override {
+    applied.push_back(inputs[0]);
+    return model::NodePlant::Step(inputs, demand);
+  }
+  std::vector<double> applied;
+};
+
+TEST(EngineFallback, AFailedStatusShiftsThePlanInForceThenUsesTheBaseline) {
+  Ch2 c;
+  RecordingPlant plant(c.model);
+  MarkedPlans controller(c.model, {5, 6, 7, 10});
+  MarkedBaseline baseline(c.model);
+  const RunResult r =
+      RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &controller, &baseline, nullptr}, {});
+  ASSERT_GT(plant.applied.size(), 11u);
+  EXPECT_DOUBLE_EQ(plant.applied[4], 0.001);   // step 4: its own plan, first step
+  EXPECT_DOUBLE_EQ(plant.applied[5], 0.002);   // step 5: step 4's plan shifted by one
+  EXPECT_DOUBLE_EQ(plant.applied[6], 0.0005);  // step 6: it would cover step 6 only, not the next: baseline
+  EXPECT_DOUBLE_EQ(plant.applied[7], 0.0005);  // step 7: the baseline's one-step plan cannot be shifted
+  EXPECT_DOUBLE_EQ(plant.applied[8], 0.001);
+  EXPECT_DOUBLE_EQ(plant.applied[10], 0.002);
+  EXPECT_EQ(r.kpi.fallbacks, 4);
+  for (int k : {5, 6, 7, 10}) {
+    EXPECT_TRUE(r.controller_log[k].fallback) << k;
+    EXPECT_EQ(r.controller_log[k].status, "fallback: infeasible") << k;
+    EXPECT_TRUE(std::isnan(r.controller_log[k].objective)) << k;
+  }
+  EXPECT_EQ(r.controller_log[4].status, "optimal");
+  EXPECT_FALSE(r.controller_log[4].fallback);
+  using K = model::FallbackKind;
+  EXPECT_EQ(controller.fallbacks,
+            (std::vector<std::pair<int, K>>{
+                {5, K::kShifted}, {6, K::kBaseline}, {7, K::kBaseline}, {10, K::kShifted}}));
+  EXPECT_EQ(r.status, RunStatus::kCompleted);
+}
+
+TEST(EngineFallback, AnInternalErrorInTheControllerEndsTheRunKeepingTheRunSoFar) {
+  Ch2 c;
+  model::NodePlant plant(c.model);
+  // An assertion at step 3: a bug, not a fallback.
+  FailingController controller(c.model, {3}, [] { BAGFLOW_ASSERT(false, "a broken invariant"); });
+  mpc::NodeSoaController soa(c.model);
+  RunResult partial;
+  EXPECT_THAT(
+      [&] {
+        RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &controller, &soa, nullptr}, {}, &partial);
+      },
+      ::testing::ThrowsMessage<core::InternalError>(
+          ::testing::AllOf(::testing::HasSubstr("controller 'failing' at step 3"),
+                           ::testing::HasSubstr("a broken invariant"))));
+  EXPECT_EQ(partial.status, RunStatus::kFailed);
+  EXPECT_EQ(partial.kpi.fallbacks, 0);
+  EXPECT_EQ(partial.controller_log.size(), 3u);
+  EXPECT_EQ(partial.timeseries.rows.size(), 4u);  // steps 0, 1, 2 and the state at step 3
+  EXPECT_EQ(partial.timeseries.rows.back()[0], 3.0);
+}
+
+// Only core::RuntimeError is a runtime failure to fall back from; any other exception is a bug.
+TEST(EngineFallback, AnyOtherExceptionIsAnInternalError) {
+  Ch2 c;
+  model::NodePlant plant(c.model);
+  FailingController controller(c.model, {2}, [] { throw std::out_of_range("vector::at"); });
+  mpc::NodeSoaController soa(c.model);
+  EXPECT_THAT(
+      [&] {
+        RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &controller, &soa, nullptr}, {});
+      },
+      ::testing::ThrowsMessage<core::InternalError>(::testing::HasSubstr("vector::at")));
+}
+
+TEST(Engine, AnInterruptEndsTheRunAfterTheStepWithItsOutputs) {
+  Ch2 c;
+  model::NodePlant plant(c.model);
+  mpc::NodeSoaController soa(c.model);
+  EngineOptions options;
+  int asked = 0;
+  options.interrupted = [&] { return ++asked == 10; };
+  const RunResult r = RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &soa, &soa, nullptr}, options);
+  EXPECT_EQ(r.status, RunStatus::kInterrupted);
+  EXPECT_EQ(asked, 10);
+  EXPECT_EQ(r.timeseries.rows.size(), 11u);  // steps 0 … 9 and the state at step 10
+  EXPECT_FALSE(r.kpi.gridlock);
+}
+
+TEST(EngineOptions, DefaultsValidateAndBadValuesAreNamed) {
+  EXPECT_EQ(EngineOptions{}.Validate(), "");
+  EngineOptions o;
+  o.horizon_steps = 0;
+  EXPECT_EQ(o.Validate(), "horizon_steps 0 must be >= 1");
+  o = {};
+  o.seed = -1;
+  EXPECT_EQ(o.Validate(), "seed -1 must be >= 0");
+  o = {};
+  o.disturbance.name = "V";
+  o.disturbance.per_step = {Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, std::nan(""))};
+  EXPECT_EQ(o.Validate(), "disturbance 'V': step 1 is not finite");
+  Ch2 c;
+  model::NodePlant plant(c.model);
+  mpc::NodeSoaController soa(c.model);
+  EXPECT_THAT(
+      [&] {
+        RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &soa, &soa, nullptr}, o);
+      },
+      ::testing::ThrowsMessage<core::InputError>(::testing::HasSubstr("engine options: disturbance")));
+}
+
 // Sends every queue's carts along the shortest route (a test controller for the vertical view).
 class ShortestRouteVertical : public model::Controller {
  public:
@@ -148,6 +312,7 @@ class ShortestRouteVertical : public model::Controller {
       if (!route.empty() && route[0] == in.link) u[i] = obs.state[in.from_queue] / m_.graph().dt_s() + 1.5;
     }
     model::ControlPlan plan;
+    plan.first_step = obs.step;
     plan.inputs = {u};
     return plan;
   }

@@ -3,11 +3,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "co_sim/outputs.h"
 #include "co_sim/run.h"
+#include "core/sha256.h"
 #include "model/node_model.h"
 #include "mpc/node_heuristics.h"
 #include "network/scenario_loader.h"
@@ -127,10 +131,12 @@ TEST(Engine, BagsTotalIsDeliveredPlusUndelivered) {
   EXPECT_TRUE(r.kpi.closed_loop_cost.has_value());
 }
 
-TEST(Engine, ABagManifestIsTheDemand) {
+// The manifest is the demand, and the run's provenance names the scenario and the manifest it references,
+// each with the SHA-256 of what was read.
+TEST(Engine, ABagManifestIsTheDemandAndInTheProvenance) {
   const std::string dir = test::FreshTempDir();
-  std::ofstream(dir + "/bags.csv")
-      << "bag_id,arrival_s,origin,destination\nb1,0,L,U\nb2,2.5,L,U\nb3,12,L,U\n";
+  const std::string manifest = "bag_id,arrival_s,origin,destination\nb1,0,L,U\nb2,2.5,L,U\nb3,12,L,U\n";
+  std::ofstream(dir + "/bags.csv") << manifest;
   std::string yaml =
       test::Replace(kWithEbs, "  rates: [{from: L, to: U, bags_per_s: 0.5, start_s: 0, end_s: 10}]",
                     "  manifest: bags.csv");
@@ -143,6 +149,15 @@ TEST(Engine, ABagManifestIsTheDemand) {
   const RunResult r = RunScenario(s, request, nullptr);
   EXPECT_NEAR(r.kpi.bags_total, 3.0, 1e-12);
   EXPECT_NEAR(r.kpi.bags_delivered, 3.0, 1e-9);
+  EXPECT_EQ(r.status, RunStatus::kCompleted);
+  using File = std::pair<std::string, std::string>;
+  EXPECT_EQ(r.provenance.files, (std::vector<File>{{dir + "/manifest.yaml", core::Sha256Hex(yaml)},
+                                                   {dir + "/bags.csv", core::Sha256Hex(manifest)}}));
+  EXPECT_EQ(r.provenance.sumo_version.rfind("1.", 0), 0u) << r.provenance.sumo_version;
+  EXPECT_FALSE(r.provenance.clp_version.empty());
+  EXPECT_FALSE(r.provenance.ipopt_version.empty());
+  EXPECT_FALSE(r.provenance.bagflow_commit.empty());
+  EXPECT_EQ(ReadRunDirectory(request.out_dir).provenance.files, r.provenance.files);
 }
 
 TEST(Engine, TrackClosureStopsInflowOnlyInsideItsInterval) {

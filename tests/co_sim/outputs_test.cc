@@ -123,6 +123,13 @@ RunResult HandSumoRun() {
   r.kpi.gridlock = true;
   r.kpi.gridlock_t_s = 1500.0;
   r.kpi.gridlock_where = "track 'T,1' (3 carts)";
+  r.status = RunStatus::kGridlock;
+  r.provenance = {
+      "0123abc-dirty",
+      "1.15.0",
+      "1.17.6",
+      "3.11.9",
+      {{"scenarios/hand.yaml", std::string(64, 'a')}, {"scenarios/bags.csv", std::string(64, '0')}}};
   return r;
 }
 
@@ -190,6 +197,12 @@ void ExpectSameSummary(const RunResult& a, const RunResult& b) {
   EXPECT_EQ(a.options.duration_s, b.options.duration_s);
   EXPECT_EQ(a.options.control_every_steps, b.options.control_every_steps);
   ExpectSameKpi(a.kpi, b.kpi);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.provenance.bagflow_commit, b.provenance.bagflow_commit);
+  EXPECT_EQ(a.provenance.sumo_version, b.provenance.sumo_version);
+  EXPECT_EQ(a.provenance.clp_version, b.provenance.clp_version);
+  EXPECT_EQ(a.provenance.ipopt_version, b.provenance.ipopt_version);
+  EXPECT_EQ(a.provenance.files, b.provenance.files);
   ASSERT_EQ(a.per_destination.size(), b.per_destination.size());
   for (std::size_t i = 0; i < a.per_destination.size(); ++i) {
     const DestinationKpi& x = a.per_destination[i];
@@ -271,8 +284,11 @@ Json WrittenSummary(const RunResult& run, const std::string& dir) {
 
 TEST(Summary, HasEveryKeyOfSpecSection9InOrder) {
   const Json j = WrittenSummary(HandFlowRun(), FreshTempDir());
-  EXPECT_THAT(Keys(j),
-              ElementsAre("scenario", "plant", "controller", "seed", "options", "kpi", "per_destination"));
+  EXPECT_THAT(Keys(j), ElementsAre("scenario", "plant", "controller", "seed", "options", "kpi",
+                                   "per_destination", "status", "provenance"));
+  EXPECT_THAT(Keys(j["provenance"]),
+              ElementsAre("bagflow_commit", "sumo_version", "clp_version", "ipopt_version", "files"));
+  EXPECT_EQ(j["status"], "completed");
   EXPECT_THAT(Keys(j["options"]), ElementsAre("view", "dt_s", "horizon", "ilp_iterations", "disturbance",
                                               "sumo_step_s", "duration_s", "control_every_steps"));
   EXPECT_THAT(Keys(j["kpi"]), ElementsAreArray({"bags_total",
@@ -347,6 +363,31 @@ TEST(Summary, OptionalKpisAreWrittenWhenSet) {
   EXPECT_EQ(j["kpi"]["collisions"], 2);
   EXPECT_EQ(j["kpi"]["system_time_s"]["p95"], 180.0);
   EXPECT_EQ(j["kpi"]["gridlock_where"], "track 'T,1' (3 carts)");
+}
+
+TEST(Summary, StatusAndProvenanceFilesInOrder) {
+  const Json j = WrittenSummary(HandSumoRun(), FreshTempDir());
+  EXPECT_EQ(j["status"], "gridlock");
+  EXPECT_EQ(j["provenance"]["bagflow_commit"], "0123abc-dirty");
+  EXPECT_EQ(j["provenance"]["sumo_version"], "1.15.0");
+  EXPECT_THAT(Keys(j["provenance"]["files"]), ElementsAre("scenarios/hand.yaml", "scenarios/bags.csv"));
+  EXPECT_EQ(j["provenance"]["files"]["scenarios/bags.csv"], std::string(64, '0'));
+}
+
+TEST(Summary, StatusIsReadWhenPresentAndChecked) {
+  Json j = Json::parse(SummaryJson(HandSumoRun()));
+  j.erase("status");
+  j.erase("provenance");
+  const RunResult without = ParseSummaryJson(j.dump(), "old.json");
+  EXPECT_EQ(without.status, RunStatus::kCompleted);
+  EXPECT_EQ(without.provenance.bagflow_commit, "unknown");
+  j["status"] = "crashed";
+  EXPECT_THAT([&] { ParseSummaryJson(j.dump(), "bad.json"); },
+              ::testing::ThrowsMessage<core::InputError>(HasSubstr(
+                  "bad.json: 'status': 'crashed' must be completed, interrupted, failed or gridlock")));
+  for (RunStatus status :
+       {RunStatus::kCompleted, RunStatus::kInterrupted, RunStatus::kFailed, RunStatus::kGridlock})
+    EXPECT_EQ(ParseRunStatus(ToString(status)), status);
 }
 
 TEST(Summary, PerDestinationKeepsScenarioOrder) {
@@ -545,7 +586,9 @@ TEST(Schema, ARemovedKeyFailsValidation) {
                                                           {"kpi", "on_time_share"},
                                                           {"options", "horizon"},
                                                           {"per_destination", "Z9", "bags_late"},
-                                                          {"kpi", "controller_ms", "p95"}};
+                                                          {"kpi", "controller_ms", "p95"},
+                                                          {"status"},
+                                                          {"provenance", "files"}};
   for (const auto& path : removals) {
     Json bad = good;
     Json* parent = &bad;
@@ -581,6 +624,9 @@ TEST(Schema, IsStrictExceptInOptions) {
   expect_invalid("window-3", [](Json& j) { j["per_destination"]["A1"]["window_s"] = {1.0, 2.0, 3.0}; });
   expect_invalid("gridlock-without-time", [](Json& j) { j["kpi"]["gridlock"] = true; });
   expect_invalid("where-without-gridlock", [](Json& j) { j["kpi"]["gridlock_where"] = "T1"; });
+  expect_invalid("bad-status", [](Json& j) { j["status"] = "done"; });
+  expect_invalid("extra-provenance", [](Json& j) { j["provenance"]["host"] = "x"; });
+  expect_invalid("short-sha256", [](Json& j) { j["provenance"]["files"]["a.yaml"] = "abc"; });
 }
 
 // The fenced ```json block under "## JSON Schema of summary.json" in docs/outputs.md.

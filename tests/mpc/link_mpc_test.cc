@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "co_sim/engine.h"
 #include "model/demand.h"
 #include "model/link_plant.h"
+#include "mpc/link_heuristics.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
 #include "tests/common/tiny_link.h"
@@ -172,6 +174,8 @@ TEST(LinkMpc, HardTerminalBoxIsRecursivelyFeasibleOnTheDemandFreeTail) {
   LinkMpcOptions hard_options;
   hard_options.terminal_box = TerminalBox::kHard;
   LinkMpc hard(m, hard_options);
+  LinkSoaController soa(m);
+  co_sim::PlanSupervisor supervisor(hard, soa);  // the engine's fallback
   model::LinkPlant plant(m);
   const int tail = 720;  // the last nominal demand ends at 720 s (SPEC §10.3)
   int first_feasible = -1, failures_after = 0, hard_steps = 0;
@@ -182,7 +186,7 @@ TEST(LinkMpc, HardTerminalBoxIsRecursivelyFeasibleOnTheDemandFreeTail) {
     if (k < tail) {
       plan = soft.Plan(obs, f);
     } else {
-      plan = hard.Plan(obs, f);
+      plan = supervisor.Step(obs, f).plan;
       ++hard_steps;
       if (!plan.info.fallback && first_feasible < 0) first_feasible = k;
       if (plan.info.fallback && first_feasible >= 0) ++failures_after;

@@ -2,6 +2,8 @@
 // model's equations and the plant, the infeasible start's fallback, options.
 #include "mpc/node_lp_mpc.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "co_sim/costs.h"
@@ -9,6 +11,7 @@
 #include "co_sim/run.h"
 #include "model/demand.h"
 #include "model/node_plant.h"
+#include "mpc/node_heuristics.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
 
@@ -85,8 +88,8 @@ TEST(NodeLpMpc, OneTrackToyMatchesTheHandDerivedPlan) {
   ASSERT_GE(pair, 0);
   obs.in_transit[0][pair] = 2.0;
   const model::ControlPlan plan = lp.Plan(obs, f.Forecast(0, 3));
-  ASSERT_FALSE(plan.info.fallback) << plan.info.status;
-  EXPECT_EQ(plan.info.status, "optimal");
+  ASSERT_FALSE(plan.info.fallback) << model::StatusText(plan.info);
+  EXPECT_EQ(model::StatusText(plan.info), "optimal");
   EXPECT_NEAR(plan.info.objective, 7.5, 1e-7);
   ASSERT_EQ(plan.inputs.size(), 3u);
   const int route = f.Input("q[AB → U.in, U]");
@@ -185,7 +188,7 @@ TEST(NodeLpMpc, PredictionSatisfiesTheModelAtTheFrozenDelays) {
       const model::Observation obs = plant.Observe();
       const model::Forecast forecast = f.Forecast(start, 8);
       const model::ControlPlan plan = mpc.Plan(obs, forecast);
-      ASSERT_FALSE(plan.info.fallback) << plan.info.status;
+      ASSERT_FALSE(plan.info.fallback) << model::StatusText(plan.info);
       SCOPED_TRACE(testing::Message() << "k = " << start << ", iterations " << iterations);
       ExpectPredictionSatisfiesModel(f, obs, forecast, mpc.last_prediction());
       if (iterations == 1) {  // A-LP: every step of the horizon uses the travel times at x(k)
@@ -280,13 +283,23 @@ TEST(NodeLpMpc, InfeasibleStartFallsBackAndIsCounted) {
   const Fixture f = Fixture::Ch2();
   const int stack = f.State("stack[L1]");
   ASSERT_GE(stack, 0);
-  // By hand: the observation itself has the stack over capacity.
+  // By hand: the observation itself has the stack over capacity. The controller reports it and plans
+  // nothing; the engine's fallback is SOA's plan, as there is no plan in force.
   NodeLpMpc mpc(f.model, Options(4, 3));
   model::Observation obs = model::NodePlant(f.model).Observe();
   obs.state[stack] = f.model.states()[stack].capacity + 5.0;
-  const model::ControlPlan plan = mpc.Plan(obs, f.Forecast(0, 4));
+  const model::ControlPlan failed = mpc.Plan(obs, f.Forecast(0, 4));
+  EXPECT_EQ(failed.info.status, model::PlanStatus::kInfeasible);
+  EXPECT_EQ(model::StatusText(failed.info), "infeasible");
+  EXPECT_FALSE(failed.info.fallback);
+  EXPECT_TRUE(failed.inputs.empty());
+  EXPECT_TRUE(std::isnan(failed.info.objective));
+  NodeSoaController baseline(f.model);
+  co_sim::PlanSupervisor supervisor(mpc, baseline);
+  const co_sim::ControlStep& step = supervisor.Step(obs, f.Forecast(0, 4));
+  const model::ControlPlan& plan = step.plan;
   EXPECT_TRUE(plan.info.fallback);
-  EXPECT_EQ(plan.info.status, "infeasible");
+  EXPECT_EQ(step.failure, "infeasible");
   ASSERT_FALSE(plan.inputs.empty());  // SOA's plan: there is no previous plan
   EXPECT_EQ(plan.inputs[0].size(), static_cast<int>(f.model.inputs().size()));
   // In closed loop: every control step falls back, and the engine counts each.
@@ -306,13 +319,15 @@ TEST(NodeLpMpc, InfeasibleStartFallsBackAndIsCounted) {
 TEST(NodeLpMpc, AFailedSolveAfterASuccessUsesThePreviousPlanShifted) {
   const Fixture f = Fixture::Ch2();
   NodeLpMpc mpc(f.model, Options(8, 1));
+  NodeSoaController baseline(f.model);
+  co_sim::PlanSupervisor supervisor(mpc, baseline);
   model::NodePlant plant(f.model);
-  const model::ControlPlan first = mpc.Plan(plant.Observe(), f.Forecast(0, 8));
+  const model::ControlPlan first = supervisor.Step(plant.Observe(), f.Forecast(0, 8)).plan;
   ASSERT_FALSE(first.info.fallback);
   plant.Step(first.inputs[0], f.Forecast(0, 1).demand[0]);
   model::Observation obs = plant.Observe();
   obs.state[f.State("stack[L2]")] = 1000.0;
-  const model::ControlPlan second = mpc.Plan(obs, f.Forecast(1, 8));
+  const model::ControlPlan second = supervisor.Step(obs, f.Forecast(1, 8)).plan;
   EXPECT_TRUE(second.info.fallback);
   ASSERT_EQ(second.inputs.size(), first.inputs.size() - 1);
   EXPECT_EQ(second.inputs[0], first.inputs[1]);

@@ -107,11 +107,12 @@ TEST(NodeNlpMpc, StatusReportsBothCosts) {
   NodeNlpMpc mpc(f.model, Options(3, 1));
   EXPECT_EQ(mpc.name(), "nlp");
   const model::ControlPlan plan = mpc.Plan(model::NodePlant(f.model).Observe(), f.Forecast(0, 3));
-  ASSERT_TRUE(mpc.last_prediction().nlp_used) << plan.info.status;
+  const std::string status = model::StatusText(plan.info);
+  ASSERT_TRUE(mpc.last_prediction().nlp_used) << status;
   EXPECT_FALSE(plan.info.fallback);
-  EXPECT_EQ(plan.info.status.rfind("optimal; smoothed=", 0), 0u) << plan.info.status;
-  EXPECT_NE(plan.info.status.find("; exact="), std::string::npos);
-  EXPECT_NE(plan.info.status.find("; lp_exact="), std::string::npos);
+  EXPECT_EQ(status.rfind("optimal; smoothed=", 0), 0u) << status;
+  EXPECT_NE(status.find("; exact="), std::string::npos);
+  EXPECT_NE(status.find("; lp_exact="), std::string::npos);
   EXPECT_GT(plan.info.iterations, 1);  // one LP solve plus the Ipopt iterations
 }
 
@@ -122,15 +123,16 @@ TEST(NodeNlpMpc, AFailedNlpSolveReturnsTheLpPlanMarkedFallback) {
   NodeNlpMpc mpc(f.model, o);
   const model::NodePlant plant = f.PlantAfterSoa(20);
   const model::ControlPlan plan = mpc.Plan(plant.Observe(), f.Forecast(20, 4));
-  EXPECT_TRUE(plan.info.fallback);
-  EXPECT_EQ(plan.info.status, "nlp iteration limit: lp plan");
+  EXPECT_TRUE(plan.info.fallback);  // the controller's own stand-in (§2.3.4), applied by the engine
+  EXPECT_EQ(model::StatusText(plan.info), "optimal; nlp iteration limit: lp plan");
   EXPECT_FALSE(mpc.last_prediction().nlp_used);
   ASSERT_EQ(plan.inputs.size(), mpc.lp_mpc().last_prediction().solution.inputs.size());
   for (std::size_t j = 0; j < plan.inputs.size(); ++j)
     EXPECT_EQ(plan.inputs[j], mpc.lp_mpc().last_prediction().solution.inputs[j]);
 }
 
-TEST(NodeNlpMpc, AnInfeasibleStartIsTheLpMpcsFallback) {
+// An infeasible LP-MPC start is the LP-MPC's failure, returned as it is: no plan, for the engine's fallback.
+TEST(NodeNlpMpc, AnInfeasibleStartIsTheLpMpcsFailure) {
   const Fixture f;
   NodeNlpMpc mpc(f.model, Options(4, 1));
   model::Observation obs = model::NodePlant(f.model).Observe();
@@ -138,8 +140,9 @@ TEST(NodeNlpMpc, AnInfeasibleStartIsTheLpMpcsFallback) {
   ASSERT_GE(stack, 0);
   obs.state[stack] = f.model.states()[stack].capacity + 5.0;
   const model::ControlPlan plan = mpc.Plan(obs, f.Forecast(0, 4));
-  EXPECT_TRUE(plan.info.fallback);
-  EXPECT_EQ(plan.info.status, "infeasible");
+  EXPECT_FALSE(plan.info.fallback);
+  EXPECT_TRUE(plan.inputs.empty());
+  EXPECT_EQ(model::StatusText(plan.info), "infeasible");
   EXPECT_FALSE(mpc.last_prediction().nlp_used);
 }
 

@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "co_sim/engine.h"
 #include "model/demand.h"
 #include "model/link_plant.h"
+#include "mpc/link_heuristics.h"
 #include "mpc/link_positive_system.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
@@ -50,11 +52,13 @@ Loop RunClosedLoop(const Ch4& c, LinkTubeMpc& mpc, unsigned seed) {
   model::LinkPlant plant(m);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  LinkSoaController soa(m);
+  co_sim::PlanSupervisor supervisor(mpc, soa);  // the engine's fallback
   Loop loop;
   for (int k = 0; k < c.Steps(); ++k) {
     const model::Forecast f = model::NominalForecast(c.scenario, c.demand, k, 25);
     const model::Observation obs = plant.Observe();
-    const model::ControlPlan plan = mpc.Plan(obs, f);
+    const model::ControlPlan plan = supervisor.Step(obs, f).plan;
     const Eigen::VectorXd& u = plan.inputs[0];
     ++loop.steps;
     loop.fallbacks += plan.info.fallback ? 1 : 0;
@@ -115,6 +119,48 @@ TEST(LinkTubeMpc, TubeDesignOnCh4) {
       t.gamma, static_cast<int>(t.k.nonZeros()), t.p.head(n).maxCoeff() > 0 ? 1.0 : 0.0,
       t.p.head(n).maxCoeff(), t.p.tail(t.p.size() - n).maxCoeff(), t.kp.maxCoeff(),
       k.outflow_upper.minCoeff(), c.model.u_max().minCoeff(), k.reserve.maxCoeff());
+}
+
+// The engine's shifted plan is TB-MPC's nominal ū from this step on: OnFallback puts the feedback (4.16) back
+// on its first input, around the shifted nominal state; after SOA the nominal system restarts from the
+// observation.
+TEST(LinkTubeMpc, AShiftedFallbackGetsTheFeedbackAroundTheShiftedNominal) {
+  const Ch4 c;
+  const model::LinkModel& m = c.model;
+  LinkTubeMpc mpc(m, Options(false));
+  LinkSoaController soa(m);
+  model::LinkPlant plant(m);
+  auto forecast = [&](int k) { return model::NominalForecast(c.scenario, c.demand, k, 25); };
+  int k = 0;
+  for (; k < 40; ++k) plant.Advance(forecast(k).demand[0], soa.Plan(plant.Observe(), forecast(k)).inputs[0]);
+  const model::ControlPlan planned = mpc.Plan(plant.Observe(), forecast(k));
+  ASSERT_TRUE(model::Succeeded(planned.info.status)) << model::StatusText(planned.info);
+  // More bags than the nominal system expects arrive at the origins.
+  plant.Advance(forecast(k).demand[0] + c.omega_max, planned.inputs[0]);
+  ++k;
+  const model::Observation obs = plant.Observe();
+  model::ControlPlan held;
+  held.first_step = k;
+  held.inputs.assign(planned.inputs.begin() + 1, planned.inputs.end());
+  mpc.OnFallback(obs, model::FallbackKind::kShifted, &held);
+  const LinkTubeStep& st = mpc.last_step();
+  EXPECT_EQ(st.step, k);
+  EXPECT_EQ(st.nominal_input, planned.inputs[1]);
+  EXPECT_EQ(held.inputs[0], st.applied);
+  const Eigen::VectorXd xi = m.Augment(obs.state.cwiseMax(0.0), internal::HistoryOf(m, obs));
+  EXPECT_LT((st.error - (xi - st.base)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(st.error.maxCoeff(), 1e-6);  // the extra bags are an error the feedback acts on
+  ASSERT_FALSE(st.clamped);
+  EXPECT_LT(((st.applied - st.nominal_input) - mpc.tube().k * st.error).cwiseAbs().maxCoeff(), 1e-9);
+  // After the baseline the nominal system starts again at the state observed: no error at the next solve.
+  model::ControlPlan baseline = soa.Plan(obs, forecast(k));
+  mpc.OnFallback(obs, model::FallbackKind::kBaseline, &baseline);
+  plant.Advance(forecast(k).demand[0], baseline.inputs[0]);
+  ++k;
+  const model::ControlPlan next = mpc.Plan(plant.Observe(), forecast(k));
+  ASSERT_TRUE(model::Succeeded(next.info.status)) << model::StatusText(next.info);
+  EXPECT_EQ(mpc.last_step().step, k);
+  EXPECT_LT(mpc.last_step().error.cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // Without disturbance the plant is the nominal model, so the state stays in the tube around the nominal

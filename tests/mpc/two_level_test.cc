@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "core/error.h"
 #include "model/demand.h"
@@ -155,10 +156,12 @@ std::vector<Eigen::VectorXd> SlowLoop(const Ch3& f, model::Controller& c, int ev
   const model::DisturbanceSequence d =
       model::MakeDisturbance(f.scenario, f.model.demand(), perturbed ? "perturbed" : "nominal", 100);
   std::vector<Eigen::VectorXd> out{plant.Queues()};
-  model::ControlPlan plan;
+  VerticalHoldController hold(f.model);
+  co_sim::PlanSupervisor supervisor(c, hold);  // the engine's fallback
   for (int k = 0; k < 100; ++k) {
     if (k % every == 0)
-      plan = c.Plan(plant.Observe(), model::NominalForecast(f.scenario, f.model.demand(), k, 12));
+      supervisor.Step(plant.Observe(), model::NominalForecast(f.scenario, f.model.demand(), k, 12));
+    const model::ControlPlan& plan = supervisor.in_force();
     plant.Advance(model::NominalDemandAtStep(f.scenario, f.model.demand(), k) + d.At(k, 1),
                   plan.inputs.at(k - plan.first_step));
     out.push_back(plant.Queues());

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "co_sim/compare.h"
+#include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "core/error.h"
 #include "model/demand.h"
@@ -90,7 +91,7 @@ TEST(VerticalLpMpc, HandDerivedToyPlan) {
   obs.state = Eigen::VectorXd::Constant(1, 1.0);
   obs.in_transit.assign(3, Eigen::VectorXd::Zero(1));
   const model::ControlPlan plan = mpc.Plan(obs, f.Forecast(0, 3));
-  EXPECT_EQ(plan.info.status, "optimal");
+  EXPECT_EQ(model::StatusText(plan.info), "optimal");
   EXPECT_FALSE(plan.info.fallback);
   EXPECT_NEAR(plan.info.objective, 2.5, 1e-9);
   ASSERT_EQ(plan.inputs.size(), 3u);
@@ -133,7 +134,7 @@ TEST(VerticalLpMpc, SwitchingAuxiliariesEqualAbsoluteChangesAtTheOptimum) {
   double total_switching = 0.0;
   for (int k = 0; k < 40; ++k) {
     const model::ControlPlan plan = mpc.Plan(plant.Observe(), f.Forecast(k, o.horizon_steps));
-    ASSERT_EQ(plan.info.status, "optimal") << "step " << k;
+    ASSERT_EQ(model::StatusText(plan.info), "optimal") << "step " << k;
     const VerticalLpSolution& s = mpc.last_solution();
     for (int j = 0; j < o.horizon_steps; ++j) {
       const Eigen::VectorXd& before = j == 0 ? s.previous_input : s.inputs[j - 1];
@@ -165,17 +166,24 @@ TEST(VerticalLpMpc, Ch3ClosedLoopDeliversInsideTheWindow) {
   }
 }
 
-// A solve that does not end optimal (here: one simplex iteration allowed) gives the fallback: no previous
-// plan yet, so zero flows over the horizon, flagged, with a NaN objective.
+// A solve that does not end optimal (here: one simplex iteration allowed) reports its status and plans
+// nothing; the engine's fallback: no previous plan yet, so zero flows over the horizon, flagged, with a NaN
+// objective.
 TEST(VerticalLpMpc, FailedSolveFallsBackToZeroFlows) {
   const Fixture f = Fixture::Ch3();
   VerticalLpMpcOptions o = VerticalLpMpcOptions::FromSpec(f.scenario.controller);
   o.lp_iteration_limit = 1;
   VerticalLpMpc mpc(f.model, o);
   const model::VerticalPlant plant(f.model);
-  const model::ControlPlan plan = mpc.Plan(plant.Observe(), f.Forecast(0, o.horizon_steps));
+  const model::ControlPlan failed = mpc.Plan(plant.Observe(), f.Forecast(0, o.horizon_steps));
+  EXPECT_EQ(failed.info.status, model::PlanStatus::kIterationLimit);
+  EXPECT_TRUE(failed.inputs.empty());
+  VerticalHoldController hold(f.model);
+  co_sim::PlanSupervisor supervisor(mpc, hold);
+  const co_sim::ControlStep& step = supervisor.Step(plant.Observe(), f.Forecast(0, o.horizon_steps));
+  const model::ControlPlan& plan = step.plan;
   EXPECT_TRUE(plan.info.fallback);
-  EXPECT_EQ(plan.info.status, "iteration limit");
+  EXPECT_EQ(step.failure, "iteration limit");
   EXPECT_TRUE(std::isnan(plan.info.objective));
   ASSERT_EQ(static_cast<int>(plan.inputs.size()), o.horizon_steps);
   for (const Eigen::VectorXd& u : plan.inputs) EXPECT_EQ(u.norm(), 0.0);
