@@ -1,5 +1,5 @@
 // `bagflow compare SCENARIO --plant flow --controllers soa,lp,ilp --horizons 2,4,6,8 [--ilp-iterations 2,4,6]
-// [--disturbance d1,d2] [--seed N] --out DIR` (SPEC §9, C18): a thin layer over co_sim::RunCompare. The link
+// [--disturbance d1,d2] [--seed N] --out DIR` (C18): a thin layer over studies::RunCompare. The link
 // view with several disturbances prints Table 4.61's layout instead of Table 2.2's.
 #include <cstdio>
 #include <memory>
@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include "apps/command.h"
-#include "co_sim/compare.h"
 #include "network/scenario_loader.h"
+#include "studies/compare.h"
 
 namespace bagflow::apps {
 
@@ -20,7 +20,7 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
       "disturbances: a Table 4.61) and write compare.csv");
   struct Args {
     std::string scenario;
-    co_sim::CompareRequest request;
+    studies::CompareRequest request;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file")->required();
@@ -45,10 +45,10 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   cmd->add_flag("--plots", args->request.plots, "draw each run's plots");
   cmd->callback([args, &result] {
     const network::Scenario scenario = network::LoadScenario(args->scenario);
-    const std::vector<co_sim::CompareRow> rows = co_sim::RunCompare(scenario, args->request);
-    const bool robust = co_sim::UsesRobustnessTable(scenario, args->request);
+    const std::vector<studies::CompareRow> rows = studies::RunCompare(scenario, args->request);
+    const bool robust = studies::UsesRobustnessTable(scenario, args->request);
     fmt::print("{}\ncompare.csv: {}/compare.csv\n",
-               robust ? co_sim::RobustnessTable(rows) : co_sim::CompareTable(rows), args->request.out_dir);
+               robust ? studies::RobustnessTable(rows) : studies::CompareTable(rows), args->request.out_dir);
     std::fflush(stdout);
     result.exit_code = 0;
   });

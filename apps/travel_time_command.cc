@@ -1,7 +1,7 @@
-// `bagflow travel-time SCENARIO [--out DIR] [--seed N] [--bins N] [--controller C]` (SPEC §7.5,
+// `bagflow travel-time SCENARIO [--out DIR] [--seed N] [--bins N] [--controller C]` (C17,
 // docs/travel-time.md): runs the scenario on the SUMO plant under a stress ramp and compares the measured
 // track traversal times with free flow and the thesis' queue-dependent travel time. The study lives in
-// co_sim/travel_time.h; this file maps the command line onto it.
+// studies/travel_time.h; this file maps the command line onto it.
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,16 +11,16 @@
 #include <fmt/format.h>
 
 #include "apps/command.h"
-#include "co_sim/travel_time.h"
 #include "core/error.h"
 #include "network/scenario_loader.h"
+#include "studies/travel_time.h"
 
 namespace bagflow::apps {
 
 void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
   struct Args {
     std::string scenario;
-    co_sim::TravelTimeRequest request;
+    studies::TravelTimeRequest request;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
@@ -46,14 +46,14 @@ void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
       ->capture_default_str();
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
-    co_sim::TravelTimeRequest request = args->request;
+    studies::TravelTimeRequest request = args->request;
     request.plots = !args->no_plots;
     request.progress = isatty(fileno(stderr)) != 0;
     if (const std::string error = request.Validate(); !error.empty()) {
       throw core::InputError("bagflow travel-time", error);
     }
     const network::Scenario scenario = network::LoadScenario(args->scenario);
-    const co_sim::TravelTimeResult study = co_sim::RunTravelTimeStudy(scenario, request);
+    const studies::TravelTimeResult study = studies::RunTravelTimeStudy(scenario, request);
     fmt::print("{}\n", study.table);
     for (const std::string& file : study.files) fmt::print("{}\n", file);
     fmt::print("run directory: {}\n", study.run_dir);

@@ -1,5 +1,5 @@
 add_library(bagflow_co_sim
-  run_result.cc outputs.cc plots.cc compare.cc travel_time.cc provenance.cc
+  run_result.cc outputs.cc plots.cc provenance.cc
   # engine sources (lead)
   engine.cc run.cc
   assemble_node.cc assemble_link.cc assemble_vertical.cc

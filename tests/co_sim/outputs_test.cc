@@ -21,9 +21,11 @@
 #include <nlohmann/json.hpp>
 
 #include "co_sim/plots.h"
+#include "co_sim/run.h"
 #include "co_sim/run_result.h"
 #include "core/error.h"
 #include "core/process.h"
+#include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow::co_sim {
@@ -713,6 +715,32 @@ TEST(Plots, NotARunDirectoryIsAnInputError) {
               ::testing::ThrowsMessage<core::InputError>(HasSubstr("no summary.json")));
   EXPECT_THAT([&] { MakePlots(dir, {.width_px = 5}); },
               ::testing::ThrowsMessage<core::InputError>(HasSubstr("width_px: 5 must be in [100, 10000]")));
+}
+
+// Fig. 4.65's figure from link-view runs (SOA here: fast): one panel per run, every unloading station's
+// inflow, the windows shaded; the script is kept next to the PNG.
+TEST(Compare, UnloadingFlowFigureHasOnePanelPerRun) {
+  const network::Scenario s = network::LoadScenario(test::ScenarioPath("ch4-robust"));
+  const std::string dir = test::FreshTempDir();
+  std::vector<FlowPanel> panels;
+  for (const std::string disturbance : {"nominal", "V"}) {
+    RunRequest run;
+    run.plant = "flow";
+    run.controller = "soa";
+    run.disturbance = disturbance;
+    run.plots = false;
+    run.out_dir = dir + "/soa-" + disturbance;
+    RunScenario(s, run, nullptr);
+    panels.push_back({run.out_dir, "SOA: " + disturbance});
+  }
+  MakeUnloadingFlowFigure(dir + "/flows.png", panels);
+  EXPECT_FALSE(test::ReadFile(dir + "/flows.png").empty());
+  const std::string script = test::ReadFile(dir + "/flows.gp");
+  EXPECT_NE(script.find("set multiplot layout 2,1"), std::string::npos) << script;
+  EXPECT_NE(script.find("SOA: V"), std::string::npos);
+  EXPECT_NE(script.find("rect from 300, graph 0 to 900"), std::string::npos) << script;  // US1's window
+  EXPECT_NE(script.find("rect from 450, graph 0.5 to 1050"), std::string::npos) << script;
+  EXPECT_THROW(MakeUnloadingFlowFigure(dir + "/none.png", {}), core::InputError);
 }
 
 }  // namespace

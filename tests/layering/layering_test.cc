@@ -24,6 +24,8 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"sumo_bridge", {"sumo_bridge", "network", "core"}},
     {"mpc", {"mpc", "model", "positive", "solvers", "network", "core"}},
     {"co_sim", {"co_sim", "mpc", "model", "sumo_bridge", "solvers", "network", "core"}},
+    {"studies",
+     {"studies", "co_sim", "mpc", "model", "positive", "solvers", "sumo_bridge", "network", "core"}},
 };
 
 struct Include {

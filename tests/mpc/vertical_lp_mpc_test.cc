@@ -7,7 +7,6 @@
 
 #include <cmath>
 
-#include "co_sim/compare.h"
 #include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "core/error.h"
@@ -187,21 +186,6 @@ TEST(VerticalLpMpc, FailedSolveFallsBackToZeroFlows) {
   EXPECT_TRUE(std::isnan(plan.info.objective));
   ASSERT_EQ(static_cast<int>(plan.inputs.size()), o.horizon_steps);
   for (const Eigen::VectorXd& u : plan.inputs) EXPECT_EQ(u.norm(), 0.0);
-}
-
-// `compare` takes vlp as an MPC: one row per horizon, no iterations.
-TEST(VerticalLpMpc, CompareHasOneRowPerHorizon) {
-  const Fixture f = Fixture::Ch3();
-  co_sim::CompareRequest r;
-  r.controllers = {"vlp"};
-  r.horizons = {6, 12};
-  r.ilp_iterations = {2, 4};
-  r.out_dir = "DIR";
-  const std::vector<co_sim::CompareRow> rows = co_sim::CompareRows(f.scenario, r);
-  ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[0].name, "vlp-np6");
-  EXPECT_EQ(rows[1].name, "vlp-np12");
-  EXPECT_EQ(rows[1].horizon, 12);
 }
 
 TEST(VerticalLpMpcOptions, DefaultsAreTable31AndValidate) {

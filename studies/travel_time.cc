@@ -1,4 +1,4 @@
-#include "co_sim/travel_time.h"
+#include "studies/travel_time.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,11 @@
 #include "core/process.h"
 #include "core/steps.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::studies {
+
+using co_sim::CsvField;
+using co_sim::CsvNumber;
+
 namespace {
 
 constexpr int kModels = kTravelTimeModelCount;
@@ -295,7 +299,7 @@ network::Scenario StressScenario(const network::Scenario& base, const StressRamp
 }
 
 std::vector<TraversalSample> ParseTraversalsCsv(const std::string& text, const std::string& where) {
-  const std::vector<std::vector<std::string>> records = ParseCsv(text, where);
+  const std::vector<std::vector<std::string>> records = co_sim::ParseCsv(text, where);
   if (records.empty()) throw core::InputError(where, "empty: no header row");
   const std::vector<std::string>& h = records.front();
   const int cart = Column(h, "cart", where), track = Column(h, "track", where);
@@ -542,14 +546,14 @@ TravelTimeResult RunTravelTimeStudy(const network::Scenario& scenario, const Tra
       request.out_dir.empty() ? fmt::format("runs/{}-travel-time", scenario.name) : request.out_dir;
   const network::Scenario stress = StressScenario(scenario, request.ramp);
 
-  RunRequest run;
+  co_sim::RunRequest run;
   run.plant = "sumo";
   run.controller = request.controller;
   run.out_dir = (std::filesystem::path(result.out_dir) / "run").string();
   run.seed = request.seed;
   run.plots = request.plots;
   run.progress = request.progress;
-  const RunResult ran = RunScenario(stress, run, &result.run_dir);
+  const co_sim::RunResult ran = co_sim::RunScenario(stress, run, &result.run_dir);
 
   const std::filesystem::path traversals = std::filesystem::path(result.run_dir) / kTraversalsFile;
   std::ifstream in(traversals, std::ios::binary);
@@ -583,4 +587,4 @@ TravelTimeResult RunTravelTimeStudy(const network::Scenario& scenario, const Tra
   return result;
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::studies

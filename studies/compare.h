@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// `bagflow compare` as a library (SPEC §9, C18): runs one scenario with several controllers, horizons,
+/// `bagflow compare` as a library (C18): runs one scenario with several controllers, horizons,
 /// ILP iteration counts and disturbances on the same plant and demand, each in DIR/<row name>/ via
 /// RunScenario, and tabulates them as the thesis' Table 2.2 (or, for the link view with several
 /// disturbances, Table 4.61) and as compare.csv; for the link view it draws Fig. 4.65's unloading flows.
@@ -13,7 +13,7 @@
 #include "co_sim/run_result.h"
 #include "network/scenario.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::studies {
 
 struct CompareRequest {
   std::string plant = "flow";                        ///< "flow" or "sumo"
@@ -36,7 +36,7 @@ struct CompareRow {
   std::optional<int> iterations;
   std::string disturbance;
   std::string run_dir;
-  RunResult result;
+  co_sim::RunResult result;
   /// Table 4.61's columns, filled by FillNormalisedColumns: (bags of the run) / (nominal bags), and the
   /// closed-loop cost over the reference controller's for the same disturbance (and horizon).
   std::optional<double> normalised_demand;
@@ -58,8 +58,8 @@ std::string ReferenceController(const std::vector<CompareRow>& rows);
 /// when the reference has a row with it).
 void FillNormalisedColumns(const network::Scenario& scenario, std::vector<CompareRow>* rows);
 
-/// compare.csv's header: SPEC §9's columns, then on_time_share_<dest> per destination id given, then the
-/// extension normalised_demand, closed_loop_cost_normalised (docs/outputs.md).
+/// compare.csv's header: the fixed columns of docs/outputs.md, then on_time_share_<dest> per destination id
+/// given, then the extension normalised_demand, closed_loop_cost_normalised (docs/outputs.md).
 std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destinations);
 /// The text of compare.csv (RFC 4180, null as an empty field).
 std::string CompareCsv(const std::vector<CompareRow>& rows);
@@ -73,4 +73,4 @@ std::string RobustnessTable(const std::vector<CompareRow>& rows);
 /// Table 4.61's layout applies: link view and more than one disturbance.
 bool UsesRobustnessTable(const network::Scenario& scenario, const CompareRequest& request);
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::studies

@@ -1,4 +1,4 @@
-#include "co_sim/compare.h"
+#include "studies/compare.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,15 @@
 #include "model/demand.h"
 #include "network/network_graph.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::studies {
+
+using co_sim::CsvField;
+using co_sim::CsvNumber;
+using co_sim::DestinationKpi;
+using co_sim::Kpi;
+using co_sim::RunResult;
+using co_sim::Stats;
+
 namespace {
 
 // The MPCs: node-view lp, ilp and nlp, the vertical-view vlp and the link-view mpc, tb-mpc, tb-mpc-opt.
@@ -98,7 +106,7 @@ void DrawUnloadingFlows(const std::vector<CompareRow>& rows, const std::string& 
   }
   if (disturbance.empty()) return;
   const std::string reference = ReferenceController(rows);
-  std::vector<FlowPanel> panels;
+  std::vector<co_sim::FlowPanel> panels;
   for (const CompareRow& row : rows) {
     if (row.disturbance == "nominal" && row.controller == reference && panels.empty())
       panels.push_back({row.run_dir, Display(row.controller) + ": " + DisturbanceTitle(row.disturbance)});
@@ -113,7 +121,7 @@ void DrawUnloadingFlows(const std::vector<CompareRow>& rows, const std::string& 
   const std::string png =
       (std::filesystem::path(out_dir) / ("unloading_flows_" + disturbance + ".png")).string();
   try {
-    MakeUnloadingFlowFigure(png, panels);
+    co_sim::MakeUnloadingFlowFigure(png, panels);
   } catch (const std::runtime_error& e) {  // the figure is an extra: the runs and compare.csv stand
     core::Log(core::LogLevel::kWarning, "unloading-flow figure not drawn: {}", e.what());
   }
@@ -249,7 +257,7 @@ std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const Comp
     throw core::InputError("bagflow compare", error);
   std::vector<CompareRow> rows = CompareRows(scenario, request);
   for (CompareRow& row : rows) {
-    RunRequest run;
+    co_sim::RunRequest run;
     run.plant = request.plant;
     run.controller = row.controller;
     run.out_dir = row.run_dir;
@@ -258,7 +266,7 @@ std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const Comp
     run.horizon_steps = row.horizon;
     run.ilp_iterations = row.iterations;
     run.plots = request.plots;
-    row.result = RunScenario(scenario, run, nullptr);
+    row.result = co_sim::RunScenario(scenario, run, nullptr);
   }
   FillNormalisedColumns(scenario, &rows);
   if (scenario.view == network::View::kLink) DrawUnloadingFlows(rows, request.out_dir);
@@ -330,4 +338,4 @@ std::string CompareTable(const std::vector<CompareRow>& rows) {
   return t;
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::studies

@@ -1,17 +1,18 @@
-// bagflow compare (issue 5, SPEC §9): rows per combination and compare.csv's exact header.
-#include "co_sim/compare.h"
+// bagflow compare: rows per combination and compare.csv's exact header, Table 4.61's layout.
+#include "studies/compare.h"
 
 #include <gtest/gtest.h>
 
 #include "co_sim/outputs.h"
-#include "co_sim/plots.h"
-#include "co_sim/run.h"
 #include "core/error.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::studies {
 namespace {
+
+using co_sim::CsvNumber;
+using co_sim::ParseCsv;
 
 TEST(Compare, RowsPerCombinationThatApplies) {
   const network::Scenario s = network::LoadScenario(test::ScenarioPath("ch2-integrated"));
@@ -75,6 +76,21 @@ TEST(Compare, CsvHeaderIsExactlySpecSection9) {
             CsvNumber(*rows[1].result.kpi.closed_loop_cost / *rows[0].result.kpi.closed_loop_cost));
 }
 
+// `compare` takes vlp as an MPC: one row per horizon, no iterations.
+TEST(Compare, VlpHasOneRowPerHorizon) {
+  const network::Scenario s = network::LoadScenario(test::ScenarioPath("ch3-single-od"));
+  CompareRequest r;
+  r.controllers = {"vlp"};
+  r.horizons = {6, 12};
+  r.ilp_iterations = {2, 4};
+  r.out_dir = "DIR";
+  const std::vector<CompareRow> rows = CompareRows(s, r);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].name, "vlp-np6");
+  EXPECT_EQ(rows[1].name, "vlp-np12");
+  EXPECT_EQ(rows[1].horizon, 12);
+}
+
 CompareRow FakeRow(const std::string& controller, const std::string& disturbance, double bags, double cost,
                    double loss, int fallbacks) {
   CompareRow row;
@@ -96,7 +112,7 @@ TEST(Compare, RobustnessTableNormalisesByMpc) {
       FakeRow("tb-mpc", "V", 431.88, 150, 0.003, 2), FakeRow("mpc", "V", 431.88, 200, 0.0069, 0)};
   FillNormalisedColumns(s, &rows);
   EXPECT_EQ(ReferenceController(rows), "mpc");
-  EXPECT_NEAR(*rows[0].normalised_demand, 1.0, 1e-12);  // SPEC §10.3: 354 nominal bags
+  EXPECT_NEAR(*rows[0].normalised_demand, 1.0, 1e-12);  // ch4-robust: 354 nominal bags
   EXPECT_NEAR(*rows[2].normalised_demand, 1.22, 1e-12);
   EXPECT_NEAR(*rows[0].cost_normalised, 0.9, 1e-12);
   EXPECT_NEAR(*rows[1].cost_normalised, 1.0, 1e-12);
@@ -117,31 +133,5 @@ TEST(Compare, RobustnessTableNormalisesByMpc) {
   EXPECT_EQ(CompareRows(s, r).back().name, "mpc-np25-V");
 }
 
-// Fig. 4.65's figure from link-view runs (SOA here: fast): one panel per run, every unloading station's
-// inflow, the windows shaded; the script is kept next to the PNG.
-TEST(Compare, UnloadingFlowFigureHasOnePanelPerRun) {
-  const network::Scenario s = network::LoadScenario(test::ScenarioPath("ch4-robust"));
-  const std::string dir = test::FreshTempDir();
-  std::vector<FlowPanel> panels;
-  for (const std::string disturbance : {"nominal", "V"}) {
-    RunRequest run;
-    run.plant = "flow";
-    run.controller = "soa";
-    run.disturbance = disturbance;
-    run.plots = false;
-    run.out_dir = dir + "/soa-" + disturbance;
-    RunScenario(s, run, nullptr);
-    panels.push_back({run.out_dir, "SOA: " + disturbance});
-  }
-  MakeUnloadingFlowFigure(dir + "/flows.png", panels);
-  EXPECT_FALSE(test::ReadFile(dir + "/flows.png").empty());
-  const std::string script = test::ReadFile(dir + "/flows.gp");
-  EXPECT_NE(script.find("set multiplot layout 2,1"), std::string::npos) << script;
-  EXPECT_NE(script.find("SOA: V"), std::string::npos);
-  EXPECT_NE(script.find("rect from 300, graph 0 to 900"), std::string::npos) << script;  // US1's window
-  EXPECT_NE(script.find("rect from 450, graph 0.5 to 1050"), std::string::npos) << script;
-  EXPECT_THROW(MakeUnloadingFlowFigure(dir + "/none.png", {}), core::InputError);
-}
-
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::studies

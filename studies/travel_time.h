@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Travel-time validation against SUMO (SPEC §7.5, C17; docs/travel-time.md). A scenario is run on the SUMO
+/// Travel-time validation against SUMO (C17; docs/travel-time.md). A scenario is run on the SUMO
 /// plant under a stress demand that ramps the network up from empty to jammed; every cart's pass over every
 /// track (the run directory's traversals.csv, sumo_bridge/traversal.h) is compared with four predictions:
 ///  - free flow: s_l / v;
@@ -18,7 +18,7 @@
 
 #include "network/scenario.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::studies {
 
 inline constexpr char kTraversalsFile[] = "traversals.csv";
 inline constexpr char kTravelTimeFile[] = "travel_time.csv";
@@ -78,8 +78,8 @@ struct TrackPhysics {
 /// The physics of scenario track `track` (an index into scenario.tracks).
 TrackPhysics PhysicsOf(const network::Scenario& scenario, int track);
 
-/// k_l of (2.15) in steps: ⌈(s_l − x_l·l_DCV)/(v·Δt)⌉ after SPEC §3's snapping, at least 1 (also when the
-/// queue fills the track).
+/// k_l of (2.15) in steps: ⌈(s_l − x_l·l_DCV)/(v·Δt)⌉ after the step snapping of docs/scenario-format.md, at
+/// least 1 (also when the queue fills the track).
 int ThesisTravelSteps(const TrackPhysics& track, int queued_carts);
 /// The predicted traversal time in s of a cart entering `track` with `queued_carts` halting on it.
 double PredictTravelS(TravelTimeModel model, const TrackPhysics& track, int queued_carts);
@@ -178,4 +178,4 @@ struct TravelTimeResult {
 /// lacks, and core::RuntimeError when the run writes no traversals.csv or a file cannot be written.
 TravelTimeResult RunTravelTimeStudy(const network::Scenario& scenario, const TravelTimeRequest& request);
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::studies

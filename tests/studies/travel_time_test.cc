@@ -1,8 +1,8 @@
-// The travel-time study's pieces (co_sim/travel_time.h) on hand-made data: the thesis' k_l, the error
+// The travel-time study's pieces (studies/travel_time.h) on hand-made data: the thesis' k_l, the error
 // statistics, the occupancy bins, the analysis of a small traversals table, the stress ramp and reading
 // traversals.csv as the SUMO bridge writes it; one short SUMO run end to end (ch2, a 20 s ramp).
 
-#include "co_sim/travel_time.h"
+#include "studies/travel_time.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,7 @@
 #include "sumo_bridge/traversal.h"
 #include "tests/common/test_util.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::studies {
 namespace {
 
 using ::testing::HasSubstr;
@@ -329,4 +329,4 @@ TEST(TravelTimeStudy, Ch2ShortRampEndToEnd) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::studies
