@@ -27,7 +27,7 @@ endfunction()
 
 # One library target per layer (SPEC §2, docs/architecture.md). A layer folder without a CMakeLists.txt has no
 # code yet and is skipped.
-foreach(layer core network solvers model positive sumo_bridge mpc co_sim apps)
+foreach(layer core network solvers model positive sumo_bridge sumo_plant mpc co_sim apps)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -20,7 +20,6 @@
 #include "co_sim/assemble.h"
 #include "co_sim/engine.h"
 #include "co_sim/run.h"
-#include "co_sim/sumo_link_plant.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "core/steps.h"
@@ -30,6 +29,7 @@
 #include "network/scenario_loader.h"
 #include "sumo_bridge/sumo_session.h"
 #include "sumo_bridge/traversal.h"
+#include "sumo_plant/sumo_link_plant.h"
 
 namespace bagflow::bench {
 namespace {
@@ -101,7 +101,7 @@ CoSimRun Ch4CoSim(const network::Scenario& s, const std::string& dir) {
   request.plant = "sumo";
   request.controller = "static";
   co_sim::ControllerAssembly control = co_sim::AssembleLinkControllers(s, model, "static", request);
-  co_sim::SumoLinkPlant plant(model, co_sim::SumoPlantOptions{dir + "/sumo", request.seed});
+  sumo_plant::SumoLinkPlant plant(model, sumo_plant::SumoPlantOptions{dir + "/sumo", request.seed});
   ObserveTimer timed(plant);
   co_sim::EngineOptions options;
   options.seed = request.seed;

@@ -333,22 +333,6 @@ ControllerRecord ParseControllerRecord(const std::vector<std::string>& f, const 
 
 // ---- public: CSV -----------------------------------------------------------------------------------------
 
-std::string CsvNumber(double value) {
-  if (std::isnan(value)) return "";
-  return fmt::format("{:.10g}", value);  // fmt never consults the locale without an 'L' specifier
-}
-
-std::string CsvField(std::string_view field) {
-  if (field.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(field);
-  std::string quoted = "\"";
-  for (const char c : field) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  quoted += '"';
-  return quoted;
-}
-
 std::vector<std::vector<std::string>> ParseCsv(std::string_view text, const std::string& where) {
   std::vector<std::vector<std::string>> records;
   std::vector<std::string> record;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "co_sim/run_result.h"
+#include "core/csv.h"
 
 namespace bagflow::co_sim {
 
@@ -45,12 +46,9 @@ TimeSeries ParseTimeSeriesCsv(const std::string& text, const std::string& where)
 std::string ControllerCsv(const std::vector<ControllerRecord>& log);
 std::vector<ControllerRecord> ParseControllerCsv(const std::string& text, const std::string& where);
 
-/// A number as bagflow's CSV files write it: 10 significant digits, shortest form, "C" locale always
-/// (fmt "{:.10g}": 0.1 → "0.1", 1e-12 → "1e-12", 12 → "12"); NaN as "" (an empty field).
-std::string CsvNumber(double value);
-/// `field` as a CSV field (RFC 4180): verbatim, or in double quotes with inner quotes doubled when it holds a
-/// comma, a double quote, CR or LF.
-std::string CsvField(std::string_view field);
+/// A number and a field as bagflow's CSV files write them (core/csv.h).
+using core::CsvField;
+using core::CsvNumber;
 /// The records of an RFC 4180 text as fields. Quoted fields may hold commas, doubled quotes and line breaks;
 /// lines may end in LF or CRLF; a final line break is optional. Throws core::InputError naming `where` and
 /// the line on an unterminated quote or text after a closing quote.

@@ -11,8 +11,6 @@
 #include "co_sim/engine.h"
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
-#include "co_sim/sumo_link_plant.h"
-#include "co_sim/sumo_plant.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/steps.h"
@@ -24,6 +22,8 @@
 #include "model/vertical_model.h"
 #include "model/vertical_plant.h"
 #include "mpc/sumo_reroute.h"
+#include "sumo_plant/sumo_link_plant.h"
+#include "sumo_plant/sumo_node_plant.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -41,8 +41,9 @@ struct Assembly {
 
 constexpr const char* kSumoReroute = "sumo-reroute";
 
-SumoPlantOptions PlantOptions(const std::string& sumo_dir, const RunRequest& request, bool reroute) {
-  SumoPlantOptions o{sumo_dir, request.seed};
+sumo_plant::SumoPlantOptions PlantOptions(const std::string& sumo_dir, const RunRequest& request,
+                                          bool reroute) {
+  sumo_plant::SumoPlantOptions o{sumo_dir, request.seed};
   o.sumo_reroute = reroute;
   return o;
 }
@@ -54,7 +55,8 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<model::NodePlant>(*a->node_model);
   } else {
-    a->plant = std::make_unique<SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
+    a->plant =
+        std::make_unique<sumo_plant::SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
   }
   a->control = AssembleNodeControllers(s, *a->node_model, controller, request);
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->node_model);
@@ -66,7 +68,8 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<model::LinkPlant>(*a->link_model);
   } else {
-    a->plant = std::make_unique<SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
+    a->plant =
+        std::make_unique<sumo_plant::SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
   }
   a->control = AssembleLinkControllers(s, *a->link_model, controller, request);
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->link_model);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace bagflow::sumo_bridge {
@@ -24,20 +25,6 @@ LaneCount CountLane(const SumoFleet& fleet, const std::string& track) {
     if (c.speed_mps < fleet.options().halting_speed_mps) ++lane.halting;
   }
   return lane;
-}
-
-// As co_sim's CsvNumber (docs/outputs.md): 10 significant digits, shortest form, never the locale.
-std::string Number(double value) { return fmt::format("{:.10g}", value); }
-
-// Cart and track ids are free text in the scenario: quoted per RFC 4180 when needed.
-std::string Field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
 }
 
 }  // namespace
@@ -93,10 +80,11 @@ std::string TraversalsCsv(const std::vector<Traversal>& traversals) {
       "cart,track,entry_s,exit_s,travel_s,carts_on_track,halting_on_track,from_parking,to_parking,held\n";
   for (const Traversal& t : traversals) {
     const std::optional<double> travel = t.travel_s();
-    text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", Field(t.cart), Field(t.track), Number(t.entry_s),
-                        t.exit_s ? Number(*t.exit_s) : "", travel ? Number(*travel) : "",
-                        t.carts_on_track_at_entry, t.halting_on_track_at_entry, t.from_parking ? 1 : 0,
-                        t.to_parking ? 1 : 0, t.held ? 1 : 0);
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", core::CsvField(t.cart), core::CsvField(t.track),
+                        core::CsvNumber(t.entry_s), t.exit_s ? core::CsvNumber(*t.exit_s) : "",
+                        travel ? core::CsvNumber(*travel) : "", t.carts_on_track_at_entry,
+                        t.halting_on_track_at_entry, t.from_parking ? 1 : 0, t.to_parking ? 1 : 0,
+                        t.held ? 1 : 0);
   }
   return text;
 }

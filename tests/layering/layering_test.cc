@@ -23,7 +23,8 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"positive", {"positive", "solvers", "core"}},
     {"sumo_bridge", {"sumo_bridge", "network", "core"}},
     {"mpc", {"mpc", "model", "positive", "solvers", "network", "core"}},
-    {"co_sim", {"co_sim", "mpc", "model", "sumo_bridge", "network", "core"}},
+    {"sumo_plant", {"sumo_plant", "model", "sumo_bridge", "network", "core"}},
+    {"co_sim", {"co_sim", "mpc", "model", "sumo_plant", "network", "core"}},
 };
 
 struct Include {

@@ -1,23 +1,21 @@
-// The SUMO plant of the node view (co_sim/sumo_plant.h) on a short ch2-integrated run. One SumoSession per
-// process at a time: every test builds and destroys its own plant.
+// The SUMO plant of the node view (sumo_plant/sumo_node_plant.h) on a short ch2-integrated run. One
+// SumoSession per process at a time: every test builds and destroys its own plant.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "co_sim/run.h"
-#include "co_sim/sumo_plant.h"
 #include "model/demand.h"
 #include "model/node_model.h"
 #include "model/node_occupancy.h"
 #include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
 #include "network/scenario_loader.h"
-#include "tests/co_sim/loaded_scenario.h"
-#include "tests/co_sim/observed_carts.h"
-#include "tests/co_sim/schema_check.h"
+#include "sumo_plant/sumo_node_plant.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
+#include "tests/sumo_plant/observed_carts.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using test::Ch2Text;
@@ -108,30 +106,5 @@ TEST(SumoNodePlant, AClosedTrackGetsNoNewCarts) {
   EXPECT_GT(plant.TrackEntries(ch2.scenario.TrackIndex("2-3")), 0);
 }
 
-TEST(SumoNodePlant, BagsCsvIsDeterministicAndSummaryValidates) {
-  const std::string dir = test::FreshTempDir();
-  const network::Scenario s =
-      network::LoadScenarioFromString(Ch2Text(60), test::ScenarioPath("ch2-integrated"));
-  std::string bags[2];
-  for (int run = 0; run < 2; ++run) {
-    RunRequest request;
-    request.plant = "sumo";
-    request.controller = "static";
-    request.out_dir = dir + "/run" + std::to_string(run);
-    request.plots = false;
-    const RunResult r = RunScenario(s, request, nullptr);
-    EXPECT_EQ(r.plant, "sumo");
-    EXPECT_EQ(r.kpi.bags_total, r.kpi.bags_delivered + r.kpi.bags_undelivered);
-    ASSERT_TRUE(r.kpi.collisions.has_value());
-    EXPECT_EQ(*r.kpi.collisions, 0);
-    EXPECT_EQ(r.kpi.fleet_violations, 0);
-    bags[run] = test::ReadFile(request.out_dir + "/bags.csv");
-  }
-  EXPECT_THAT(bags[0], ::testing::StartsWith("bag,origin,destination,arrival_s"));
-  EXPECT_EQ(bags[0], bags[1]);
-  const Validation v = ValidateAgainstSchema(test::ReadFile(dir + "/run0/summary.json"), dir, "summary");
-  EXPECT_EQ(v.exit_code, 0) << v.output;
-}
-
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

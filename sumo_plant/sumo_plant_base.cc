@@ -1,5 +1,5 @@
-// What both SUMO plants share (co_sim/sumo_plant.h, SumoPlantBase): start, bags, handling servers, the
-// per-SUMO-step bookkeeping, the faults' flags, the SUMO KPIs and bags.csv.
+// What both SUMO plants share (sumo_plant/sumo_plant_base.h, SumoPlantBase): start, bags, handling servers,
+// the per-SUMO-step bookkeeping, the faults' flags, the SUMO KPIs and bags.csv.
 
 #include <algorithm>
 #include <chrono>
@@ -9,12 +9,12 @@
 
 #include <fmt/format.h>
 
-#include "co_sim/outputs.h"
-#include "co_sim/sumo_plant.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "sumo_plant/sumo_plant_base.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using sumo_bridge::CartPlace;
@@ -250,7 +250,7 @@ void SumoPlantBase::WriteOutputs(const std::string& dir) const {
 std::string BagsCsv(const SumoPlantBase& plant) {
   const network::Scenario& s = plant.scenario();
   const model::DemandIndex& demand = plant.demand();
-  auto opt = [](const std::optional<double>& v) { return v ? CsvNumber(*v) : std::string(); };
+  auto opt = [](const std::optional<double>& v) { return v ? core::CsvNumber(*v) : std::string(); };
   std::string out =
       "bag,origin,destination,arrival_s,cart,load_s,ebs_in_s,ebs_out_s,delivery_s,system_time_s\n";
   for (const BagRecord& b : plant.bags()) {
@@ -258,10 +258,10 @@ std::string BagsCsv(const SumoPlantBase& plant) {
     const std::optional<double> system =
         b.delivery_s ? std::optional<double>(*b.delivery_s - b.arrival_s) : std::nullopt;
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{}\n", b.label.empty() ? std::to_string(b.id) : CsvField(b.label),
-        CsvField(s.stations[p.origin_station].id), CsvField(s.stations[p.destination_station].id),
-        CsvNumber(b.arrival_s), CsvField(b.cart), opt(b.load_s), opt(b.ebs_in_s), opt(b.ebs_out_s),
-        opt(b.delivery_s), opt(system));
+        "{},{},{},{},{},{},{},{},{},{}\n", b.label.empty() ? std::to_string(b.id) : core::CsvField(b.label),
+        core::CsvField(s.stations[p.origin_station].id), core::CsvField(s.stations[p.destination_station].id),
+        core::CsvNumber(b.arrival_s), core::CsvField(b.cart), opt(b.load_s), opt(b.ebs_in_s),
+        opt(b.ebs_out_s), opt(b.delivery_s), opt(system));
   }
   return out;
 }
@@ -272,4 +272,4 @@ void WriteBagsCsv(const SumoPlantBase& plant, const std::string& path) {
   if (!file) throw core::RuntimeError(fmt::format("cannot write '{}'", path));
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

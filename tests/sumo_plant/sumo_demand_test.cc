@@ -1,4 +1,4 @@
-// Bag manifests and Poisson arrivals on the SUMO plant (co_sim/bag_release.h): whole ch2-integrated runs
+// Bag manifests and Poisson arrivals on the SUMO plant (sumo_plant/bag_release.h): whole ch2-integrated runs
 // through RunScenario, as `bagflow run` makes them. One SumoSession per process at a time.
 
 #include <gtest/gtest.h>
@@ -9,11 +9,15 @@
 
 #include "co_sim/run.h"
 #include "network/scenario_loader.h"
-#include "tests/co_sim/loaded_scenario.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
+
+using co_sim::RunRequest;
+using co_sim::RunResult;
+using co_sim::RunScenario;
 
 // ch2-integrated with its demand section replaced by `demand` (YAML lines), written into `dir`.
 network::Scenario Ch2WithDemand(const std::string& dir, const std::string& demand) {
@@ -71,4 +75,4 @@ TEST(SumoDemand, PoissonArrivalsFollowTheSeedAndEveryBagIsAccountedFor) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

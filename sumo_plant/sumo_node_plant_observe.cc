@@ -7,12 +7,12 @@
 
 #include <fmt/format.h>
 
-#include "co_sim/outputs.h"
-#include "co_sim/sumo_plant.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "model/node_occupancy.h"
+#include "sumo_plant/sumo_node_plant.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using model::NodeStateKind;
@@ -200,4 +200,4 @@ int SumoNodePlant::BagsStored() const {
                                         [](const Cart& c) { return c.bag >= 0 && c.phase == Phase::kEbs; }));
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

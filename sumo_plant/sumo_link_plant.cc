@@ -1,4 +1,4 @@
-#include "co_sim/sumo_link_plant.h"
+#include "sumo_plant/sumo_link_plant.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "core/log.h"
 #include "model/link_plant.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using model::LinkInputKind;
@@ -650,4 +650,4 @@ int SumoLinkPlant::BagsStored() const {
   }));
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

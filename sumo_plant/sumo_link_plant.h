@@ -16,10 +16,10 @@
 #include <limits>
 #include <vector>
 
-#include "co_sim/sumo_plant.h"
 #include "model/link_model.h"
+#include "sumo_plant/sumo_plant_base.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 
 class SumoLinkPlant : public SumoPlantBase {
  public:
@@ -110,4 +110,4 @@ class SumoLinkPlant : public SumoPlantBase {
   int cds_station_ = -1;
 };
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

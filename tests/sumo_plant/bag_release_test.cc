@@ -1,4 +1,4 @@
-// Single bags from rates, manifests and Poisson arrivals (co_sim/bag_release.h), without SUMO.
+// Single bags from rates, manifests and Poisson arrivals (sumo_plant/bag_release.h), without SUMO.
 
 #include <gtest/gtest.h>
 
@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "co_sim/bag_release.h"
 #include "model/demand.h"
 #include "model/node_model.h"
-#include "tests/co_sim/loaded_scenario.h"
+#include "sumo_plant/bag_release.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 struct Ch2 : test::LoadedScenario<model::NodeModel> {
@@ -138,4 +138,4 @@ TEST(BagRelease, InitialBagsWaitAtTimeZero) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

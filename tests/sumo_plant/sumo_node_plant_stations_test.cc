@@ -8,18 +8,18 @@
 
 #include <gtest/gtest.h>
 
-#include "co_sim/sumo_plant.h"
 #include "model/demand.h"
 #include "model/node_model.h"
 #include "model/node_occupancy.h"
 #include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
 #include "sumo_bridge/export.h"
-#include "tests/co_sim/loaded_scenario.h"
-#include "tests/co_sim/observed_carts.h"
+#include "sumo_plant/sumo_node_plant.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
+#include "tests/sumo_plant/observed_carts.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using test::Ch2Text;
@@ -105,4 +105,4 @@ TEST(SumoNodeStations, ObservedTracksStayWithinCapacity) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

@@ -49,4 +49,9 @@ inline std::string Ch2Text(int steps) {
   return ScenarioTextWith("ch2-integrated", "sim_steps: 150", "sim_steps: " + std::to_string(steps));
 }
 
+/// ch4-robust cut to `seconds`.
+inline std::string Ch4Text(int seconds) {
+  return ScenarioTextWith("ch4-robust", "duration_s: 1200", "duration_s: " + std::to_string(seconds));
+}
+
 }  // namespace bagflow::test

@@ -24,7 +24,7 @@
 #include "model/demand.h"
 #include "network/scenario.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 
 struct ReleasedBag {
   int pair = -1;           ///< DemandIndex position (origin, destination)
@@ -59,4 +59,4 @@ class BagRelease {
   std::size_t next_manifest_ = 0;   ///< first manifest bag not released yet
 };
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

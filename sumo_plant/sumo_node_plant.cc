@@ -1,4 +1,4 @@
-#include "co_sim/sumo_plant.h"
+#include "sumo_plant/sumo_node_plant.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "model/demand.h"
 #include "model/node_occupancy.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using model::NodeInputKind;
@@ -451,4 +451,4 @@ bool SumoNodePlant::Admits(int station) const {
   return station_load_.empty() || station_load_[station] + 1 <= scenario_.stations[station].capacity_carts;
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

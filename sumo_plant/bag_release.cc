@@ -1,9 +1,9 @@
-#include "co_sim/bag_release.h"
+#include "sumo_plant/bag_release.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 constexpr double kWhole = 1e-9;  // an integral this close below a whole number has passed it
@@ -83,4 +83,4 @@ std::vector<ReleasedBag> BagRelease::Step(int k, const Eigen::VectorXd& demand_b
   return all;
 }
 
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

@@ -1,6 +1,6 @@
-// Faults on the SUMO node plant: a capacity drop on a track is realised by admission (co_sim/sumo_plant.cc,
-// SumoNodePlant::RoomOn). Checked against the carts SUMO had on the track, rebuilt from traversals.csv.
-// One SumoSession per process at a time.
+// Faults on the SUMO node plant: a capacity drop on a track is realised by admission
+// (sumo_plant/sumo_node_plant.cc, SumoNodePlant::RoomOn). Checked against the carts SUMO had on the track,
+// rebuilt from traversals.csv. One SumoSession per process at a time.
 
 #include <gtest/gtest.h>
 
@@ -16,8 +16,12 @@
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
+
+using co_sim::RunRequest;
+using co_sim::RunResult;
+using co_sim::RunScenario;
 
 // The most carts on `track` at once, from the traversals (entries and exits; an exit before an entry at the
 // same time).
@@ -113,4 +117,4 @@ TEST(SumoFaults, LinkViewCapacityDropKeepsTheLinkWithinItsReducedCapacity) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant

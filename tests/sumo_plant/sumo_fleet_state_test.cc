@@ -9,18 +9,26 @@
 
 #include "co_sim/assemble.h"
 #include "co_sim/engine.h"
-#include "co_sim/sumo_link_plant.h"
-#include "co_sim/sumo_plant.h"
 #include "core/steps.h"
 #include "model/demand.h"
 #include "model/disturbance.h"
 #include "model/link_model.h"
 #include "model/node_model.h"
-#include "tests/co_sim/loaded_scenario.h"
+#include "sumo_plant/sumo_link_plant.h"
+#include "sumo_plant/sumo_node_plant.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
+
+using co_sim::AssembleLinkControllers;
+using co_sim::AssembleNodeControllers;
+using co_sim::ControllerAssembly;
+using co_sim::EngineOptions;
+using co_sim::EngineParts;
+using co_sim::RunRequest;
+using co_sim::RunResult;
 
 // Runs `controller` on `plant` in closed loop for the scenario's duration, as RunScenario assembles it.
 template <typename Model>
@@ -39,7 +47,7 @@ RunResult RunClosedLoop(const test::LoadedScenario<Model>& loaded, const Control
                           control.controller.get(),
                           control.fallback.get(),
                           control.cost.get()};
-  return RunEngine(parts, options);
+  return co_sim::RunEngine(parts, options);
 }
 
 SumoPlantOptions Verifying() {
@@ -85,4 +93,4 @@ TEST(NodePlantState, KeptStateIsSumosEveryStep) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant
