@@ -368,6 +368,10 @@ Plan MakePlan(const Scenario& scenario, const network::NetworkGraph& graph, cons
     for (const ExportedEdge& e : plan.edges) edge_ids.insert(e.id);
     plan.connections = LinkViewConnections(scenario, edge_ids);
   }
+  for (ExportedEdge& e : plan.edges) {
+    e.link = graph.LinkIndex(e.id);
+    BAGFLOW_ASSERT(e.link >= 0, "exported edge '{}' is no link of the network graph", e.id);
+  }
   plan.nodes = UsedNodes(plan.nodes, plan.edges);
   CheckUniqueIds(scenario, plan);
   std::sort(plan.connections.begin(), plan.connections.end());

@@ -67,6 +67,7 @@ struct ExportedEdge {
   double speed_mps = 0.0;
   int track = -1;    ///< index into Scenario::tracks, or -1 for spurs
   int station = -1;  ///< index into Scenario::stations for spurs, or -1
+  int link = -1;     ///< index into NetworkGraph::links(): the fleet's track index (sumo_bridge/fleet.h)
 };
 
 /// A permitted transition from one edge to the next (SUMO connection, lane 0 to lane 0).

@@ -28,7 +28,8 @@ GridlockReport GridlockDetector::Update(const SumoFleet& fleet) {
   }
   GridlockReport report;
   bool moving = false;
-  for (const CartState& c : fleet.carts()) {
+  for (int i = 0; i < fleet.size(); ++i) {
+    const CartState& c = fleet.cart(i);
     if (c.place != CartPlace::kOnTrack && c.place != CartPlace::kBetween) continue;
     ++report.stuck_carts;
     if (c.speed_mps >= options_.moving_speed_mps) {
@@ -43,8 +44,9 @@ GridlockReport GridlockDetector::Update(const SumoFleet& fleet) {
   }
   // Nothing moves: where do the carts stand.
   std::map<std::string, int> halting;  // sorted: ties go to the smallest id
-  for (const CartState& c : fleet.carts()) {
-    if (c.place == CartPlace::kOnTrack) ++halting[c.track];
+  for (int i = 0; i < fleet.size(); ++i) {
+    const CartState& c = fleet.cart(i);
+    if (c.place == CartPlace::kOnTrack) ++halting[fleet.TrackId(c.track)];
   }
   report.still_for_s = now_s - last_move_s_;
   for (const auto& [track, count] : halting) {

@@ -20,23 +20,28 @@ const StackMeasurement* Measurement::Stack(const std::string& station) const {
 
 FleetMeter::FleetMeter(const network::Scenario& scenario, const ExportResult& exported) {
   for (const ExportedEdge& e : exported.edges) {
-    track_index_[e.id] = static_cast<int>(tracks_.size());
+    if (e.link >= static_cast<int>(measured_.size())) measured_.resize(e.link + 1, -1);
+    measured_[e.link] = static_cast<int>(tracks_.size());
     tracks_.push_back(e.id);
   }
   for (const ExportedParkingArea& a : exported.parking_areas) {
-    stacks_.push_back({scenario.stations[a.station].id, a.capacity_carts});
+    stacks_.push_back({a.station, scenario.stations[a.station].id, a.capacity_carts});
   }
   entered_.assign(tracks_.size(), 0);
   entered_by_tag_.assign(tracks_.size(), {});
 }
 
+int FleetMeter::Measured(int track) const {
+  const int t = track >= 0 && track < static_cast<int>(measured_.size()) ? measured_[track] : -1;
+  BAGFLOW_ASSERT(t >= 0, "track {}, which the export does not have", track);
+  return t;
+}
+
 void FleetMeter::Record(const SumoFleet& fleet, const StepEvents& events) {
   for (const TrackEvent& e : events.entered) {
-    const auto it = track_index_.find(e.track);
-    BAGFLOW_ASSERT(it != track_index_.end(), "cart '{}' entered track '{}', which the export does not have",
-                   e.cart, e.track);
-    ++entered_[it->second];
-    ++entered_by_tag_[it->second][fleet.cart(e.cart).destination_tag];
+    const int t = Measured(e.track);
+    ++entered_[t];
+    ++entered_by_tag_[t][fleet.cart(e.cart).destination_tag];
   }
 }
 
@@ -47,15 +52,14 @@ Measurement FleetMeter::Peek(const SumoFleet& fleet) const {
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     m.tracks.push_back({tracks_[t], 0, 0, entered_[t], {}, {}, entered_by_tag_[t]});
   }
-  for (const auto& [station, capacity] : stacks_) m.stacks.push_back({station, 0, capacity, {}});
+  for (const Stack& s : stacks_) m.stacks.push_back({s.id, 0, s.capacity_carts, {}});
   const double halting_mps = fleet.options().halting_speed_mps;
-  for (const CartState& c : fleet.carts()) {
+  for (int i = 0; i < fleet.size(); ++i) {
+    const CartState& c = fleet.cart(i);
     if (c.place == CartPlace::kPending) ++m.pending;
     if (c.place == CartPlace::kBetween) ++m.between;
     if (c.place == CartPlace::kOnTrack) {
-      const auto it = track_index_.find(c.track);
-      BAGFLOW_ASSERT(it != track_index_.end(), "cart '{}' on unknown track '{}'", c.id, c.track);
-      TrackMeasurement& track = m.tracks[it->second];
+      TrackMeasurement& track = m.tracks[Measured(c.track)];
       ++track.carts;
       ++track.carts_by_tag[c.destination_tag];
       if (c.speed_mps < halting_mps) {
@@ -64,11 +68,12 @@ Measurement FleetMeter::Peek(const SumoFleet& fleet) const {
       }
     }
     if (c.place == CartPlace::kParked) {
-      const auto it = std::find_if(m.stacks.begin(), m.stacks.end(),
-                                   [&](const StackMeasurement& s) { return s.station == c.station; });
-      BAGFLOW_ASSERT(it != m.stacks.end(), "cart '{}' parked at unknown station '{}'", c.id, c.station);
-      ++it->parked;
-      ++it->parked_by_tag[c.destination_tag];
+      const auto it = std::find_if(stacks_.begin(), stacks_.end(),
+                                   [&](const Stack& s) { return s.station == c.station; });
+      BAGFLOW_ASSERT(it != stacks_.end(), "cart '{}' parked at unknown station {}", c.id, c.station);
+      StackMeasurement& stack = m.stacks[it - stacks_.begin()];
+      ++stack.parked;
+      ++stack.parked_by_tag[c.destination_tag];
     }
   }
   return m;

@@ -61,9 +61,15 @@ class FleetMeter {
   Measurement Peek(const SumoFleet& fleet) const;
 
  private:
-  std::vector<std::string> tracks_;
-  std::map<std::string, int> track_index_;
-  std::vector<std::pair<std::string, int>> stacks_;  ///< station, capacity
+  int Measured(int track) const;  ///< the index in tracks_ of a fleet track (asserted to be measured)
+  struct Stack {
+    int station = -1;
+    std::string id;
+    int capacity_carts = 0;
+  };
+  std::vector<std::string> tracks_;  ///< the measured tracks' ids, in the export's edge order
+  std::vector<int> measured_;        ///< per fleet track index: its index in tracks_, or -1
+  std::vector<Stack> stacks_;
   std::vector<int> entered_;
   std::vector<TagCounts> entered_by_tag_;
   double window_start_s_ = 0.0;

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/process.h"
+#include "sumo_bridge/libsumo_call.h"
 #include "sumo_bridge/sumo_files.h"
 #include "sumo_bridge/sumo_session.h"
 #include "sumo_bridge/xml.h"
@@ -23,6 +24,8 @@
 
 namespace bagflow::sumo_bridge {
 namespace {
+
+using internal::Must;
 
 constexpr char kName[] = "physics";
 constexpr double kSecondEdgeM = 60.0;    // room for the released carts to leave
@@ -161,16 +164,6 @@ std::string AdditionalXml(const Experiment& e) {
   return xml + "</additional>\n";
 }
 
-// libsumo calls of the measurement; any libsumo exception is a runtime failure here.
-template <typename F>
-auto Sumo(const char* what, F&& call) {
-  try {
-    return call();
-  } catch (const libsumo::TraCIException& e) {
-    throw core::RuntimeError(fmt::format("physics: SUMO {}: {}", what, e.what()));
-  }
-}
-
 // Per chain: each cart's loop entry time (SUMO interpolates it within the step) and speed, in cart order.
 struct Crossings {
   std::vector<std::map<int, std::pair<double, double>>> by_chain;  // cart index → (entry s, speed m/s)
@@ -184,7 +177,7 @@ void CheckQueueStanding(const Experiment& e) {
   for (const Chain& c : e.chains) {
     if (!c.queue) continue;
     const int halting =
-        Sumo("halting number", [&] { return libsumo::Lane::getLastStepHaltingNumber(c.id + "a_0"); });
+        Must("halting number", [&] { return libsumo::Lane::getLastStepHaltingNumber(c.id + "a_0"); });
     if (halting != c.carts) {
       throw core::RuntimeError(fmt::format(
           "physics: at the release (t = {} s) {} of the {} carts of chain '{}' stand in the queue; the "
@@ -213,11 +206,11 @@ Crossings Run(const Experiment& e, const std::string& config, const PhysicsOptio
     }
     for (std::size_t i = 0; i < e.chains.size(); ++i) {
       const auto data =
-          Sumo("loop data", [&] { return libsumo::InductionLoop::getVehicleData("loop_" + e.chains[i].id); });
+          Must("loop data", [&] { return libsumo::InductionLoop::getVehicleData("loop_" + e.chains[i].id); });
       for (const auto& d : data) {
         const int cart = CartIndex(d.id);
         if (x.by_chain[i].contains(cart)) continue;
-        const double speed = Sumo("speed", [&] { return libsumo::Vehicle::getSpeed(d.id); });
+        const double speed = Must("speed", [&] { return libsumo::Vehicle::getSpeed(d.id); });
         x.by_chain[i][cart] = {d.entryTime, speed};
         ++seen;
       }

@@ -17,9 +17,13 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "sumo_bridge/libsumo_call.h"
 
 namespace bagflow::sumo_bridge {
 namespace {
+
+using internal::Ask;
+using internal::Must;
 
 // libsumo holds one simulation per process: this is the guard for it.
 std::atomic<bool> g_session_open{false};
@@ -78,30 +82,6 @@ std::vector<std::string> CommandLine(const SumoSessionOptions& options) {
   return command;
 }
 
-// Runs a libsumo call whose failure is not recoverable: any libsumo exception becomes core::RuntimeError.
-template <typename F>
-auto Checked(const char* what, F&& call) {
-  try {
-    return call();
-  } catch (const libsumo::FatalTraCIError& e) {
-    throw core::RuntimeError(fmt::format("SUMO {}: fatal error: {}", what, e.what()));
-  } catch (const libsumo::TraCIException& e) {
-    throw core::RuntimeError(fmt::format("SUMO {}: {}", what, e.what()));
-  }
-}
-
-// Runs a libsumo query that may be refused: libsumo::TraCIException becomes a status value.
-template <typename T, typename F>
-SumoResult<T> Queried(const char* what, F&& call) {
-  try {
-    return {SumoStatus::kOk, call(), ""};
-  } catch (const libsumo::FatalTraCIError& e) {
-    throw core::RuntimeError(fmt::format("SUMO {}: fatal error: {}", what, e.what()));
-  } catch (const libsumo::TraCIException& e) {
-    return {SumoStatus::kRefused, T{}, e.what()};
-  }
-}
-
 bool IsInternal(const std::string& id) { return !id.empty() && id.front() == ':'; }
 
 }  // namespace
@@ -125,12 +105,9 @@ SumoSession SumoSession::Start(const SumoSessionOptions& options) {
   StderrCapture capture;
   std::string failure;
   try {
-    libsumo::Simulation::start(CommandLine(options));
-  } catch (const libsumo::FatalTraCIError& e) {
-    failure = fmt::format("fatal error: {}", e.what());
-  } catch (const libsumo::TraCIException& e) {
-    failure = e.what();
-  } catch (const std::exception& e) {
+    const SumoResult<> started = Ask("start", [&] { libsumo::Simulation::start(CommandLine(options)); });
+    if (!started.ok()) failure = started.message;
+  } catch (const std::exception& e) {  // a fatal error, or SUMO's own
     failure = e.what();
   }
   const std::string output = Trimmed(capture.Finish());
@@ -142,8 +119,8 @@ SumoSession SumoSession::Start(const SumoSessionOptions& options) {
   if (!output.empty()) std::cerr << output << '\n';  // SUMO's messages, passed on
   SumoSession session;
   session.open_ = true;
-  session.time_s_ = Checked("getTime", [] { return libsumo::Simulation::getTime(); });
-  session.step_length_s_ = Checked("getDeltaT", [] { return libsumo::Simulation::getDeltaT(); });
+  session.time_s_ = Must("getTime", [] { return libsumo::Simulation::getTime(); });
+  session.step_length_s_ = Must("getDeltaT", [] { return libsumo::Simulation::getDeltaT(); });
   return session;
 }
 
@@ -179,24 +156,26 @@ void SumoSession::StepTo(double time_s) {
 void SumoSession::Advance(double target_s) {
   RequireOpen("Step");
   const auto started = std::chrono::steady_clock::now();
+  const std::string what = fmt::format("step at t = {} s", time_s_);
+  SumoResult<> stepped;
   try {
-    libsumo::Simulation::step(target_s);  // 0: one step
-    step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  } catch (const libsumo::FatalTraCIError& e) {
-    Close();  // SUMO cannot continue
-    throw core::RuntimeError(fmt::format("SUMO step at t = {} s: fatal error: {}", time_s_, e.what()));
-  } catch (const libsumo::TraCIException& e) {
-    throw core::RuntimeError(fmt::format("SUMO step at t = {} s: {}", time_s_, e.what()));
+    stepped = Ask(what, [&] { libsumo::Simulation::step(target_s); });  // 0: one step
+  } catch (const core::RuntimeError&) {
+    Close();  // a fatal error: SUMO cannot continue
+    throw;
   }
-  time_s_ = Checked("getTime", [] { return libsumo::Simulation::getTime(); });
+  if (!stepped.ok()) throw core::RuntimeError(fmt::format("SUMO {}: {}", what, stepped.message));
+  step_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  time_s_ = Must("getTime", [] { return libsumo::Simulation::getTime(); });
 }
 
 void SumoSession::Close() {
   if (!open_) return;
   open_ = false;
   try {
-    libsumo::Simulation::close();
-  } catch (const std::exception& e) {
+    const SumoResult<> closed = Ask("close", [] { libsumo::Simulation::close(); });
+    if (!closed.ok()) core::Log(core::LogLevel::kWarning, "closing SUMO: {}", closed.message);
+  } catch (const std::exception& e) {  // a fatal error: the session is closed all the same
     core::Log(core::LogLevel::kWarning, "closing SUMO: {}", e.what());
   }
   g_session_open = false;
@@ -204,7 +183,7 @@ void SumoSession::Close() {
 
 std::vector<std::string> SumoSession::EdgeIds(bool include_internal) const {
   RequireOpen("EdgeIds");
-  std::vector<std::string> ids = Checked("Edge::getIDList", [] { return libsumo::Edge::getIDList(); });
+  std::vector<std::string> ids = Must("Edge::getIDList", [] { return libsumo::Edge::getIDList(); });
   if (!include_internal) std::erase_if(ids, IsInternal);
   std::sort(ids.begin(), ids.end());
   return ids;
@@ -212,7 +191,7 @@ std::vector<std::string> SumoSession::EdgeIds(bool include_internal) const {
 
 std::vector<SumoConnection> SumoSession::Connections() const {
   RequireOpen("Connections");
-  return Checked("lane links", [] {
+  return Must("lane links", [] {
     std::set<SumoConnection> connections;
     for (const std::string& lane : libsumo::Lane::getIDList()) {
       if (IsInternal(lane)) continue;
@@ -228,12 +207,12 @@ std::vector<SumoConnection> SumoSession::Connections() const {
 
 int SumoSession::VehicleCount() const {
   RequireOpen("VehicleCount");
-  return Checked("Vehicle::getIDCount", [] { return libsumo::Vehicle::getIDCount(); });
+  return Must("Vehicle::getIDCount", [] { return libsumo::Vehicle::getIDCount(); });
 }
 
 SumoResult<double> SumoSession::EdgeLength(const std::string& edge_id) const {
   RequireOpen("EdgeLength");
-  return Queried<double>("edge length", [&] {
+  return Ask("edge length", [&] {
     libsumo::Edge::getLaneNumber(edge_id);  // refuses an unknown edge by its own id
     return libsumo::Lane::getLength(edge_id + "_0");
   });
@@ -242,14 +221,14 @@ SumoResult<double> SumoSession::EdgeLength(const std::string& edge_id) const {
 std::vector<std::string> SumoSession::ParkingAreaIds() const {
   RequireOpen("ParkingAreaIds");
   std::vector<std::string> ids =
-      Checked("ParkingArea::getIDList", [] { return libsumo::ParkingArea::getIDList(); });
+      Must("ParkingArea::getIDList", [] { return libsumo::ParkingArea::getIDList(); });
   std::sort(ids.begin(), ids.end());
   return ids;
 }
 
 SumoResult<int> SumoSession::ParkingAreaCapacity(const std::string& parking_area_id) const {
   RequireOpen("ParkingAreaCapacity");
-  return Queried<int>("parking area capacity", [&] {
+  return Ask("parking area capacity", [&] {
     return std::stoi(libsumo::Simulation::getParameter(parking_area_id, "parkingArea.capacity"));
   });
 }

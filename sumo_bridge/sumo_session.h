@@ -2,14 +2,16 @@
 /// \file
 /// An RAII session around libsumo, SUMO's in-process simulation. libsumo is a process-wide singleton (one
 /// simulation per process, not thread-safe), so at most one SumoSession is open at a time; a second Start
-/// throws. libsumo's exceptions stop here: a refused query (libsumo::TraCIException, recoverable) becomes a
-/// SumoStatus value, a failed start or step, or a fatal error (libsumo::FatalTraCIError), a
-/// core::RuntimeError. No libsumo type appears in this header.
+/// throws. libsumo's exceptions stop in sumo_bridge (libsumo_call.h): a refused query becomes a SumoStatus
+/// value (sumo_result.h); a failed start or step, or a fatal error, a core::RuntimeError. No libsumo type
+/// appears in this header.
 
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "sumo_bridge/sumo_result.h"
 
 namespace bagflow::sumo_bridge {
 
@@ -23,21 +25,6 @@ struct SumoSessionOptions {
 
   /// "" when valid, else the first rule broken.
   std::string Validate() const;
-};
-
-/// Did a recoverable libsumo call work.
-enum class SumoStatus {
-  kOk,
-  kRefused,  ///< libsumo refused the call (libsumo::TraCIException): an unknown id, an impossible command
-};
-
-/// A query's answer, or why there is none.
-template <typename T>
-struct SumoResult {
-  SumoStatus status = SumoStatus::kOk;
-  T value{};
-  std::string message;  ///< libsumo's message when refused
-  bool ok() const { return status == SumoStatus::kOk; }
 };
 
 /// A connection between two normal (non-internal) edges, as SUMO has loaded it.

@@ -17,9 +17,10 @@ struct LaneCount {
   int halting = 0;
 };
 
-LaneCount CountLane(const SumoFleet& fleet, const std::string& track) {
+LaneCount CountLane(const SumoFleet& fleet, int track) {
   LaneCount lane;
-  for (const CartState& c : fleet.carts()) {
+  for (int i = 0; i < fleet.size(); ++i) {
+    const CartState& c = fleet.cart(i);
     if (c.place != CartPlace::kOnTrack || c.track != track) continue;
     ++lane.carts;
     if (c.speed_mps < fleet.options().halting_speed_mps) ++lane.halting;
@@ -33,25 +34,26 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
   if (static_cast<int>(open_.size()) < fleet.size()) open_.resize(fleet.size(), -1);
   // Exits first: a cart seen on a new track this step left its previous one in the same step.
   for (const TrackEvent& e : events.left) {
-    const int cart = e.index;
+    const int cart = e.cart;
     if (cart < 0 || open_[cart] < 0) continue;  // entered before the recorder started
     Traversal& t = traversals_[open_[cart]];
-    BAGFLOW_ASSERT(t.track == e.track, "cart '{}' left track '{}' but was recorded on '{}'", e.cart, e.track,
-                   t.track);
+    BAGFLOW_ASSERT(t.track == fleet.TrackId(e.track), "cart '{}' left track '{}' but was recorded on '{}'",
+                   t.cart, fleet.TrackId(e.track), t.track);
     t.exit_s = e.time_s;
     t.to_parking = e.parking;
     open_[cart] = -1;
   }
   for (const TrackEvent& e : events.entered) {
-    const int cart = e.index;
-    BAGFLOW_ASSERT(cart >= 0, "entry of unknown cart '{}' on track '{}'", e.cart, e.track);
-    BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", e.cart, e.track,
-                   traversals_[open_[cart]].track);
-    const CartState& self = fleet.carts()[cart];
+    const int cart = e.cart;
+    BAGFLOW_ASSERT(cart >= 0 && cart < fleet.size(), "entry of unknown cart {} on track '{}'", cart,
+                   fleet.TrackId(e.track));
+    const CartState& self = fleet.cart(cart);
+    BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", self.id,
+                   fleet.TrackId(e.track), traversals_[open_[cart]].track);
     const LaneCount lane = CountLane(fleet, e.track);
     Traversal t;
-    t.cart = e.cart;
-    t.track = e.track;
+    t.cart = self.id;
+    t.track = fleet.TrackId(e.track);
     t.entry_s = e.time_s;
     t.from_parking = e.parking;
     if (lane.carts > 0) {
@@ -65,8 +67,8 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
     traversals_.push_back(std::move(t));
   }
   for (const TrackEvent& e : events.held) {
-    const int cart = e.index;
-    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == e.track)
+    const int cart = e.cart;
+    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == fleet.TrackId(e.track))
       traversals_[open_[cart]].held = true;
   }
 }

@@ -40,7 +40,7 @@ SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptio
   }
   carts_.resize(fleet_->size());
   for (int c = 0; c < fleet_->size(); ++c) {
-    carts_[c].station = scenario_.StationIndex(fleet_->carts()[c].station);
+    carts_[c].station = fleet_->cart(c).station;
     carts_[c].link = carts_[c].station >= 0 ? parking_link_[carts_[c].station] : -1;
   }
   const int num_inputs = model.num_inputs();
@@ -167,8 +167,8 @@ int SumoLinkPlant::RealiseGated(int input, int count) {
 void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::PlantStep* step) {
   const double now = Now();
   for (const sumo_bridge::ParkingEvent& e : events.parked) {
-    const int c = e.index;
-    const int st = scenario_.StationIndex(e.station);
+    const int c = e.cart;
+    const int st = e.station;
     if (c < 0 || st < 0) continue;
     Cart& cart = carts_[c];
     cart.phase = Phase::kParked;  // in the station's queue: x_s, x_CDS, x_{EBS,d} or x_{d,d}
@@ -181,7 +181,7 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
   }
   const auto& inputs = model_.inputs();
   for (const sumo_bridge::TrackEvent& e : events.entered) {
-    const int c = e.index;
+    const int c = e.cart;
     if (c < 0) continue;
     Cart& cart = carts_[c];
     CountEntry(e, cart.bag >= 0, step);
@@ -196,8 +196,9 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
         input = i;
     }
     if (input < 0) {
-      core::Log(core::LogLevel::kDebug, "SUMO plant: {} entered '{}' from '{}' without a model input", e.cart,
-                e.track, cart.link >= 0 ? graph_.links()[cart.link].id : "?");
+      core::Log(core::LogLevel::kDebug, "SUMO plant: {} entered '{}' from '{}' without a model input",
+                fleet_->cart(c).id, graph_.links()[e.track].id,
+                cart.link >= 0 ? graph_.links()[cart.link].id : "?");
     }
     cart.link = link;
     cart.entry_input = input;
@@ -221,7 +222,7 @@ void SumoLinkPlant::FinishHandling(model::PlantStep* step) {
         Deliver(cart.bag, demand_.pairs()[bags_[cart.bag].demand_pair].destination, step);
         cart.bag = -1;
       }
-      fleet_->SetDestinationTag(fleet_->carts()[c].id, "");
+      fleet_->SetDestinationTag(c, "");
       cart.phase = Phase::kOutHandling;
     }
     if (cart.phase == Phase::kOutHandling && departing[cart.station] < Servers(cart.station))
@@ -259,8 +260,7 @@ std::vector<int> SumoLinkPlant::DepartingByStation() {
   for (int c : departing_) {
     const int station = carts_[c].station;
     if (station < 0) continue;
-    if (fleet_->carts()[c].place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station])
-      ++n[station];
+    if (fleet_->cart(c).place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station]) ++n[station];
   }
   return n;
 }
@@ -270,12 +270,12 @@ std::vector<int> SumoLinkPlant::DepartingByStation() {
 // False: retry later.
 bool SumoLinkPlant::Depart(int c) {
   Cart& cart = carts_[c];
-  const std::string& id = fleet_->carts()[c].id;
+  const std::string& id = fleet_->cart(c).id;
   const auto& links = graph_.links();
   const model::LinkInput& in = model_.inputs()[cart.entry_input >= 0 ? cart.entry_input : 0];
   BAGFLOW_ASSERT(cart.entry_input >= 0, "cart {} leaves station {} without an input", id, cart.station);
   if (cart.station == ebs_station_) {
-    const sumo_bridge::CommandResult r = fleet_->Resume(id);
+    const sumo_bridge::CommandResult r = fleet_->Resume(c);
     if (r.status == CommandStatus::kRefused) {
       ++command_refusals_;
       return false;
@@ -288,12 +288,11 @@ bool SumoLinkPlant::Depart(int c) {
       return true;
     }  // rejected (no route beyond the EBS): dispatch it instead
   }
-  std::string park_at;
-  if (in.kind == LinkInputKind::kDispatch) park_at = scenario_.stations[links[in.to_link].station].id;
-  if (in.kind == LinkInputKind::kUnload) park_at = scenario_.stations[cds_station_].id;
-  if (in.kind == LinkInputKind::kRoute)
-    park_at = scenario_.stations[graph_.destinations()[in.destination].station].id;
-  const sumo_bridge::CommandResult r = fleet_->Dispatch(id, {links[in.to_link].id}, park_at);
+  int park_at = -1;
+  if (in.kind == LinkInputKind::kDispatch) park_at = links[in.to_link].station;
+  if (in.kind == LinkInputKind::kUnload) park_at = cds_station_;
+  if (in.kind == LinkInputKind::kRoute) park_at = graph_.destinations()[in.destination].station;
+  const sumo_bridge::CommandResult r = fleet_->Dispatch(c, {in.to_link}, park_at);
   if (!r.ok()) {
     if (r.status == CommandStatus::kRefused) ++command_refusals_;
     core::Log(core::LogLevel::kDebug, "SUMO plant: dispatch retried: {}", r.message);
@@ -305,7 +304,7 @@ bool SumoLinkPlant::Depart(int c) {
     } else {
       bags_[cart.bag].load_s = Now();
     }
-    fleet_->SetDestinationTag(id, graph_.destinations()[cart.dest].id);
+    fleet_->SetDestinationTag(c, graph_.destinations()[cart.dest].id);
     cart.ebs_check_link = in.to_link;  // once on a track (SUMO parks only carts on a lane)
   }
   cart.decided_link = cart.next_link = -1;
@@ -325,7 +324,7 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
   // not taken by one behind it.
   std::vector<int> order;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
     if (carts_[c].held && TrackLink(c) >= 0)
       held_front_[TrackLink(c)] = std::max(held_front_[TrackLink(c)], cs.position_m);
@@ -334,13 +333,13 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
   }
   // By position, front first; ties by cart index (a stable sort, without its buffer).
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    const double pa = fleet_->carts()[a].position_m, pb = fleet_->carts()[b].position_m;
+    const double pa = fleet_->cart(a).position_m, pb = fleet_->cart(b).position_m;
     return pa > pb || (pa == pb && a < b);
   });
   for (int c : order) {
     Cart& cart = carts_[c];
     if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
     const int link = TrackLink(c);
     if (link < 0) continue;
@@ -372,7 +371,7 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
       // Waits at the link's end (a hold; refused when it is too close to stop: then it drives on, counted).
       const auto wait_here = [&] {
         if (!cart.held && !behind) {
-          const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
+          const sumo_bridge::CommandResult hold = fleet_->Hold(c);
           if (hold.status == CommandStatus::kRefused) ++command_refusals_;
           if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
           step->blocked_carts += 1.0;
@@ -400,7 +399,7 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
       cart.next_applied = cart.next_link < 0;
     }
     if (cart.next_applied || link != cart.decided_link) continue;
-    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(cs.id, graph_.links()[cart.next_link].id);
+    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(c, cart.next_link);
     if (r.status == CommandStatus::kRefused) continue;  // retried next SUMO step
     cart.next_applied = true;
     if (!r.ok()) {
@@ -532,8 +531,7 @@ void SumoLinkPlant::ParkAtEbsWhenPassing(int c, int next_link) {
   const int ebs_link = parking_link_[ebs_station_];
   const std::vector<int> route = graph_.ShortestRoute(next_link, cart.dest);
   if (next_link != ebs_link && std::find(route.begin(), route.end(), ebs_link) == route.end()) return;
-  const sumo_bridge::CommandResult park =
-      fleet_->Park(fleet_->carts()[c].id, scenario_.stations[ebs_station_].id);
+  const sumo_bridge::CommandResult park = fleet_->Park(c, ebs_station_);
   if (park.ok()) return;
   if (park.status == CommandStatus::kRefused) ++command_refusals_;
   core::Log(core::LogLevel::kWarning, "SUMO plant: {}", park.message);
@@ -548,7 +546,7 @@ int SumoLinkPlant::CartsOnLink(int link) const {
 // braking distance (and 1 m) of the end: where it gets its next link (RouteDecisions).
 bool SumoLinkPlant::NearLinkEnd(int c) const {
   const Cart& cart = carts_[c];
-  const sumo_bridge::CartState& cs = fleet_->carts()[c];
+  const sumo_bridge::CartState& cs = fleet_->cart(c);
   const int link = cart.link;
   if (cart.phase != Phase::kMoving || cs.place != CartPlace::kOnTrack || link < 0 || TrackLink(c) != link ||
       routes_from_[link][cart.dest + 1].empty())

@@ -31,8 +31,7 @@ SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptio
   const int num_stations = static_cast<int>(scenario_.stations.size());
   const int num_dest = static_cast<int>(graph_.destinations().size());
   carts_.resize(fleet_->size());
-  for (int c = 0; c < fleet_->size(); ++c)
-    carts_[c].station = scenario_.StationIndex(fleet_->carts()[c].station);
+  for (int c = 0; c < fleet_->size(); ++c) carts_[c].station = fleet_->cart(c).station;
   // The spawned stacks: SUMO gives each arriving cart the first free lot of its parking area, and the fleet
   // spawns a station's carts in index order, so the k-th cart of a stack stands in lot k.
   std::vector<int> rank(scenario_.stations.size(), 0);
@@ -72,7 +71,7 @@ void SumoNodePlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
   const sumo_bridge::StepEvents events = StepFleet(moved);
   HandleEvents(events, step);
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     if (cs.place == CartPlace::kOnTrack) carts_[c].last_pos_m = cs.position_m;
   }
   RefreshStationLoad();
@@ -190,7 +189,7 @@ void SumoNodePlant::FinishHandling(model::PlantStep* step) {
     if (cart.ready_s > now + kEps || (cart.station >= 0 && outage_[cart.station])) continue;
     if (cart.phase != Phase::kInHandling) continue;
     const StationKind kind = scenario_.stations[cart.station].kind;
-    const std::string& id = fleet_->carts()[c].id;
+    const std::string& id = fleet_->cart(c).id;
     if (kind == StationKind::kStorage) {
       cart.phase = Phase::kEbs;
       if (cart.bag >= 0) bags_[cart.bag].ebs_in_s = now;
@@ -207,7 +206,7 @@ void SumoNodePlant::FinishHandling(model::PlantStep* step) {
     }
     cart.phase = Phase::kStack;
     if (cart.bag < 0) cart.dest = -1;
-    fleet_->SetDestinationTag(id, "");
+    fleet_->SetDestinationTag(c, "");
   }
 }
 
@@ -219,9 +218,9 @@ int SumoNodePlant::Servers(int station) const { return std::max(1, scenario_.sta
 int SumoNodePlant::DepartingFrom(int station) const {
   int n = 0;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     if (carts_[c].phase != Phase::kDeparting || carts_[c].station != station) continue;
-    const int link = graph_.LinkIndex(cs.track);
+    const int link = cs.track;
     if (cs.place != CartPlace::kOnTrack || link == in_link_[station] || link == out_link_[station]) ++n;
   }
   return n;
@@ -231,10 +230,9 @@ int SumoNodePlant::DepartingFrom(int station) const {
 // successor of its out-link chosen as for any diverge, parking at its destination. False: retry later.
 bool SumoNodePlant::Depart(int c, model::PlantStep* step) {
   Cart& cart = carts_[c];
-  const std::string& id = fleet_->carts()[c].id;
   const network::Destination& dest = graph_.destinations()[cart.dest];
   if (cart.from_ebs) {
-    const sumo_bridge::CommandResult r = fleet_->Resume(id);
+    const sumo_bridge::CommandResult r = fleet_->Resume(c);
     if (r.ok()) {
       if (cart.bag >= 0) bags_[cart.bag].ebs_out_s = Now();
       cart.decided_link = -1;
@@ -252,8 +250,7 @@ bool SumoNodePlant::Depart(int c, model::PlantStep* step) {
   bool full = false;
   const int next = pair >= 0 ? ChooseSuccessor(pair, out, step, &full) : -1;
   if (next < 0) return false;  // every successor closed or full: wait
-  const sumo_bridge::CommandResult r =
-      fleet_->Dispatch(id, {graph_.links()[next].id}, scenario_.stations[dest.station].id);
+  const sumo_bridge::CommandResult r = fleet_->Dispatch(c, {next}, dest.station);
   if (!r.ok()) {
     if (r.status == CommandStatus::kRefused) ++command_refusals_;
     core::Log(core::LogLevel::kDebug, "SUMO plant: dispatch retried: {}", r.message);
@@ -264,14 +261,14 @@ bool SumoNodePlant::Depart(int c, model::PlantStep* step) {
   cart.decided_link = out;
   cart.next_link = next;
   cart.next_applied = true;
-  fleet_->SetDestinationTag(id, dest.id);
+  fleet_->SetDestinationTag(c, dest.id);
   return true;
 }
 
 void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, model::PlantStep* step) {
   for (const sumo_bridge::ParkingEvent& e : events.parked) {
-    const int c = fleet_->CartIndex(e.cart);
-    const int st = scenario_.StationIndex(e.station);
+    const int c = e.cart;
+    const int st = e.station;
     if (c < 0 || st < 0) continue;
     carts_[c].lot_m = carts_[c].last_pos_m;  // it stopped at its lot, then left the lane
     carts_[c].to_ebs = false;
@@ -281,11 +278,11 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
     StartHandling(c, st, /*out=*/false);
   }
   for (const sumo_bridge::TrackEvent& e : events.entered) {
-    const int c = fleet_->CartIndex(e.cart);
+    const int c = e.cart;
     CountEntry(e, c >= 0 && carts_[c].bag >= 0, step);
     if (c >= 0) {
       carts_[c].prev_link = e.parking ? -1 : carts_[c].link;
-      carts_[c].link = graph_.LinkIndex(e.track);
+      carts_[c].link = e.track;
     }
   }
 }
@@ -299,9 +296,9 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     Cart& cart = carts_[c];
     if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
-    const int link = graph_.LinkIndex(cs.track);
+    const int link = cs.track;
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != in_link_[cart.station]) cart.phase = Phase::kMoving;
     if (sumo_reroute_) continue;  // SUMO routes the carts
@@ -330,7 +327,7 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
         if (!cart.held) {
           // Refused when the cart is too close to the link's end to stop there (a link shorter than the
           // braking distance): it drives on, and the refusal is counted (route_changes_refused).
-          const sumo_bridge::CommandResult hold = fleet_->Hold(cs.id);
+          const sumo_bridge::CommandResult hold = fleet_->Hold(c);
           if (hold.status == CommandStatus::kRefused) ++command_refusals_;
           if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
         }
@@ -347,7 +344,7 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
       cart.diverted = full;
     }
     if (cart.next_applied) continue;
-    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(cs.id, graph_.links()[cart.next_link].id);
+    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(c, cart.next_link);
     if (r.status == CommandStatus::kRefused) continue;  // retried next SUMO step
     cart.next_applied = true;
     if (!r.ok()) {
@@ -358,7 +355,7 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
     const bool passes_station =
         next.kind == LinkKind::kStationIn && next.station != graph_.destinations()[cart.dest].station;
     if (!passes_station) continue;
-    const sumo_bridge::CommandResult park = fleet_->Park(cs.id, scenario_.stations[next.station].id);
+    const sumo_bridge::CommandResult park = fleet_->Park(c, next.station);
     cart.to_ebs = park.ok();
     if (!park.ok()) {
       if (park.status == CommandStatus::kRefused) ++command_refusals_;
@@ -431,8 +428,8 @@ void SumoNodePlant::RefreshStationLoad() {
     const network::Link& next = graph_.links()[cart.next_link];
     const bool station = next.kind == LinkKind::kStationIn;
     if (!station && capacity_factor_[cart.next_link] >= 1.0) continue;
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
-    if (cs.place == CartPlace::kOnTrack && graph_.LinkIndex(cs.track) == cart.next_link) continue;
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    if (cs.place == CartPlace::kOnTrack && cs.track == cart.next_link) continue;
     ++(station ? station_load_[next.station] : track_load_[cart.next_link]);
   }
 }

@@ -68,8 +68,8 @@ model::Observation SumoNodePlant::Observe() const {
           ++unmapped_;
           continue;
         }
-        const sumo_bridge::CartState& cs = fleet_->carts()[c];
-        const int link = cs.place == CartPlace::kOnTrack ? graph_.LinkIndex(cs.track) : -1;
+        const sumo_bridge::CartState& cs = fleet_->cart(c);
+        const int link = cs.place == CartPlace::kOnTrack ? cs.track : -1;
         if (cart.phase == Phase::kMoving && link >= 0 && cart.link == link && cart.prev_link >= 0 &&
             graph_.links()[link].kind == LinkKind::kTrack &&
             graph_.links()[cart.prev_link].kind == LinkKind::kTrack &&
@@ -97,16 +97,16 @@ model::Observation SumoNodePlant::Observe() const {
 // takes a mapping back.
 bool SumoNodePlant::MapMovingCart(int c, model::Observation* o, bool straddling, double sign) const {
   const Cart& cart = carts_[c];
-  const sumo_bridge::CartState& cs = fleet_->carts()[c];
+  const sumo_bridge::CartState& cs = fleet_->cart(c);
   const int max_slot = model_.max_delay_steps();
-  int link = cs.track.empty() ? -1 : graph_.LinkIndex(cs.track);
+  int link = cs.track;
   if (cart.phase == Phase::kDeparting && (cs.place != CartPlace::kOnTrack || link == in_link_[cart.station]))
     link = out_link_[cart.station];
   if (straddling) link = cart.prev_link;
   const int pair = link >= 0 ? model_.PairIndex(link, cart.dest) : -1;
   if (pair < 0) return false;
   const model::LinkDest& ld = model_.link_dests()[pair];
-  const bool on_lane = !straddling && cs.place == CartPlace::kOnTrack && link == graph_.LinkIndex(cs.track);
+  const bool on_lane = !straddling && cs.place == CartPlace::kOnTrack && link == cs.track;
   if ((on_lane || straddling) && ld.queue_state >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
     o->state[ld.queue_state] += sign;
     return true;
@@ -126,11 +126,10 @@ bool SumoNodePlant::MapMovingCart(int c, model::Observation* o, bool straddling,
 void SumoNodePlant::MapStraddlingCarts(const std::vector<int>& candidates, model::Observation* o) const {
   if (candidates.empty()) return;
   std::vector<int> order = candidates;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return fleet_->carts()[a].position_m < fleet_->carts()[b].position_m;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return fleet_->cart(a).position_m < fleet_->cart(b).position_m; });
   for (int c : order) {
-    const int link = graph_.LinkIndex(fleet_->carts()[c].track);
+    const int link = fleet_->cart(c).track;
     const model::NodeOccupancy occupancy(model_, o->state, o->in_transit);
     if (occupancy.Carts(link) <= graph_.links()[link].capacity_carts + 1e-9) continue;
     MapMovingCart(c, o, /*straddling=*/false, -1.0);
@@ -167,9 +166,10 @@ model::PlantSnapshot SumoNodePlant::Snapshot() const {
     if (cart.phase == Phase::kEbs) ebs[cart.station] += 1.0;
   }
   std::vector<double> on_track(scenario_.tracks.size(), 0.0);
-  for (const sumo_bridge::CartState& cs : fleet_->carts()) {
+  for (int c = 0; c < fleet_->size(); ++c) {
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
-    if (const int t = scenario_.TrackIndex(cs.track); t >= 0) on_track[t] += 1.0;
+    if (const int t = graph_.links()[cs.track].track; t >= 0) on_track[t] += 1.0;
   }
   model::PlantSnapshot snap;
   for (int o : scenario_.StationsOfKind(StationKind::kLoading)) snap.values.push_back(bags[o]);

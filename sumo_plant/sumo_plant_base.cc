@@ -146,7 +146,7 @@ int SumoPlantBase::TakeBag(int pair, int cart) {
   if (pair < 0 || waiting_[pair].empty()) return -1;
   const int bag = waiting_[pair].front();
   waiting_[pair].erase(waiting_[pair].begin());
-  bags_[bag].cart = fleet_->carts()[cart].id;
+  bags_[bag].cart = fleet_->cart(cart).id;
   return bag;
 }
 
@@ -161,18 +161,16 @@ double SumoPlantBase::ReserveServer(int station, bool out) {
 
 sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
   sumo_bridge::StepEvents events = fleet_->Step();
-  track_link_.resize(fleet_->size(), -1);
-  for (const sumo_bridge::TrackEvent& e : events.entered) track_link_[e.index] = graph_.LinkIndex(e.track);
-  for (const sumo_bridge::ParkingEvent& e : events.parked) track_link_[e.index] = -1;
   traversals_.Update(events, *fleet_);
   gridlock_ = detector_.Update(*fleet_);
   for (int c = 0; c < fleet_->size(); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->carts()[c];
+    const sumo_bridge::CartState& cs = fleet_->cart(c);
     const bool on_network = cs.place == CartPlace::kOnTrack || cs.place == CartPlace::kBetween;
     if (on_network && cs.speed_mps >= 0.1) (*moved)[c] = true;
   }
-  for (const std::string& lost : events.lost_carts)
-    core::Log(core::LogLevel::kWarning, "SUMO plant: cart '{}' lost at t = {} s", lost, Now());
+  for (const int lost : events.lost_carts)
+    core::Log(core::LogLevel::kWarning, "SUMO plant: cart '{}' lost at t = {} s", fleet_->cart(lost).id,
+              Now());
   return events;
 }
 
@@ -186,7 +184,7 @@ void SumoPlantBase::FleetTotals(model::PlantSnapshot* snap) const {
 }
 
 void SumoPlantBase::CountEntry(const sumo_bridge::TrackEvent& e, bool loaded, model::PlantStep* step) {
-  const int track = scenario_.TrackIndex(e.track);
+  const int track = graph_.links()[e.track].track;
   if (track < 0 || e.parking) return;
   ++track_entries_[track];
   (loaded ? step->cart_m_loaded : step->cart_m_empty) += scenario_.tracks[track].length_m;

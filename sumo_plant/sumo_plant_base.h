@@ -118,8 +118,7 @@ class SumoPlantBase : public model::Plant {
   /// One SUMO step: the fleet, the traversal records, the gridlock detector; marks the carts that moved.
   sumo_bridge::StepEvents StepFleet(std::vector<bool>* moved);
   /// The graph link of the track cart `c` is on (or, between tracks, came from); -1 when parked or pending.
-  /// Kept from the fleet's events: LinkIndex(fleet carts()[c].track) without the look-up.
-  int TrackLink(int c) const { return track_link_[c]; }
+  int TrackLink(int c) const { return fleet_->cart(c).track; }
   /// The view's decisions at the start of a model step (dispatches, gates) and its work after each SUMO step.
   virtual void Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) = 0;
   virtual void SubStep(model::PlantStep* step, std::vector<bool>* moved) = 0;
@@ -160,7 +159,6 @@ class SumoPlantBase : public model::Plant {
   std::vector<double> capacity_factor_;                                ///< per link
   std::vector<double> edge_length_;                                    ///< per link (0: not exported)
   std::vector<int> track_entries_;                                     ///< per scenario track
-  std::vector<int> track_link_;                                        ///< per cart (TrackLink)
   double delivered_ = 0.0;
   int command_refusals_ = 0;
   mutable int unmapped_ = 0;

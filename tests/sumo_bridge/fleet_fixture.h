@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sumo_bridge/fleet.h"
 #include "sumo_bridge/sumo_session.h"
@@ -24,6 +25,17 @@ struct FleetRun {
     spawned = fleet->StepUntilSpawned(spawn_limit_s);
   }
   bool spawned = false;
+
+  /// The fleet speaks indices (cart = fleet index, track = graph link, station = scenario index); the tests
+  /// name them by id.
+  int Cart(const std::string& id) const { return fleet->CartIndex(id); }
+  int Track(const std::string& id) const { return fleet->TrackIndex(id); }
+  std::vector<int> Tracks(const std::vector<std::string>& ids) const {
+    std::vector<int> tracks;
+    for (const std::string& id : ids) tracks.push_back(Track(id));
+    return tracks;
+  }
+  int Station(const std::string& id) const { return loaded.scenario.StationIndex(id); }
 
   static SumoSession Start(const ExportResult& exported) {
     SumoSessionOptions options;

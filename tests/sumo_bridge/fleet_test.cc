@@ -19,8 +19,9 @@ using ::testing::HasSubstr;
 
 std::map<std::string, int> ParkedByStation(const SumoFleet& fleet) {
   std::map<std::string, int> parked;
-  for (const CartState& c : fleet.carts()) {
-    if (c.place == CartPlace::kParked) ++parked[c.station];
+  for (int i = 0; i < fleet.size(); ++i) {
+    const CartState& c = fleet.cart(i);
+    if (c.place == CartPlace::kParked) ++parked[fleet.StationId(c.station)];
   }
   return parked;
 }
@@ -31,16 +32,16 @@ struct Trip {
   std::vector<std::string> parked_at;
   bool fleet_ok = true;
 };
-Trip DriveUntilParked(SumoFleet& fleet, const std::string& cart, double limit_s) {
+Trip DriveUntilParked(SumoFleet& fleet, int cart, double limit_s) {
   Trip trip;
   while (fleet.time_s() < limit_s) {
     const StepEvents events = fleet.Step();
     trip.fleet_ok = trip.fleet_ok && fleet.Counts().Consistent() && events.lost_carts.empty();
     for (const TrackEvent& e : events.entered) {
-      if (e.cart == cart) trip.entered.push_back(e.track);
+      if (e.cart == cart) trip.entered.push_back(fleet.TrackId(e.track));
     }
     for (const ParkingEvent& e : events.parked) {
-      if (e.cart == cart) trip.parked_at.push_back(e.station);
+      if (e.cart == cart) trip.parked_at.push_back(fleet.StationId(e.station));
     }
     if (!trip.parked_at.empty()) break;
   }
@@ -58,13 +59,16 @@ TEST(SumoFleet, Ch2SpawnsEveryCartInItsInitialStack) {
   EXPECT_EQ(counts.known_to_sumo, 159);
   // carts.initial: {L1: 20, L2: 49, U1: 90, U2: 0}, cart ids in the scenario's station order.
   EXPECT_EQ(ParkedByStation(fleet), (std::map<std::string, int>{{"L1", 20}, {"L2", 49}, {"U1", 90}}));
-  EXPECT_EQ(fleet.cart("cart0").station, "L1");
-  EXPECT_EQ(fleet.cart("cart19").station, "L1");
-  EXPECT_EQ(fleet.cart("cart20").station, "L2");
-  EXPECT_EQ(fleet.cart("cart158").station, "U1");
+  EXPECT_EQ(fleet.StationId(fleet.cart(0).station), "L1");
+  EXPECT_EQ(fleet.StationId(fleet.cart(19).station), "L1");
+  EXPECT_EQ(fleet.StationId(fleet.cart(20).station), "L2");
+  EXPECT_EQ(fleet.StationId(fleet.cart(158).station), "U1");
+  EXPECT_EQ(fleet.cart(158).id, "cart158");
+  EXPECT_EQ(fleet.CartIndex("cart158"), 158);
   EXPECT_EQ(fleet.fleet_violations(), 0);
   EXPECT_EQ(fleet.collisions(), 0);
-  EXPECT_THROW(fleet.cart("cart159"), core::InputError);
+  EXPECT_THROW(fleet.cart(159), core::InputError);
+  EXPECT_EQ(fleet.CartIndex("cart159"), -1);
 }
 
 TEST(SumoFleet, Ch4SpawnsTheWholeFleetInTheDepot) {
@@ -77,15 +81,15 @@ TEST(SumoFleet, Ch4SpawnsTheWholeFleetInTheDepot) {
 TEST(SumoFleet, Ch2DispatchedCartDrivesItsRouteAndParksAtItsDestination) {
   FleetRun run("ch2-integrated");
   SumoFleet& fleet = *run.fleet;
-  const CommandResult dispatched = fleet.Dispatch("cart0", {"2-3", "3-4"}, "U1");
+  const CommandResult dispatched = fleet.Dispatch(0, run.Tracks({"2-3", "3-4"}), run.Station("U1"));
   ASSERT_TRUE(dispatched.ok()) << dispatched.message;
-  EXPECT_EQ(fleet.cart("cart0").park_target, "U1");
-  const Trip trip = DriveUntilParked(fleet, "cart0", fleet.time_s() + 30.0);
+  EXPECT_EQ(fleet.cart(0).park_target, run.Station("U1"));
+  const Trip trip = DriveUntilParked(fleet, 0, fleet.time_s() + 30.0);
   // Out of L1's stack (its lane is the in-spur), through the out-spur onto the ring, into U1's spur.
   EXPECT_THAT(trip.entered, ElementsAre("L1.in", "L1.out", "2-3", "3-4", "U1.in"));
   EXPECT_THAT(trip.parked_at, ElementsAre("U1"));
   EXPECT_TRUE(trip.fleet_ok);
-  EXPECT_EQ(fleet.cart("cart0").place, CartPlace::kParked);
+  EXPECT_EQ(fleet.cart(0).place, CartPlace::kParked);
   EXPECT_EQ(ParkedByStation(fleet), (std::map<std::string, int>{{"L1", 19}, {"L2", 49}, {"U1", 91}}));
   EXPECT_EQ(fleet.collisions(), 0);
   EXPECT_EQ(fleet.teleports(), 0);
@@ -94,14 +98,14 @@ TEST(SumoFleet, Ch2DispatchedCartDrivesItsRouteAndParksAtItsDestination) {
 TEST(SumoFleet, Ch4CartGoesDepotToLoadingToUnloading) {
   FleetRun run("ch4-robust");
   SumoFleet& fleet = *run.fleet;
-  ASSERT_TRUE(fleet.Dispatch("cart0", {"27"}, "LS1").ok());
-  Trip trip = DriveUntilParked(fleet, "cart0", fleet.time_s() + 30.0);
+  ASSERT_TRUE(fleet.Dispatch(0, {run.Track("27")}, run.Station("LS1")).ok());
+  Trip trip = DriveUntilParked(fleet, 0, fleet.time_s() + 30.0);
   EXPECT_THAT(trip.entered, ElementsAre("26", "27"));
   EXPECT_THAT(trip.parked_at, ElementsAre("LS1"));
   // Loaded at LS1: on from the source link 27 onto 2 (the origin link 1 is no edge), shortest path to US1.
-  const CommandResult loaded = fleet.Dispatch("cart0", {"2"}, "US1");
+  const CommandResult loaded = fleet.Dispatch(0, {run.Track("2")}, run.Station("US1"));
   ASSERT_TRUE(loaded.ok()) << loaded.message;
-  trip = DriveUntilParked(fleet, "cart0", fleet.time_s() + 70.0);
+  trip = DriveUntilParked(fleet, 0, fleet.time_s() + 70.0);
   EXPECT_THAT(trip.entered, ElementsAre("27", "2", "3", "4", "5", "6", "18"));
   EXPECT_THAT(trip.parked_at, ElementsAre("US1"));
   EXPECT_TRUE(trip.fleet_ok);
@@ -112,37 +116,38 @@ TEST(SumoFleet, Ch4CartGoesDepotToLoadingToUnloading) {
 TEST(SumoFleet, NonSuccessorTrackIsRejectedByOurCode) {
   FleetRun run("ch2-integrated");
   SumoFleet& fleet = *run.fleet;
-  const CommandResult bad_dispatch = fleet.Dispatch("cart0", {"3-4"});
+  const CommandResult bad_dispatch = fleet.Dispatch(0, {run.Track("3-4")});
   EXPECT_EQ(bad_dispatch.status, CommandStatus::kRejected);
   EXPECT_THAT(bad_dispatch.message, HasSubstr("track '3-4' does not follow track 'L1.out'"));
-  ASSERT_TRUE(fleet.Dispatch("cart0", {"2-3"}).ok());  // holds at the end of 2-3
-  while (fleet.cart("cart0").track != "2-3") fleet.Step();
-  const CommandResult result = fleet.SetNextTrack("cart0", "4-6");
+  ASSERT_TRUE(fleet.Dispatch(0, {run.Track("2-3")}).ok());  // holds at the end of 2-3
+  while (fleet.cart(0).track != run.Track("2-3")) fleet.Step();
+  const CommandResult result = fleet.SetNextTrack(0, run.Track("4-6"));
   EXPECT_EQ(result.status, CommandStatus::kRejected);
   EXPECT_THAT(result.message, HasSubstr("track '4-6' does not follow track '2-3'"));
   EXPECT_THAT(result.message, HasSubstr("successors of '2-3': 3-11, 3-4"));
-  EXPECT_EQ(fleet.refused_route_changes(), 0);                                     // SUMO was never asked
-  EXPECT_EQ(fleet.SetNextTrack("cart1", "2-3").status, CommandStatus::kRejected);  // parked
-  EXPECT_EQ(fleet.Dispatch("cart0", {"2-3"}).status, CommandStatus::kRejected);    // not parked
-  EXPECT_EQ(fleet.Resume("cart1").status, CommandStatus::kRejected);               // nothing beyond its stack
-  EXPECT_THROW(fleet.Dispatch("nobody", {"2-3"}), core::InputError);
+  EXPECT_EQ(fleet.refused_route_changes(), 0);  // SUMO was never asked
+  EXPECT_EQ(fleet.SetNextTrack(1, run.Track("2-3")).status, CommandStatus::kRejected);  // parked
+  EXPECT_EQ(fleet.Dispatch(0, {run.Track("2-3")}).status, CommandStatus::kRejected);    // not parked
+  EXPECT_EQ(fleet.Resume(1).status, CommandStatus::kRejected);  // nothing beyond its stack
+  EXPECT_THROW(fleet.Dispatch(run.Cart("nobody"), {run.Track("2-3")}), core::InputError);
+  EXPECT_EQ(fleet.Dispatch(1, {run.Track("nowhere")}).status, CommandStatus::kRejected);
 }
 
 TEST(SumoFleet, HoldingCartWaitsForItsNextTrack) {
   FleetRun run("ch2-integrated");
   SumoFleet& fleet = *run.fleet;
-  ASSERT_TRUE(fleet.Dispatch("cart0", {"2-3"}).ok());
+  ASSERT_TRUE(fleet.Dispatch(0, {run.Track("2-3")}).ok());
   const double end_s = fleet.time_s() + 10.0;
   while (fleet.time_s() < end_s) fleet.Step();
-  const CartState& cart = fleet.cart("cart0");
-  EXPECT_EQ(cart.track, "2-3");
+  const CartState& cart = fleet.cart(0);
+  EXPECT_EQ(fleet.TrackId(cart.track), "2-3");
   EXPECT_TRUE(cart.holding);
   EXPECT_LT(cart.speed_mps, 0.1);
   EXPECT_NEAR(cart.position_m, 15.0, 0.5);
-  const CommandResult next = fleet.SetNextTrack("cart0", "3-4");
+  const CommandResult next = fleet.SetNextTrack(0, run.Track("3-4"));
   ASSERT_TRUE(next.ok()) << next.message;
-  EXPECT_EQ(fleet.Park("cart0", "U1").status, CommandStatus::kOk);
-  const Trip trip = DriveUntilParked(fleet, "cart0", fleet.time_s() + 20.0);
+  EXPECT_EQ(fleet.Park(0, run.Station("U1")).status, CommandStatus::kOk);
+  const Trip trip = DriveUntilParked(fleet, 0, fleet.time_s() + 20.0);
   EXPECT_THAT(trip.entered, ElementsAre("3-4", "U1.in"));
   EXPECT_THAT(trip.parked_at, ElementsAre("U1"));
 }
@@ -152,15 +157,15 @@ TEST(SumoFleet, HoldingCartWaitsForItsNextTrack) {
 TEST(SumoFleet, RefusedRouteChangeComesBackAsAValueAndIsCounted) {
   FleetRun run("ch4-robust");
   SumoFleet& fleet = *run.fleet;
-  ASSERT_TRUE(fleet.Dispatch("cart0", {"27"}, "LS1").ok());
-  while (fleet.cart("cart0").place != CartPlace::kBetween || fleet.cart("cart0").track != "26") {
+  ASSERT_TRUE(fleet.Dispatch(0, {run.Track("27")}, run.Station("LS1")).ok());
+  while (fleet.cart(0).place != CartPlace::kBetween || fleet.cart(0).track != run.Track("26")) {
     ASSERT_LT(fleet.time_s(), 400.0);
     fleet.Step();
   }
-  const CommandResult result = fleet.SetNextTrack("cart0", "28");
+  const CommandResult result = fleet.SetNextTrack(0, run.Track("28"));
   EXPECT_EQ(result.status, CommandStatus::kRefused) << result.message;
   EXPECT_EQ(fleet.refused_route_changes(), 1);
-  const Trip trip = DriveUntilParked(fleet, "cart0", fleet.time_s() + 30.0);
+  const Trip trip = DriveUntilParked(fleet, 0, fleet.time_s() + 30.0);
   EXPECT_THAT(trip.parked_at, ElementsAre("LS1"));  // unchanged route
 }
 
@@ -174,9 +179,9 @@ TEST(SumoFleet, FleetConstantEveryStepWithSeveralCartsMoving) {
     if (steps % 10 == 0 && dispatched < 6) {
       // Alternately from L1 (cart0…) to U1 and from L2 (cart20…) to U2.
       const bool from_l1 = dispatched % 2 == 0;
-      const std::string id = "cart" + std::to_string(from_l1 ? dispatched / 2 : 20 + dispatched / 2);
-      const CommandResult r =
-          from_l1 ? fleet.Dispatch(id, {"2-3"}, "U1") : fleet.Dispatch(id, {"10-11"}, "U2");
+      const int cart = from_l1 ? dispatched / 2 : 20 + dispatched / 2;
+      const CommandResult r = from_l1 ? fleet.Dispatch(cart, {run.Track("2-3")}, run.Station("U1"))
+                                      : fleet.Dispatch(cart, {run.Track("10-11")}, run.Station("U2"));
       ASSERT_TRUE(r.ok()) << r.message;
       ++dispatched;
     }
@@ -199,15 +204,15 @@ std::vector<std::string> Trace() {
   FleetRun run("ch2-integrated");
   SumoFleet& fleet = *run.fleet;
   std::vector<std::string> trace;
-  EXPECT_TRUE(fleet.Dispatch("cart0", {"2-3"}, "U2").ok());
-  EXPECT_TRUE(fleet.Dispatch("cart1", {"2-3"}, "U1").ok());
-  EXPECT_TRUE(fleet.Dispatch("cart20", {"10-11"}, "EBS").ok());
+  EXPECT_TRUE(fleet.Dispatch(0, {run.Track("2-3")}, run.Station("U2")).ok());
+  EXPECT_TRUE(fleet.Dispatch(1, {run.Track("2-3")}, run.Station("U1")).ok());
+  EXPECT_TRUE(fleet.Dispatch(20, {run.Track("10-11")}, run.Station("EBS")).ok());
   for (int step = 0; step < 80; ++step) {
     fleet.Step();
-    for (const char* id : {"cart0", "cart1", "cart20"}) {
-      const CartState& c = fleet.cart(id);
-      trace.push_back(
-          fmt::format("{} {} {} {:.6f} {:.6f}", id, ToString(c.place), c.track, c.position_m, c.speed_mps));
+    for (const int cart : {0, 1, 20}) {
+      const CartState& c = fleet.cart(cart);
+      trace.push_back(fmt::format("{} {} {} {:.6f} {:.6f}", c.id, ToString(c.place), fleet.TrackId(c.track),
+                                  c.position_m, c.speed_mps));
     }
   }
   return trace;

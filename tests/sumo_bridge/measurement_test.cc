@@ -27,9 +27,8 @@ TEST(FleetMeter, CountsMatchWhatWasDispatched) {
   // Three carts from L2 onto 10-11, held at its end (no park target), tagged by destination.
   const char* tags[] = {"U1", "U2", "U1"};
   for (int k = 0; k < 3; ++k) {
-    const std::string id = "cart" + std::to_string(20 + k);
-    ASSERT_TRUE(fleet.Dispatch(id, {"10-11"}).ok());
-    fleet.SetDestinationTag(id, tags[k]);
+    ASSERT_TRUE(fleet.Dispatch(20 + k, {run.Track("10-11")}).ok());
+    fleet.SetDestinationTag(20 + k, tags[k]);
   }
   const double end_s = fleet.time_s() + 15.0;
   while (fleet.time_s() < end_s) meter.Record(fleet, fleet.Step());
@@ -65,8 +64,8 @@ TEST(GridlockDetector, ReportsWhereNothingMovesAfterTheTimeout) {
   options.timeout_s = 5.0;
   GridlockDetector detector(options);
   EXPECT_FALSE(detector.Update(fleet).gridlock);  // everything parked: nobody has somewhere to go
-  ASSERT_TRUE(fleet.Dispatch("cart0", {"2-3"}).ok());
-  ASSERT_TRUE(fleet.Dispatch("cart1", {"2-3"}).ok());
+  ASSERT_TRUE(fleet.Dispatch(0, {run.Track("2-3")}).ok());
+  ASSERT_TRUE(fleet.Dispatch(1, {run.Track("2-3")}).ok());
   GridlockReport report;
   double first_still_s = -1;
   const double limit_s = fleet.time_s() + 60.0;
@@ -83,7 +82,7 @@ TEST(GridlockDetector, ReportsWhereNothingMovesAfterTheTimeout) {
   EXPECT_GT(first_still_s, 0.0);
   EXPECT_THAT(report.message, HasSubstr("track '2-3' (2 carts)"));
   // A next track frees them: no gridlock once they move.
-  ASSERT_TRUE(fleet.SetNextTrack("cart0", "3-4").ok());
+  ASSERT_TRUE(fleet.SetNextTrack(0, run.Track("3-4")).ok());
   fleet.Step();
   fleet.Step();
   EXPECT_FALSE(detector.Update(fleet).gridlock);

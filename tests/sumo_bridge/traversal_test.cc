@@ -56,8 +56,8 @@ TEST(TraversalRecorder, Ch2EntriesAndExitsAreConsistent) {
   TraversalRecorder recorder;
   Counted counted;
   for (int i = 0; i < 6; ++i) {
-    ASSERT_TRUE(fleet.Dispatch("cart" + std::to_string(i), {"2-3"}, i % 2 == 0 ? "U1" : "U2").ok());
-    ASSERT_TRUE(fleet.Dispatch("cart" + std::to_string(20 + i), {"10-11"}, "U2").ok());
+    ASSERT_TRUE(fleet.Dispatch(i, {run.Track("2-3")}, run.Station(i % 2 == 0 ? "U1" : "U2")).ok());
+    ASSERT_TRUE(fleet.Dispatch(20 + i, {run.Track("10-11")}, run.Station("U2")).ok());
     const Counted c = StepFor(fleet, recorder, 0.5);
     counted.entered += c.entered;
     counted.left += c.left;
@@ -122,16 +122,16 @@ TEST(TraversalRecorder, CountsTheQueueAtEntryAndMarksHolds) {
   TraversalRecorder recorder;
   // Three carts hold at the end of 2-3 (cart0 at the stop, the others queued behind it), then cart3 comes.
   for (int i = 0; i < 3; ++i) {
-    ASSERT_TRUE(fleet.Dispatch("cart" + std::to_string(i), {"2-3"}).ok());
+    ASSERT_TRUE(fleet.Dispatch(i, {run.Track("2-3")}).ok());
     StepFor(fleet, recorder, 1.0);
   }
   StepFor(fleet, recorder, 10.0);
   for (int i = 0; i < 3; ++i) {
-    const CartState& c = fleet.cart("cart" + std::to_string(i));
-    ASSERT_EQ(c.track, "2-3");
+    const CartState& c = fleet.cart(i);
+    ASSERT_EQ(c.track, run.Track("2-3"));
     ASSERT_LT(c.speed_mps, 0.1);
   }
-  ASSERT_TRUE(fleet.Dispatch("cart3", {"2-3"}).ok());
+  ASSERT_TRUE(fleet.Dispatch(3, {run.Track("2-3")}).ok());
   StepFor(fleet, recorder, 5.0);
   const std::vector<Traversal> cart3 = OfCart(recorder, "cart3");
   ASSERT_THAT(Tracks(cart3), ElementsAre("L1.in", "L1.out", "2-3"));
@@ -145,8 +145,8 @@ TEST(TraversalRecorder, CountsTheQueueAtEntryAndMarksHolds) {
 
   // Released, cart0 leaves 2-3 after having waited there > 10 s (dispatched 18 s ago); the next track is no
   // hold.
-  ASSERT_TRUE(fleet.SetNextTrack("cart0", "3-4").ok());
-  ASSERT_TRUE(fleet.Park("cart0", "U1").ok());
+  ASSERT_TRUE(fleet.SetNextTrack(0, run.Track("3-4")).ok());
+  ASSERT_TRUE(fleet.Park(0, run.Station("U1")).ok());
   StepFor(fleet, recorder, 5.0);
   const std::vector<Traversal> after = OfCart(recorder, "cart0");
   ASSERT_THAT(Tracks(after), ElementsAre("L1.in", "L1.out", "2-3", "3-4", "U1.in"));
