@@ -9,6 +9,8 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "model/link_plant.h"
+#include "sumo_plant/decision_zone.h"
+#include "sumo_plant/tolerance.h"
 
 namespace bagflow::sumo_plant {
 namespace {
@@ -18,72 +20,62 @@ using network::LinkRole;
 using sumo_bridge::CartPlace;
 using sumo_bridge::CommandStatus;
 
-constexpr double kEps = 1e-9;
-
 }  // namespace
 
 SumoLinkPlant::SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptions& options)
-    : SumoPlantBase(model.scenario(), model.graph(), model.demand(), model.dt_s(), options), model_(model) {
-  const int num_links = static_cast<int>(graph_.links().size());
-  const int num_stations = static_cast<int>(scenario_.stations.size());
-  const int num_dest = static_cast<int>(graph_.destinations().size());
+    : SumoPlantBase(model.scenario(), model.graph(), model.demand(), model.dt_s(), model.num_inputs(),
+                    options),
+      model_(model) {
+  const auto& links = graph().links();
+  const int num_links = static_cast<int>(links.size());
+  const int num_stations = static_cast<int>(scenario().stations.size());
+  const int num_dest = static_cast<int>(graph().destinations().size());
   station_of_link_.assign(num_links, -1);
   parking_link_.assign(num_stations, -1);
-  for (const sumo_bridge::ExportedParkingArea& a : exported_.parking_areas) {
-    const int l = graph_.LinkIndex(a.edge_id);
+  for (const sumo_bridge::ExportedParkingArea& a : exported().parking_areas) {
+    const int l = graph().LinkIndex(a.edge_id);
     parking_link_[a.station] = l;
     if (l >= 0) station_of_link_[l] = a.station;
   }
   for (int st = 0; st < num_stations; ++st) {
-    if (scenario_.stations[st].kind == network::StationKind::kStorage) ebs_station_ = st;
-    if (scenario_.stations[st].kind == network::StationKind::kDepot) cds_station_ = st;
+    if (scenario().stations[st].kind == network::StationKind::kStorage) ebs_station_ = st;
+    if (scenario().stations[st].kind == network::StationKind::kDepot) cds_station_ = st;
   }
-  carts_.resize(fleet_->size());
-  for (int c = 0; c < fleet_->size(); ++c) {
-    carts_[c].station = fleet_->cart(c).station;
+  carts_.resize(fleet().size());
+  for (int c = 0; c < fleet().size(); ++c) {
+    carts_[c].station = fleet().cart(c).station;
     carts_[c].link = carts_[c].station >= 0 ? parking_link_[carts_[c].station] : -1;
   }
   const int num_inputs = model.num_inputs();
-  credit_.assign(num_inputs, 0.0);
-  gated_.assign(num_inputs, false);
-  has_connection_.assign(num_inputs, false);
-  routes_from_.assign(num_links, std::vector<std::vector<int>>(num_dest + 1));
-  const auto& links = graph_.links();
+  inputs_.resize(num_inputs);
+  std::vector<std::vector<std::vector<int>>> routes(num_links, std::vector<std::vector<int>>(num_dest + 1));
   for (int i = 0; i < num_inputs; ++i) {
     const model::LinkInput& in = model.inputs()[i];
     const LinkRole from_role = links[in.from_link].role;
-    gated_[i] =
+    inputs_[i].gated =
         in.kind != LinkInputKind::kRoute || from_role == LinkRole::kOrigin || from_role == LinkRole::kStorage;
     // A loaded cart leaves a loading station from its stack on the source link: SUMO's connection is the
     // source link's (e.g. ch4 27 → 2), the origin link being a bag conveyor.
     int from = in.from_link;
     if (from_role == LinkRole::kOrigin) from = parking_link_[links[in.from_link].station];
-    if (from >= 0) {
-      const sumo_bridge::ExportedConnection con{links[from].id, links[in.to_link].id};
-      has_connection_[i] =
-          std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
-    }
-    if (!gated_[i]) routes_from_[in.from_link][in.destination + 1].push_back(i);
+    inputs_[i].connected = from >= 0 && Connected(from, in.to_link);
+    if (!inputs_[i].gated) routes[in.from_link][in.destination + 1].push_back(i);
   }
-  pair_index_.assign(num_links, std::vector<int>(num_dest + 1, -1));
-  int pairs = 0;
+  pair_of_.assign(num_links, std::vector<int>(num_dest + 1, -1));
   for (int l = 0; l < num_links; ++l) {
     for (int d = 0; d <= num_dest; ++d) {
-      if (!routes_from_[l][d].empty()) pair_index_[l][d] = pairs++;
+      if (routes[l][d].empty()) continue;
+      pair_of_[l][d] = static_cast<int>(pairs_.size());
+      pairs_.emplace_back().routes = std::move(routes[l][d]);
     }
   }
-  permits_.assign(pairs, -1.0);
-  permit_credit_.assign(pairs, 0.0);
-  free_out_.assign(pairs, 0);
-  hold_on_links_ = options.hold_on_links;
-  u_ = Eigen::VectorXd::Zero(num_inputs);
 }
 
 void SumoLinkPlant::Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   // The carts this step's plan has in their links' queues (its Observation's); a cart that nears its link's
   // end later in the step waits for the next step's plan (RouteDecisions).
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    if (TransitLag(c) < 0) carts_[c].queued_step = step_;
+    if (TransitLag(c) < 0) carts_[c].queued_step = step_index();
   }
   GateDecisions(inputs, step);
   IssuePermits(inputs);
@@ -101,17 +93,15 @@ void SumoLinkPlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
 // a flow into a closed link or out of a station in outage is blocked.
 void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   const double dt = dt_s();
-  const double u_max = scenario_.controller.u_max_carts_per_s;
-  const auto& links = graph_.links();
+  const double u_max = scenario().controller.u_max_carts_per_s;
+  const auto& links = graph().links();
   for (int i = 0; i < inputs.size(); ++i) {
-    if (!gated_[i]) continue;
-    credit_[i] += std::clamp(inputs[i], 0.0, u_max) * dt;
-    const int n = static_cast<int>(std::floor(credit_[i] + kEps));
+    if (!inputs_[i].gated) continue;
+    const int n = inputs_[i].due.Take(std::clamp(inputs[i], 0.0, u_max) * dt);
     if (n <= 0) continue;
-    credit_[i] = std::max(0.0, credit_[i] - n);
     const model::LinkInput& in = model_.inputs()[i];
     const int station = in.kind == LinkInputKind::kDispatch ? cds_station_ : links[in.from_link].station;
-    if (closed_[in.to_link] || (station >= 0 && outage_[station]) || !has_connection_[i]) {
+    if (closed(in.to_link) || (station >= 0 && station_out(station)) || !inputs_[i].connected) {
       step->blocked_carts += n;
       continue;
     }
@@ -121,7 +111,7 @@ void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, model::PlantSte
     // carts could not leave it (ch4 static: 119 bags waiting at LS2 next to 48 idle empties).
     // A capacity drop (fault) lowers the room: SUMO's lane keeps its length.
     const int room = static_cast<int>(std::floor(
-                         capacity_factor_[in.to_link] * model_.LinkCapacityCarts(in.to_link) + kEps)) -
+                         capacity_factor(in.to_link) * model_.LinkCapacityCarts(in.to_link) + kEps)) -
                      CartsOnLink(in.to_link);
     const int admitted = std::clamp(room, 0, n);
     step->blocked_carts += n - admitted;
@@ -136,12 +126,12 @@ void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, model::PlantSte
 // the input's destination; loaded carts at an unloading station. Each is on the input's link from now on.
 int SumoLinkPlant::RealiseGated(int input, int count) {
   const model::LinkInput& in = model_.inputs()[input];
-  const auto& links = graph_.links();
+  const auto& links = graph().links();
   const bool dispatch = in.kind == LinkInputKind::kDispatch;
   const bool unload = in.kind == LinkInputKind::kUnload;
   const bool loading = in.kind == LinkInputKind::kRoute && links[in.from_link].role == LinkRole::kOrigin;
   const int station = dispatch ? cds_station_ : links[in.from_link].station;
-  const int pair = loading ? demand_.Find(station, graph_.destinations()[in.destination].station) : -1;
+  const int pair = loading ? demand().Find(station, graph().destinations()[in.destination].station) : -1;
   const int wanted_dest = dispatch || loading ? -1 : in.destination;
   int done = 0;
   for (int c = 0; c < static_cast<int>(carts_.size()) && done < count; ++c) {
@@ -158,7 +148,7 @@ int SumoLinkPlant::RealiseGated(int input, int count) {
     cart.dest = unload || dispatch ? -1 : in.destination;
     cart.link = in.to_link;
     cart.entry_input = input;
-    cart.entry_step = step_;
+    cart.entry_step = step_index();
     ++done;
   }
   return done;
@@ -177,7 +167,7 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
     cart.entry_input = -1;
     cart.decided_link = cart.next_link = -1;
     cart.next_applied = true;
-    if (st == ebs_station_ && cart.bag >= 0) bags_[cart.bag].ebs_in_s = now;
+    if (st == ebs_station_ && cart.bag >= 0) ledger().MarkStored(cart.bag, now);
   }
   const auto& inputs = model_.inputs();
   for (const sumo_bridge::TrackEvent& e : events.entered) {
@@ -185,7 +175,7 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
     if (c < 0) continue;
     Cart& cart = carts_[c];
     CountEntry(e, cart.bag >= 0, step);
-    const int link = TrackLink(c);
+    const int link = e.track;
     if (e.parking || link < 0 || link == cart.link) continue;
     // Onto the next link: the route input from the cart's link (realised where the successor was chosen).
     int input = -1;
@@ -197,12 +187,12 @@ void SumoLinkPlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
     }
     if (input < 0) {
       core::Log(core::LogLevel::kDebug, "SUMO plant: {} entered '{}' from '{}' without a model input",
-                fleet_->cart(c).id, graph_.links()[e.track].id,
-                cart.link >= 0 ? graph_.links()[cart.link].id : "?");
+                fleet().cart(c).id, graph().links()[e.track].id,
+                cart.link >= 0 ? graph().links()[cart.link].id : "?");
     }
     cart.link = link;
     cart.entry_input = input;
-    cart.entry_step = step_;
+    cart.entry_step = step_index();
   }
 }
 
@@ -216,13 +206,13 @@ void SumoLinkPlant::FinishHandling(model::PlantStep* step) {
   std::vector<int> ready;  // handled, at a station with a departure free
   for (int c : handling_) {
     Cart& cart = carts_[c];
-    if (cart.ready_s > now + kEps || cart.station < 0 || outage_[cart.station]) continue;
+    if (cart.ready_s > now + kEps || cart.station < 0 || station_out(cart.station)) continue;
     if (cart.phase == Phase::kInHandling) {  // unloaded: the bag is delivered, the empty leaves for the CDS
       if (cart.bag >= 0) {
-        Deliver(cart.bag, demand_.pairs()[bags_[cart.bag].demand_pair].destination, step);
+        Deliver(cart.bag, demand().pairs()[ledger().record(cart.bag).demand_pair].destination, step);
         cart.bag = -1;
       }
-      fleet_->SetDestinationTag(c, "");
+      mutable_fleet().SetDestinationTag(c, "");
       cart.phase = Phase::kOutHandling;
     }
     if (cart.phase == Phase::kOutHandling && departing[cart.station] < Servers(cart.station))
@@ -247,20 +237,18 @@ void SumoLinkPlant::FinishHandling(model::PlantStep* step) {
   for (int c : handling_) next_ready_s_ = std::min(next_ready_s_, carts_[c].ready_s);
 }
 
-// At most `servers` carts of a station leave at once.
-int SumoLinkPlant::Servers(int station) const { return std::max(1, scenario_.stations[station].servers); }
-
 // Per station: its carts that left its parking area and are not yet off its link (departing_ loses the carts
 // that are no longer departing here).
 std::vector<int> SumoLinkPlant::DepartingByStation() {
   departing_.erase(std::remove_if(departing_.begin(), departing_.end(),
                                   [&](int c) { return carts_[c].phase != Phase::kDeparting; }),
                    departing_.end());
-  std::vector<int> n(scenario_.stations.size(), 0);
+  std::vector<int> n(scenario().stations.size(), 0);
   for (int c : departing_) {
     const int station = carts_[c].station;
     if (station < 0) continue;
-    if (fleet_->cart(c).place != CartPlace::kOnTrack || TrackLink(c) == parking_link_[station]) ++n[station];
+    const sumo_bridge::CartState& cs = fleet().cart(c);
+    if (cs.place != CartPlace::kOnTrack || cs.track == parking_link_[station]) ++n[station];
   }
   return n;
 }
@@ -270,18 +258,18 @@ std::vector<int> SumoLinkPlant::DepartingByStation() {
 // False: retry later.
 bool SumoLinkPlant::Depart(int c) {
   Cart& cart = carts_[c];
-  const std::string& id = fleet_->cart(c).id;
-  const auto& links = graph_.links();
+  const std::string& id = fleet().cart(c).id;
+  const auto& links = graph().links();
   const model::LinkInput& in = model_.inputs()[cart.entry_input >= 0 ? cart.entry_input : 0];
   BAGFLOW_ASSERT(cart.entry_input >= 0, "cart {} leaves station {} without an input", id, cart.station);
   if (cart.station == ebs_station_) {
-    const sumo_bridge::CommandResult r = fleet_->Resume(c);
+    const sumo_bridge::CommandResult r = mutable_fleet().Resume(c);
     if (r.status == CommandStatus::kRefused) {
-      ++command_refusals_;
+      CountRefusal(r);
       return false;
     }
     if (r.ok()) {
-      if (cart.bag >= 0) bags_[cart.bag].ebs_out_s = Now();
+      if (cart.bag >= 0) ledger().MarkReleased(cart.bag, Now());
       cart.decided_link = parking_link_[ebs_station_];
       cart.next_link = in.to_link;
       cart.next_applied = false;
@@ -291,20 +279,20 @@ bool SumoLinkPlant::Depart(int c) {
   int park_at = -1;
   if (in.kind == LinkInputKind::kDispatch) park_at = links[in.to_link].station;
   if (in.kind == LinkInputKind::kUnload) park_at = cds_station_;
-  if (in.kind == LinkInputKind::kRoute) park_at = graph_.destinations()[in.destination].station;
-  const sumo_bridge::CommandResult r = fleet_->Dispatch(c, {in.to_link}, park_at);
+  if (in.kind == LinkInputKind::kRoute) park_at = graph().destinations()[in.destination].station;
+  const sumo_bridge::CommandResult r = mutable_fleet().Dispatch(c, {in.to_link}, park_at);
   if (!r.ok()) {
-    if (r.status == CommandStatus::kRefused) ++command_refusals_;
+    CountRefusal(r);
     core::Log(core::LogLevel::kDebug, "SUMO plant: dispatch retried: {}", r.message);
     return false;
   }
   if (cart.bag >= 0) {
     if (cart.station == ebs_station_) {
-      bags_[cart.bag].ebs_out_s = Now();
+      ledger().MarkReleased(cart.bag, Now());
     } else {
-      bags_[cart.bag].load_s = Now();
+      ledger().MarkLoaded(cart.bag, Now());
     }
-    fleet_->SetDestinationTag(c, graph_.destinations()[cart.dest].id);
+    mutable_fleet().SetDestinationTag(c, graph().destinations()[cart.dest].id);
     cart.ebs_check_link = in.to_link;  // once on a track (SUMO parks only carts on a lane)
   }
   cart.decided_link = cart.next_link = -1;
@@ -317,48 +305,49 @@ bool SumoLinkPlant::Depart(int c) {
 // step. A cart released from the EBS gets the successor its release chose.
 void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
   const double dt = dt_s();
-  const double decel = scenario_.carts.decel_mps2;
-  held_front_.assign(graph_.links().size(), -1.0);  // per link: the position of its held cart, or -1
+  const double decel = scenario().carts.decel_mps2;
+  held_front_.assign(graph().links().size(), -1.0);  // per link: the position of its held cart, or -1
   CountDropLoad();
   // The carts that can decide (on a track, leaving or moving), front carts first, so a held cart's permit is
   // not taken by one behind it.
   std::vector<int> order;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
-    if (carts_[c].held && TrackLink(c) >= 0)
-      held_front_[TrackLink(c)] = std::max(held_front_[TrackLink(c)], cs.position_m);
+    if (carts_[c].held && cs.track >= 0)
+      held_front_[cs.track] = std::max(held_front_[cs.track], cs.position_m);
     const Phase phase = carts_[c].phase;
     if (phase == Phase::kDeparting || phase == Phase::kMoving) order.push_back(c);
   }
   // By position, front first; ties by cart index (a stable sort, without its buffer).
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    const double pa = fleet_->cart(a).position_m, pb = fleet_->cart(b).position_m;
+    const double pa = fleet().cart(a).position_m, pb = fleet().cart(b).position_m;
     return pa > pb || (pa == pb && a < b);
   });
   for (int c : order) {
     Cart& cart = carts_[c];
     if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
-    const int link = TrackLink(c);
+    const int link = cs.track;
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != parking_link_[cart.station]) cart.phase = Phase::kMoving;
-    if (sumo_reroute_) continue;  // SUMO routes the carts; they pass the EBS link without storing
+    if (options().sumo_reroute) continue;  // SUMO routes the carts; they pass the EBS link without storing
     if (cart.ebs_check_link >= 0) {
       ParkAtEbsWhenPassing(c, cart.ebs_check_link);
       cart.ebs_check_link = -1;
     }
     if ((link != cart.decided_link || cart.held) && link == cart.link) {
-      const std::vector<int>& leaving = routes_from_[link][cart.dest + 1];
+      const std::vector<int>& leaving = RoutesFrom(link, cart.dest);
       if (leaving.empty()) continue;
       const double v = cs.speed_mps;
-      const double remaining = edge_length_[link] - cs.position_m;
-      if (!cart.held && remaining > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      const double remaining = EdgeLengthM(link) - cs.position_m;
+      if (!cart.held && remaining > DecisionZoneM(v, decel, dt)) continue;
       // This step's plan was made with the cart in transit ((4.52): it had no outflow for it yet). It waits
       // for the next step's plan, which has it in the queue, while it can still stop before the end (it
       // entered the zone less than a step ago: more than its braking distance is left).
-      if (!cart.held && cart.queued_step != step_ && remaining > v * v / (2.0 * decel) + 1.0) continue;
+      if (!cart.held && cart.queued_step != step_index() && remaining > DecisionZoneM(v, decel, 0.0))
+        continue;
       // The plan holds carts on this link (its outflow is below what the link has): a cart leaves only with
       // a permit, else it waits at the link's end (a hold) and asks again every SUMO step. Permits go in lane
       // order: a cart behind a held one waits its turn (it cannot pass it on one lane).
@@ -367,12 +356,13 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
       // One lane is first in, first out: a front cart without a permit of its own leaves on another
       // destination's permit of the same link (the link's outflow as planned, the mix as the lane has it);
       // else carts the plan lets go would wait behind it for good.
-      const int permit = permits_[pair] < 0 || permits_[pair] >= 1 ? pair : PermitOnLink(link);
+      const double own = pairs_[pair].permits;
+      const int permit = own < 0 || own >= 1 ? pair : PermitOnLink(link);
       // Waits at the link's end (a hold; refused when it is too close to stop: then it drives on, counted).
       const auto wait_here = [&] {
         if (!cart.held && !behind) {
-          const sumo_bridge::CommandResult hold = fleet_->Hold(c);
-          if (hold.status == CommandStatus::kRefused) ++command_refusals_;
+          const sumo_bridge::CommandResult hold = mutable_fleet().Hold(c);
+          CountRefusal(hold);
           if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
           step->blocked_carts += 1.0;
           cart.held = true;
@@ -384,22 +374,22 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
         wait_here();
         continue;
       }
-      if (permits_[pair] >= 0 || behind) {
+      if (pairs_[pair].permits >= 0 || behind) {
         if (permit < 0 || behind) {
           wait_here();
           continue;
         }
-        if (permits_[permit] >= 1) --permits_[permit];
+        if (pairs_[permit].permits >= 1) --pairs_[permit].permits;
       }
       // A free pair lends the lane as many departures as it has carts to send (its own leave freely).
-      if (permit >= 0 && permits_[permit] < 0 && free_out_[permit] > 0) --free_out_[permit];
+      if (permit >= 0 && pairs_[permit].permits < 0 && pairs_[permit].free_out > 0) --pairs_[permit].free_out;
       cart.held = false;
       cart.decided_link = link;
       cart.next_link = ChooseSuccessor(link, cart.dest, step);
       cart.next_applied = cart.next_link < 0;
     }
     if (cart.next_applied || link != cart.decided_link) continue;
-    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(c, cart.next_link);
+    const sumo_bridge::CommandResult r = mutable_fleet().SetNextTrack(c, cart.next_link);
     if (r.status == CommandStatus::kRefused) continue;  // retried next SUMO step
     cart.next_applied = true;
     if (!r.ok()) {
@@ -418,7 +408,7 @@ void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
 void SumoLinkPlant::IssuePermits(const Eigen::VectorXd& inputs) {
   const double dt = dt_s();
   const model::Observation o = Observe();
-  std::vector<double> available(permits_.size(), 0.0), planned(permits_.size(), 0.0);
+  std::vector<double> available(pairs_.size(), 0.0), planned(pairs_.size(), 0.0);
   for (int q = 0; q < model_.num_queue_states(); ++q) {
     const model::LinkState& st = model_.states()[q];
     const int pair = PairOf(st.link, st.destination);
@@ -428,38 +418,39 @@ void SumoLinkPlant::IssuePermits(const Eigen::VectorXd& inputs) {
     const model::LinkInput& in = model_.inputs()[i];
     const int into = PairOf(in.to_link, in.destination);
     if (into >= 0) available[into] += dt * o.past_inputs[in.delay_steps - 1][i];
-    if (!gated_[i]) {
+    if (!inputs_[i].gated) {
       const int from = PairOf(in.from_link, in.destination);
       if (from >= 0) planned[from] += std::max(0.0, inputs[i]) * dt;
     }
   }
-  for (std::size_t p = 0; p < permits_.size(); ++p) {
-    if (!hold_on_links_ || planned[p] >= available[p] - 0.5) {
-      permits_[p] = -1.0;
-      permit_credit_[p] = 0.0;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    RoutePair& pair = pairs_[p];
+    if (!options().hold_on_links || planned[p] >= available[p] - 0.5) {
+      pair.permits = -1.0;
+      pair.permit_due.Reset();
       // What it sends this step, for a front cart of another destination (PermitOnLink): nothing when the
       // plan sends nothing — a pair with nothing to send is free, but no cart of it waits behind.
-      free_out_[p] = planned[p] > kEps ? static_cast<int>(std::lround(available[p])) : 0;
+      pair.free_out = planned[p] > kEps ? static_cast<int>(std::lround(available[p])) : 0;
       continue;
     }
-    free_out_[p] = 0;
-    permit_credit_[p] += planned[p];
-    permits_[p] = std::floor(permit_credit_[p] + kEps);
-    permit_credit_[p] = std::max(0.0, permit_credit_[p] - permits_[p]);
+    pair.free_out = 0;
+    pair.permits = pair.permit_due.Take(planned[p]);
   }
 }
 
 int SumoLinkPlant::PermitOnLink(int link) const {
-  for (int d = 0; d < static_cast<int>(pair_index_[link].size()); ++d) {
-    const int p = pair_index_[link][d];
-    if (p >= 0 && (permits_[p] >= 1 || (permits_[p] < 0 && free_out_[p] > 0))) return p;
+  for (const int p : pair_of_[link]) {
+    if (p >= 0 && (pairs_[p].permits >= 1 || (pairs_[p].permits < 0 && pairs_[p].free_out > 0))) return p;
   }
   return -1;
 }
 
-int SumoLinkPlant::PairOf(int link, int dest) const {
-  if (link < 0 || routes_from_[link][dest + 1].empty()) return -1;
-  return pair_index_[link][dest + 1];
+int SumoLinkPlant::PairOf(int link, int dest) const { return link < 0 ? -1 : pair_of_[link][dest + 1]; }
+
+const std::vector<int>& SumoLinkPlant::RoutesFrom(int link, int dest) const {
+  static const std::vector<int> kNone;
+  const int pair = PairOf(link, dest);
+  return pair < 0 ? kNone : pairs_[pair].routes;
 }
 
 // Smooth weighted round robin over the open successors with the plan's first-step route inputs as weights
@@ -469,22 +460,22 @@ int SumoLinkPlant::ChooseSuccessor(int link, int dest, model::PlantStep* step) {
   const auto& inputs = model_.inputs();
   std::vector<int> open;
   double total = 0.0;
-  for (int i : routes_from_[link][dest + 1]) {
-    if (!has_connection_[i] || closed_[inputs[i].to_link] || !RoomOn(inputs[i].to_link)) continue;
+  for (int i : RoutesFrom(link, dest)) {
+    if (!inputs_[i].connected || closed(inputs[i].to_link) || !RoomOn(inputs[i].to_link)) continue;
     open.push_back(i);
-    total += std::max(0.0, u_[i]);
+    total += std::max(0.0, plan_inputs()[i]);
   }
   if (open.empty()) return -1;
-  int pick = RoundRobin(open, &credit_);
+  int pick = RoundRobin(open, &inputs_);
   if (pick < 0 && dest >= 0) {
     pick = open.front();
-    const std::vector<int> route = graph_.ShortestRoute(link, dest);
+    const std::vector<int> route = graph().ShortestRoute(link, dest);
     for (int i : open) {
       if (route.size() > 1 && inputs[i].to_link == route[1]) pick = i;
     }
   }
   step->realised_inputs[pick] += 1.0 / dt_s();
-  if (capacity_factor_[inputs[pick].to_link] < 1.0) ++drop_load_[inputs[pick].to_link];
+  if (capacity_factor(inputs[pick].to_link) < 1.0) ++drop_load_[inputs[pick].to_link];
   return inputs[pick].to_link;
 }
 
@@ -492,30 +483,28 @@ int SumoLinkPlant::ChooseSuccessor(int link, int dest, model::PlantStep* step) {
 // drop to f takes no more carts while those whose model link it is plus those on their way to it (next link
 // chosen) reach ⌊f × capacity⌋. The load is counted once per SUMO step, only while a drop is on.
 void SumoLinkPlant::CountDropLoad() {
-  drop_load_.assign(graph_.links().size(), 0);
-  if (std::all_of(capacity_factor_.begin(), capacity_factor_.end(), [](double f) { return f >= 1.0; }))
-    return;
+  drop_load_.assign(graph().links().size(), 0);
+  if (!AnyCapacityDrop()) return;
   for (const Cart& cart : carts_) {
-    if (cart.link >= 0 && capacity_factor_[cart.link] < 1.0) ++drop_load_[cart.link];
+    if (cart.link >= 0 && capacity_factor(cart.link) < 1.0) ++drop_load_[cart.link];
     const bool moving = cart.phase == Phase::kMoving || cart.phase == Phase::kDeparting;
-    if (moving && cart.next_link >= 0 && cart.next_link != cart.link &&
-        capacity_factor_[cart.next_link] < 1.0)
+    if (moving && cart.next_link >= 0 && cart.next_link != cart.link && capacity_factor(cart.next_link) < 1.0)
       ++drop_load_[cart.next_link];
   }
 }
 
 bool SumoLinkPlant::RoomOn(int link) const {
-  if (capacity_factor_[link] >= 1.0) return true;
-  return drop_load_[link] + 1 <= std::floor(capacity_factor_[link] * model_.LinkCapacityCarts(link) + kEps);
+  if (capacity_factor(link) >= 1.0) return true;
+  return drop_load_[link] + 1 <= std::floor(capacity_factor(link) * model_.LinkCapacityCarts(link) + kEps);
 }
 
 // Some successor of `link` for `dest` is open and has room (true when every candidate is closed: the cart
 // then keeps SUMO's route, as before).
 bool SumoLinkPlant::RoomAfter(int link, int dest) const {
   bool any_open = false;
-  for (int i : routes_from_[link][dest + 1]) {
+  for (int i : RoutesFrom(link, dest)) {
     const int to = model_.inputs()[i].to_link;
-    if (!has_connection_[i] || closed_[to]) continue;
+    if (!inputs_[i].connected || closed(to)) continue;
     any_open = true;
     if (RoomOn(to)) return true;
   }
@@ -529,11 +518,11 @@ void SumoLinkPlant::ParkAtEbsWhenPassing(int c, int next_link) {
   Cart& cart = carts_[c];
   if (ebs_station_ < 0 || cart.bag < 0 || cart.dest < 0) return;
   const int ebs_link = parking_link_[ebs_station_];
-  const std::vector<int> route = graph_.ShortestRoute(next_link, cart.dest);
+  const std::vector<int> route = graph().ShortestRoute(next_link, cart.dest);
   if (next_link != ebs_link && std::find(route.begin(), route.end(), ebs_link) == route.end()) return;
-  const sumo_bridge::CommandResult park = fleet_->Park(c, ebs_station_);
+  const sumo_bridge::CommandResult park = mutable_fleet().Park(c, ebs_station_);
   if (park.ok()) return;
-  if (park.status == CommandStatus::kRefused) ++command_refusals_;
+  CountRefusal(park);
   core::Log(core::LogLevel::kWarning, "SUMO plant: {}", park.message);
 }
 
@@ -546,13 +535,13 @@ int SumoLinkPlant::CartsOnLink(int link) const {
 // braking distance (and 1 m) of the end: where it gets its next link (RouteDecisions).
 bool SumoLinkPlant::NearLinkEnd(int c) const {
   const Cart& cart = carts_[c];
-  const sumo_bridge::CartState& cs = fleet_->cart(c);
+  const sumo_bridge::CartState& cs = fleet().cart(c);
   const int link = cart.link;
-  if (cart.phase != Phase::kMoving || cs.place != CartPlace::kOnTrack || link < 0 || TrackLink(c) != link ||
-      routes_from_[link][cart.dest + 1].empty())
+  if (cart.phase != Phase::kMoving || cs.place != CartPlace::kOnTrack || link < 0 || cs.track != link ||
+      RoutesFrom(link, cart.dest).empty())
     return false;
   const double v = cs.speed_mps;
-  return edge_length_[link] - cs.position_m <= v * dt_s() + v * v / (2.0 * scenario_.carts.decel_mps2) + 1.0;
+  return EdgeLengthM(link) - cs.position_m <= DecisionZoneM(v, scenario().carts.decel_mps2, dt_s());
 }
 
 // j of the delay state u(k − j)[i] a cart is in: it entered its link by input i during step e = k − j, j ≤
@@ -563,7 +552,7 @@ bool SumoLinkPlant::NearLinkEnd(int c) const {
 int SumoLinkPlant::TransitLag(int c) const {
   const Cart& cart = carts_[c];
   if (cart.phase == Phase::kParked || cart.entry_input < 0) return -1;
-  const int j = step_ - cart.entry_step;
+  const int j = step_index() - cart.entry_step;
   if (j < 1 || j > model_.inputs()[cart.entry_input].delay_steps || NearLinkEnd(c)) return -1;
   return j;
 }
@@ -579,19 +568,19 @@ model::Observation SumoLinkPlant::Observe() const {
   const double dt = dt_s();
   model::Observation o;
   o.view = network::View::kLink;
-  o.step = step_;
-  o.time_s = step_ * dt;
+  o.step = step_index();
+  o.time_s = step_index() * dt;
   o.state = Eigen::VectorXd::Zero(model_.num_queue_states());
   o.past_inputs.assign(model_.delay_depth(), Eigen::VectorXd::Zero(model_.num_inputs()));
   // The origin link (a conveyor) holds its capacity in bags, oldest first; later bags wait before it, as on
   // the flow plant, and are not in the state.
-  std::vector<int> room(graph_.links().size(), 0);
-  for (int p = 0; p < demand_.size(); ++p) {
+  std::vector<int> room(graph().links().size(), 0);
+  for (int p = 0; p < demand().size(); ++p) {
     const int l = model_.states()[model_.DemandState(p)].link;
     room[l] = static_cast<int>(std::floor(model_.LinkCapacityCarts(l) + kEps));
   }
-  for (int b : WaitingInArrivalOrder()) {
-    const int state = model_.DemandState(bags_[b].demand_pair);
+  for (int b : ledger().WaitingInArrivalOrder()) {
+    const int state = model_.DemandState(ledger().record(b).demand_pair);
     const int l = model_.states()[state].link;
     if (room[l] <= 0) continue;
     --room[l];
@@ -615,21 +604,14 @@ model::Observation SumoLinkPlant::Observe() const {
   return o;
 }
 
-std::vector<int> SumoLinkPlant::WaitingInArrivalOrder() const {
-  std::vector<int> all;
-  for (const std::vector<int>& w : waiting_) all.insert(all.end(), w.begin(), w.end());
-  std::sort(all.begin(), all.end());  // bag ids are in order of release
-  return all;
-}
-
-std::vector<std::string> SumoLinkPlant::RecordColumns() const { return model::LinkRecordColumns(scenario_); }
+std::vector<std::string> SumoLinkPlant::RecordColumns() const { return model::LinkRecordColumns(scenario()); }
 
 model::PlantSnapshot SumoLinkPlant::Snapshot() const {
   const model::Observation o = Observe();
   // Bags waiting before the origin links: those the conveyor has no room for (one state per demand pair).
-  Eigen::VectorXd before(demand_.size());
-  for (int p = 0; p < demand_.size(); ++p)
-    before[p] = static_cast<double>(waiting_[p].size()) - o.state[model_.DemandState(p)];
+  Eigen::VectorXd before(demand().size());
+  for (int p = 0; p < demand().size(); ++p)
+    before[p] = static_cast<double>(ledger().Waiting(p)) - o.state[model_.DemandState(p)];
   model::PlantSnapshot snap =
       model::LinkViewSnapshot(model_, o.state, before, model::LinkOccupancyOf(model_, o));
   FleetTotals(&snap);

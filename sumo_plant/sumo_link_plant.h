@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "model/link_model.h"
+#include "sumo_plant/deficit_counter.h"
 #include "sumo_plant/sumo_plant_base.h"
 
 namespace bagflow::sumo_plant {
@@ -34,15 +35,17 @@ class SumoLinkPlant : public SumoPlantBase {
 
   int BagsOnCarts() const override;
   int BagsStored() const override;
+  int unmapped_carts() const override { return unmapped_; }
   const model::LinkModel& model() const { return model_; }
 
  private:
   enum class Phase { kParked, kOutHandling, kDeparting, kMoving, kInHandling };
+  /// One cart, keyed by its fleet index (its place on the network is the fleet's CartState).
   struct Cart {
     Phase phase = Phase::kParked;
     int station = -1;  ///< parked / handling / departing: the station
     int dest = -1;     ///< NetworkGraph destination of a loaded cart; -1 when empty
-    int bag = -1;      ///< index into bags_, or -1
+    int bag = -1;      ///< index into the ledger, or -1
     double ready_s = 0.0;
     /// The model link the cart is on and how it got there: the input that moved it onto `link` during
     /// step `entry_step` (-1: none known — it counts as queued). A cart being loaded, released or unloaded
@@ -66,11 +69,12 @@ class SumoLinkPlant : public SumoPlantBase {
   void FinishHandling(model::PlantStep* step);
   bool Depart(int cart);
   std::vector<int> DepartingByStation();
-  int Servers(int station) const;
   void RouteDecisions(model::PlantStep* step);
   int ChooseSuccessor(int link, int dest, model::PlantStep* step);
   void IssuePermits(const Eigen::VectorXd& inputs);
   int PairOf(int link, int dest) const;  ///< the (link, destination) pair with routes, or -1
+  /// The route inputs leaving `link` for `dest` (-1: empties); empty when none.
+  const std::vector<int>& RoutesFrom(int link, int dest) const;
   int PermitOnLink(int link) const;  ///< a pair of `link` with a permit (or free with carts to send), or -1
   void ParkAtEbsWhenPassing(int cart, int next_link);
   int QueueStateOf(const Cart& cart) const;
@@ -82,32 +86,34 @@ class SumoLinkPlant : public SumoPlantBase {
   void CountDropLoad();             ///< drop_load_, once per SUMO step
   bool RoomOn(int link) const;      ///< room for one more cart (capacity drops)
   bool RoomAfter(int link, int dest) const;  ///< some open successor with room
-  std::vector<int> WaitingInArrivalOrder() const;
+
+  /// A (link, destination) with route inputs leaving it: where its carts choose a successor, and how many
+  /// of them the plan lets leave (docs/sumo-plant.md, "Holding on links").
+  struct RoutePair {
+    std::vector<int> routes;    ///< the route inputs leaving the link for the destination
+    double permits = -1.0;      ///< carts that may leave this step; -1 = no limit
+    DeficitCounter permit_due;  ///< the planned outflow, as whole permits
+    /// Without a limit: the carts it sends this step that a front cart of another destination of the link
+    /// may leave in place of (it has them queued behind it on the lane).
+    int free_out = 0;
+  };
 
   const model::LinkModel& model_;
   std::vector<Cart> carts_;
-  std::vector<double> credit_;        ///< per input: deficit counter (gated) or round-robin credit (routes)
-  std::vector<bool> gated_;           ///< per input: realised at a station (else a share at a diverge)
-  std::vector<bool> has_connection_;  ///< per input: SUMO has the connection
-  std::vector<int> station_of_link_;  ///< per link: the station on it (its stack / storage), or -1
-  /// Per (link, destination + 1): the route inputs leaving the link for that destination.
-  std::vector<std::vector<std::vector<int>>> routes_from_;
-  std::vector<int> parking_link_;             ///< per station: the link its parking area is on, or -1
-  std::vector<std::vector<int>> pair_index_;  ///< [link][destination + 1] → pair with routes, or -1
-  std::vector<double> permits_;               ///< per pair: carts that may leave this step; -1 = no limit
-  std::vector<double> permit_credit_;         ///< per pair: the permits' deficit counter
-  /// Per pair without a limit: the carts it sends this step that a front cart of another destination of the
-  /// link may leave in place of (it has them queued behind it on the lane).
-  std::vector<int> free_out_;
+  std::vector<InputRealisation> inputs_;  ///< per input: gated at a station, or a share at a diverge
+  std::vector<int> station_of_link_;      ///< per link: the station on it (its stack / storage), or -1
+  std::vector<int> parking_link_;         ///< per station: the link its parking area is on, or -1
+  std::vector<RoutePair> pairs_;
+  std::vector<std::vector<int>> pair_of_;  ///< [link][destination + 1] → index into pairs_, or -1
   std::vector<int> drop_load_;  ///< per link under a capacity drop: its carts and those on their way to it
   /// The earliest end of a handling under way (+inf: none); FinishHandling has nothing to do before it.
   double next_ready_s_ = std::numeric_limits<double>::infinity();
   std::vector<int> handling_;       ///< the carts in in- or out-handling, by index
   std::vector<int> departing_;      ///< the carts that were departing at the last count (and may still be)
   std::vector<double> held_front_;  ///< per link: position of its held cart this SUMO step, or -1
-  bool hold_on_links_ = true;
   int ebs_station_ = -1;
   int cds_station_ = -1;
+  mutable int unmapped_ = 0;  ///< carts the last Observation could not place
 };
 
 }  // namespace bagflow::sumo_plant

@@ -11,6 +11,8 @@
 #include "core/log.h"
 #include "model/demand.h"
 #include "model/node_occupancy.h"
+#include "sumo_plant/decision_zone.h"
+#include "sumo_plant/tolerance.h"
 
 namespace bagflow::sumo_plant {
 namespace {
@@ -22,56 +24,53 @@ using network::StationKind;
 using sumo_bridge::CartPlace;
 using sumo_bridge::CommandStatus;
 
-constexpr double kEps = 1e-9;
-
 }  // namespace
 
 SumoNodePlant::SumoNodePlant(const model::NodeModel& model, const SumoPlantOptions& options)
-    : SumoPlantBase(model.scenario(), model.graph(), model.demand(), model.dt_s(), options), model_(model) {
-  const int num_stations = static_cast<int>(scenario_.stations.size());
-  const int num_dest = static_cast<int>(graph_.destinations().size());
-  carts_.resize(fleet_->size());
-  for (int c = 0; c < fleet_->size(); ++c) carts_[c].station = fleet_->cart(c).station;
+    : SumoPlantBase(model.scenario(), model.graph(), model.demand(), model.dt_s(),
+                    static_cast<int>(model.inputs().size()), options),
+      model_(model) {
+  const network::Scenario& s = scenario();
+  const int num_stations = static_cast<int>(s.stations.size());
+  const int num_dest = static_cast<int>(graph().destinations().size());
+  carts_.resize(fleet().size());
+  for (int c = 0; c < fleet().size(); ++c) carts_[c].station = fleet().cart(c).station;
   // The spawned stacks: SUMO gives each arriving cart the first free lot of its parking area, and the fleet
   // spawns a station's carts in index order, so the k-th cart of a stack stands in lot k.
-  std::vector<int> rank(scenario_.stations.size(), 0);
-  for (int c = 0; c < fleet_->size(); ++c) {
+  std::vector<int> rank(s.stations.size(), 0);
+  for (int c = 0; c < fleet().size(); ++c) {
     const int st = carts_[c].station;
     if (st < 0) continue;
-    for (const sumo_bridge::ExportedParkingArea& pa : exported_.parking_areas) {
+    for (const sumo_bridge::ExportedParkingArea& pa : exported().parking_areas) {
       if (pa.station != st || pa.capacity_carts <= 0) continue;
       carts_[c].lot_m = pa.start_m + (pa.end_m - pa.start_m) * (rank[st] + 1) / pa.capacity_carts;
     }
     ++rank[st];
   }
   for (int st = 0; st < num_stations; ++st) {
-    in_link_.push_back(graph_.LinkIndex(scenario_.stations[st].id + ".in"));
-    out_link_.push_back(graph_.LinkIndex(scenario_.stations[st].id + ".out"));
+    spurs_.push_back(
+        {graph().LinkIndex(s.stations[st].id + ".in"), graph().LinkIndex(s.stations[st].id + ".out")});
   }
   ebs_state_.assign(num_stations, std::vector<int>(num_dest, -1));
   for (int i = 0; i < static_cast<int>(model.states().size()); ++i) {
     const model::NodeState& st = model.states()[i];
     if (st.kind == NodeStateKind::kEbsQueue) ebs_state_[st.station][st.destination] = i;
   }
-  const int num_inputs = static_cast<int>(model.inputs().size());
-  dispatch_credit_.assign(num_inputs, 0.0);
-  route_credit_.assign(num_inputs, 0.0);
-  // Route inputs SUMO can realise: the export's connections (the graph may allow more, e.g. a U-turn).
-  exported_route_.assign(num_inputs, true);
-  for (int i = 0; i < num_inputs; ++i) {
+  // Dispatches are gated at their stations; routes are shares at diverges, realisable where the export has
+  // their connection (the graph may allow more, e.g. a U-turn).
+  inputs_.resize(model.inputs().size());
+  for (int i = 0; i < static_cast<int>(model.inputs().size()); ++i) {
     const model::NodeInput& in = model.inputs()[i];
-    if (in.kind != NodeInputKind::kRoute) continue;
-    const sumo_bridge::ExportedConnection con{graph_.links()[in.from_link].id, graph_.links()[in.to_link].id};
-    exported_route_[i] = std::binary_search(exported_.connections.begin(), exported_.connections.end(), con);
+    inputs_[i].gated = in.kind == NodeInputKind::kDispatch;
+    inputs_[i].connected = in.kind != NodeInputKind::kRoute || Connected(in.from_link, in.to_link);
   }
-  u_ = Eigen::VectorXd::Zero(num_inputs);
 }
 
 void SumoNodePlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
   const sumo_bridge::StepEvents events = StepFleet(moved);
   HandleEvents(events, step);
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (cs.place == CartPlace::kOnTrack) carts_[c].last_pos_m = cs.position_m;
   }
   RefreshStationLoad();
@@ -86,12 +85,10 @@ void SumoNodePlant::DispatchDecisions(const Eigen::VectorXd& inputs, model::Plan
   const double u_max = model_.u_max_carts_per_s();
   for (int i = 0; i < inputs.size(); ++i) {
     const model::NodeInput& in = model_.inputs()[i];
-    if (in.kind != NodeInputKind::kDispatch) continue;
-    dispatch_credit_[i] += std::clamp(inputs[i], 0.0, u_max) * dt;
-    const int n = static_cast<int>(std::floor(dispatch_credit_[i] + kEps));
+    if (!inputs_[i].gated) continue;
+    const int n = inputs_[i].due.Take(std::clamp(inputs[i], 0.0, u_max) * dt);
     if (n <= 0) continue;
-    dispatch_credit_[i] = std::max(0.0, dispatch_credit_[i] - n);
-    if (outage_[in.station]) {
+    if (station_out(in.station)) {
       step->blocked_carts += n;
       continue;
     }
@@ -106,9 +103,9 @@ void SumoNodePlant::DispatchDecisions(const Eigen::VectorXd& inputs, model::Plan
 int SumoNodePlant::RealiseDispatch(int input, int count) {
   const model::NodeInput& in = model_.inputs()[input];
   const bool from_ebs = model_.states()[in.from_state].kind == NodeStateKind::kEbsQueue;
-  const bool loading = scenario_.stations[in.station].kind == StationKind::kLoading;
+  const bool loading = scenario().stations[in.station].kind == StationKind::kLoading;
   const int pair =
-      loading ? model_.demand().Find(in.station, graph_.destinations()[in.destination].station) : -1;
+      loading ? model_.demand().Find(in.station, graph().destinations()[in.destination].station) : -1;
   int done = 0;
   // Carts leave their parking area where they stand, onto the in-spur behind a gap: carts standing side by
   // side (lots are capacity / area length apart, 0.1–0.2 m) leave one after another, ~1.2 s apart from a
@@ -123,14 +120,14 @@ int SumoNodePlant::RealiseDispatch(int input, int count) {
     if (from_ebs ? (k.phase == Phase::kEbs && k.dest == in.destination) : k.phase == Phase::kStack)
       order.push_back(c);
   }
-  if (spread_departures_) {
+  if (options().spread_departures) {
     for (int n = 0; n < static_cast<int>(order.size()) && n < count; ++n) {
       int best = n;
       double best_d = -1.0;
       for (int i = n; i < static_cast<int>(order.size()); ++i) {
         double d = std::numeric_limits<double>::infinity();
         for (double l : leaving) d = std::min(d, std::fabs(l - carts_[order[i]].lot_m));
-        if (d > best_d + 1e-9) best_d = d, best = i;
+        if (d > best_d + kEps) best_d = d, best = i;
       }
       std::rotate(order.begin() + n, order.begin() + best, order.begin() + best + 1);
       leaving.push_back(carts_[order[n]].lot_m);
@@ -168,12 +165,12 @@ void SumoNodePlant::FinishHandling(model::PlantStep* step) {
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     const Cart& cart = carts_[c];
     if (cart.phase == Phase::kOutHandling && cart.ready_s <= now + kEps &&
-        !(cart.station >= 0 && outage_[cart.station]))
+        !(cart.station >= 0 && station_out(cart.station)))
       ready.push_back(c);
   }
   std::stable_sort(ready.begin(), ready.end(),
                    [&](int a, int b) { return carts_[a].ready_s < carts_[b].ready_s - kEps; });
-  std::vector<int> departing(scenario_.stations.size(), 0);
+  std::vector<int> departing(scenario().stations.size(), 0);
   if (!ready.empty()) {
     for (int st = 0; st < static_cast<int>(departing.size()); ++st) departing[st] = DepartingFrom(st);
   }
@@ -186,42 +183,38 @@ void SumoNodePlant::FinishHandling(model::PlantStep* step) {
   }
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     Cart& cart = carts_[c];
-    if (cart.ready_s > now + kEps || (cart.station >= 0 && outage_[cart.station])) continue;
+    if (cart.ready_s > now + kEps || (cart.station >= 0 && station_out(cart.station))) continue;
     if (cart.phase != Phase::kInHandling) continue;
-    const StationKind kind = scenario_.stations[cart.station].kind;
-    const std::string& id = fleet_->cart(c).id;
+    const StationKind kind = scenario().stations[cart.station].kind;
+    const std::string& id = fleet().cart(c).id;
     if (kind == StationKind::kStorage) {
       cart.phase = Phase::kEbs;
-      if (cart.bag >= 0) bags_[cart.bag].ebs_in_s = now;
+      if (cart.bag >= 0) ledger().MarkStored(cart.bag, now);
       continue;
     }
     if (cart.bag >= 0) {
-      if (kind == StationKind::kUnloading && graph_.destinations()[cart.dest].station == cart.station) {
+      if (kind == StationKind::kUnloading && graph().destinations()[cart.dest].station == cart.station) {
         Deliver(cart.bag, cart.dest, step);
         cart.bag = -1;
       } else {
         core::Log(core::LogLevel::kWarning, "SUMO plant: {} with bag {} parked at '{}', not its destination",
-                  id, cart.bag, scenario_.stations[cart.station].id);
+                  id, cart.bag, scenario().stations[cart.station].id);
       }
     }
     cart.phase = Phase::kStack;
     if (cart.bag < 0) cart.dest = -1;
-    fleet_->SetDestinationTag(c, "");
+    mutable_fleet().SetDestinationTag(c, "");
   }
 }
-
-// `servers` carts of a station leave at a time: SUMO lets a parked cart back onto its lane only behind a gap,
-// and carts crawling out of a stack block the carts arriving on the same spur (docs/sumo-plant.md).
-int SumoNodePlant::Servers(int station) const { return std::max(1, scenario_.stations[station].servers); }
 
 // Carts of `station` that left its parking area and are not yet off its spurs.
 int SumoNodePlant::DepartingFrom(int station) const {
   int n = 0;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (carts_[c].phase != Phase::kDeparting || carts_[c].station != station) continue;
     const int link = cs.track;
-    if (cs.place != CartPlace::kOnTrack || link == in_link_[station] || link == out_link_[station]) ++n;
+    if (cs.place != CartPlace::kOnTrack || link == spurs_[station].in || link == spurs_[station].out) ++n;
   }
   return n;
 }
@@ -230,38 +223,38 @@ int SumoNodePlant::DepartingFrom(int station) const {
 // successor of its out-link chosen as for any diverge, parking at its destination. False: retry later.
 bool SumoNodePlant::Depart(int c, model::PlantStep* step) {
   Cart& cart = carts_[c];
-  const network::Destination& dest = graph_.destinations()[cart.dest];
+  const network::Destination& dest = graph().destinations()[cart.dest];
   if (cart.from_ebs) {
-    const sumo_bridge::CommandResult r = fleet_->Resume(c);
+    const sumo_bridge::CommandResult r = mutable_fleet().Resume(c);
     if (r.ok()) {
-      if (cart.bag >= 0) bags_[cart.bag].ebs_out_s = Now();
+      if (cart.bag >= 0) ledger().MarkReleased(cart.bag, Now());
       cart.decided_link = -1;
       cart.next_link = -1;
       cart.next_applied = true;
       return true;
     }
     if (r.status == CommandStatus::kRefused) {
-      ++command_refusals_;
+      CountRefusal(r);
       return false;
     }  // rejected (no route beyond the EBS): dispatch it instead
   }
-  const int out = out_link_[cart.station];
+  const int out = spurs_[cart.station].out;
   const int pair = out >= 0 ? model_.PairIndex(out, cart.dest) : -1;
   bool full = false;
   const int next = pair >= 0 ? ChooseSuccessor(pair, out, step, &full) : -1;
   if (next < 0) return false;  // every successor closed or full: wait
-  const sumo_bridge::CommandResult r = fleet_->Dispatch(c, {next}, dest.station);
+  const sumo_bridge::CommandResult r = mutable_fleet().Dispatch(c, {next}, dest.station);
   if (!r.ok()) {
-    if (r.status == CommandStatus::kRefused) ++command_refusals_;
+    CountRefusal(r);
     core::Log(core::LogLevel::kDebug, "SUMO plant: dispatch retried: {}", r.message);
     return false;
   }
-  if (cart.bag >= 0 && !cart.from_ebs) bags_[cart.bag].load_s = Now();
-  if (cart.bag >= 0 && cart.from_ebs) bags_[cart.bag].ebs_out_s = Now();
+  if (cart.bag >= 0 && !cart.from_ebs) ledger().MarkLoaded(cart.bag, Now());
+  if (cart.bag >= 0 && cart.from_ebs) ledger().MarkReleased(cart.bag, Now());
   cart.decided_link = out;
   cart.next_link = next;
   cart.next_applied = true;
-  fleet_->SetDestinationTag(c, dest.id);
+  mutable_fleet().SetDestinationTag(c, dest.id);
   return true;
 }
 
@@ -277,13 +270,14 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
     carts_[c].next_applied = true;
     StartHandling(c, st, /*out=*/false);
   }
+  // The track a cart left is the one before its next (a cart entering from a parking area has none).
+  for (const sumo_bridge::TrackEvent& e : events.left) {
+    if (!e.parking) carts_[e.cart].prev_link = e.track;
+  }
   for (const sumo_bridge::TrackEvent& e : events.entered) {
     const int c = e.cart;
     CountEntry(e, c >= 0 && carts_[c].bag >= 0, step);
-    if (c >= 0) {
-      carts_[c].prev_link = e.parking ? -1 : carts_[c].link;
-      carts_[c].link = e.track;
-    }
+    if (c >= 0 && e.parking) carts_[c].prev_link = -1;
   }
 }
 
@@ -292,25 +286,25 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
 // retried every SUMO step (the fleet counts them).
 void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
   const double dt = model_.dt_s();
-  const double decel = scenario_.carts.decel_mps2;
+  const double decel = scenario().carts.decel_mps2;
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     Cart& cart = carts_[c];
     if (cart.phase != Phase::kDeparting && cart.phase != Phase::kMoving) continue;
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
     const int link = cs.track;
     if (link < 0) continue;
-    if (cart.phase == Phase::kDeparting && link != in_link_[cart.station]) cart.phase = Phase::kMoving;
-    if (sumo_reroute_) continue;  // SUMO routes the carts
+    if (cart.phase == Phase::kDeparting && link != spurs_[cart.station].in) cart.phase = Phase::kMoving;
+    if (options().sumo_reroute) continue;  // SUMO routes the carts
     // A cart sent past a full station re-decides while it still stands on the link, once the station has
     // room.
     bool retry = false;
-    if (redecide_diverted_ && cart.diverted && link == cart.decided_link && !cart.held &&
-        cart.next_link >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
+    if (options().redecide_diverted && cart.diverted && link == cart.decided_link && !cart.held &&
+        cart.next_link >= 0 && cs.speed_mps < fleet().options().halting_speed_mps) {
       const int pair = model_.PairIndex(link, cart.dest);
       for (int i : pair >= 0 ? model_.InputsLeaving(pair) : std::vector<int>{}) {
-        const network::Link& to = graph_.links()[model_.inputs()[i].to_link];
-        if (to.kind == LinkKind::kStationIn && to.station == graph_.destinations()[cart.dest].station &&
+        const network::Link& to = graph().links()[model_.inputs()[i].to_link];
+        if (to.kind == LinkKind::kStationIn && to.station == graph().destinations()[cart.dest].station &&
             Admits(to.station))
           retry = true;
       }
@@ -319,7 +313,7 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
       const int pair = model_.PairIndex(link, cart.dest);
       if (pair < 0 || model_.InputsLeaving(pair).empty()) continue;
       const double v = cs.speed_mps;
-      if (!cart.held && edge_length_[link] - cs.position_m > v * dt + v * v / (2.0 * decel) + 1.0) continue;
+      if (!cart.held && EdgeLengthM(link) - cs.position_m > DecisionZoneM(v, decel, dt)) continue;
       bool full = false;
       const int next = ChooseSuccessor(pair, link, step, &full);
       if (full && !cart.held) step->blocked_carts += 1.0;
@@ -327,8 +321,8 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
         if (!cart.held) {
           // Refused when the cart is too close to the link's end to stop there (a link shorter than the
           // braking distance): it drives on, and the refusal is counted (route_changes_refused).
-          const sumo_bridge::CommandResult hold = fleet_->Hold(c);
-          if (hold.status == CommandStatus::kRefused) ++command_refusals_;
+          const sumo_bridge::CommandResult hold = mutable_fleet().Hold(c);
+          CountRefusal(hold);
           if (!hold.ok()) core::Log(core::LogLevel::kDebug, "SUMO plant: {}", hold.message);
         }
         cart.decided_link = link;
@@ -344,21 +338,21 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
       cart.diverted = full;
     }
     if (cart.next_applied) continue;
-    const sumo_bridge::CommandResult r = fleet_->SetNextTrack(c, cart.next_link);
+    const sumo_bridge::CommandResult r = mutable_fleet().SetNextTrack(c, cart.next_link);
     if (r.status == CommandStatus::kRefused) continue;  // retried next SUMO step
     cart.next_applied = true;
     if (!r.ok()) {
       core::Log(core::LogLevel::kWarning, "SUMO plant: {}", r.message);
       continue;
     }
-    const network::Link& next = graph_.links()[cart.next_link];
+    const network::Link& next = graph().links()[cart.next_link];
     const bool passes_station =
-        next.kind == LinkKind::kStationIn && next.station != graph_.destinations()[cart.dest].station;
+        next.kind == LinkKind::kStationIn && next.station != graph().destinations()[cart.dest].station;
     if (!passes_station) continue;
-    const sumo_bridge::CommandResult park = fleet_->Park(c, next.station);
+    const sumo_bridge::CommandResult park = mutable_fleet().Park(c, next.station);
     cart.to_ebs = park.ok();
     if (!park.ok()) {
-      if (park.status == CommandStatus::kRefused) ++command_refusals_;
+      CountRefusal(park);
       core::Log(core::LogLevel::kWarning, "SUMO plant: {}", park.message);
     }
   }
@@ -375,37 +369,37 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, model::PlantStep* step, b
   bool wanted_full = false;  // a full station's in-spur with flow commanded into it
   int full_input = -1;
   for (int i : model_.InputsLeaving(pair)) {
-    const network::Link& to = graph_.links()[inputs[i].to_link];
-    if (!exported_route_[i] || closed_[inputs[i].to_link] ||
-        (to.kind == LinkKind::kStationIn && outage_[to.station]))
+    const network::Link& to = graph().links()[inputs[i].to_link];
+    if (!inputs_[i].connected || closed(inputs[i].to_link) ||
+        (to.kind == LinkKind::kStationIn && station_out(to.station)))
       continue;
     if (!RoomOn(inputs[i].to_link)) {  // admission (docs/sumo-plant.md)
       full_input = i;
-      wanted_full = wanted_full || u_[i] > kEps;
+      wanted_full = wanted_full || plan_inputs()[i] > kEps;
       continue;
     }
     open.push_back(i);
-    total += std::max(0.0, u_[i]);
+    total += std::max(0.0, plan_inputs()[i]);
   }
   if (full_input >= 0 && !wanted_full && total <= kEps) {
     // No flow commanded: blocked when the shortest route goes into the full station.
-    const std::vector<int> route = graph_.ShortestRoute(link, model_.link_dests()[pair].destination);
+    const std::vector<int> route = graph().ShortestRoute(link, model_.link_dests()[pair].destination);
     wanted_full = route.size() > 1 && route[1] == inputs[full_input].to_link;
   }
   *full = wanted_full || (full_input >= 0 && open.empty());
   if (open.empty()) return -1;
-  int pick = RoundRobin(open, &route_credit_);
+  int pick = RoundRobin(open, &inputs_);
   if (pick < 0) {
     pick = open.front();
-    const std::vector<int> route = graph_.ShortestRoute(link, model_.link_dests()[pair].destination);
+    const std::vector<int> route = graph().ShortestRoute(link, model_.link_dests()[pair].destination);
     for (int i : open) {
       if (route.size() > 1 && inputs[i].to_link == route[1]) pick = i;
     }
   }
   if (step != nullptr) step->realised_inputs[pick] += 1.0 / model_.dt_s();
-  const network::Link& to = graph_.links()[inputs[pick].to_link];
+  const network::Link& to = graph().links()[inputs[pick].to_link];
   if (to.kind == LinkKind::kStationIn) ++station_load_[to.station];
-  if (capacity_factor_[inputs[pick].to_link] < 1.0) ++track_load_[inputs[pick].to_link];
+  if (capacity_factor(inputs[pick].to_link) < 1.0) ++track_load_[inputs[pick].to_link];
   return inputs[pick].to_link;
 }
 
@@ -415,20 +409,20 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, model::PlantStep* step, b
 void SumoNodePlant::RefreshStationLoad() {
   const model::Observation o = Observe();
   const model::NodeOccupancy occupancy(model_, o.state, o.in_transit);
-  station_load_.assign(scenario_.stations.size(), 0);
-  for (int st = 0; st < static_cast<int>(scenario_.stations.size()); ++st)
+  station_load_.assign(scenario().stations.size(), 0);
+  for (int st = 0; st < static_cast<int>(scenario().stations.size()); ++st)
     station_load_[st] = static_cast<int>(std::lround(occupancy.StationCarts(st)));
-  track_load_.assign(graph_.links().size(), 0);
-  for (int l = 0; l < static_cast<int>(graph_.links().size()); ++l) {
-    if (capacity_factor_[l] < 1.0) track_load_[l] = static_cast<int>(std::lround(occupancy.Carts(l)));
+  track_load_.assign(graph().links().size(), 0);
+  for (int l = 0; l < static_cast<int>(graph().links().size()); ++l) {
+    if (capacity_factor(l) < 1.0) track_load_[l] = static_cast<int>(std::lround(occupancy.Carts(l)));
   }
   for (int c = 0; c < static_cast<int>(carts_.size()); ++c) {
     const Cart& cart = carts_[c];
     if ((cart.phase != Phase::kMoving && cart.phase != Phase::kDeparting) || cart.next_link < 0) continue;
-    const network::Link& next = graph_.links()[cart.next_link];
+    const network::Link& next = graph().links()[cart.next_link];
     const bool station = next.kind == LinkKind::kStationIn;
-    if (!station && capacity_factor_[cart.next_link] >= 1.0) continue;
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+    if (!station && capacity_factor(cart.next_link) >= 1.0) continue;
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (cs.place == CartPlace::kOnTrack && cs.track == cart.next_link) continue;
     ++(station ? station_load_[next.station] : track_load_[cart.next_link]);
   }
@@ -438,14 +432,14 @@ void SumoNodePlant::RefreshStationLoad() {
 // capacity drop while its carts stay within ⌊factor × capacity⌋ (SUMO's lane keeps its length: the drop is
 // realised by admission, as at the stations); any other link.
 bool SumoNodePlant::RoomOn(int link) const {
-  const network::Link& l = graph_.links()[link];
+  const network::Link& l = graph().links()[link];
   if (l.kind == LinkKind::kStationIn) return Admits(l.station);
-  if (capacity_factor_[link] >= 1.0 || track_load_.empty()) return true;
-  return track_load_[link] + 1 <= std::floor(capacity_factor_[link] * l.capacity_carts + kEps);
+  if (capacity_factor(link) >= 1.0 || track_load_.empty()) return true;
+  return track_load_[link] + 1 <= std::floor(capacity_factor(link) * l.capacity_carts + kEps);
 }
 
 bool SumoNodePlant::Admits(int station) const {
-  return station_load_.empty() || station_load_[station] + 1 <= scenario_.stations[station].capacity_carts;
+  return station_load_.empty() || station_load_[station] + 1 <= scenario().stations[station].capacity_carts;
 }
 
 }  // namespace bagflow::sumo_plant

@@ -2,8 +2,8 @@
 /// \file
 /// The SUMO plant of the node view (SPEC §7, docs/sumo-plant.md): the station logic of SPEC §7.2 on top of
 /// SumoPlantBase — bag queues, loading with load time and servers, EBS storage, unloading, per-bag records.
-/// Observe() maps the fleet into the node model's Observation (SPEC §7.3) and Step() realises the first step
-/// of a plan as integer decisions with deficit counters (SPEC §7.4).
+/// Observe() maps the fleet into the node model's Observation (SPEC §7.3, sumo_node_plant_observe.cc) and
+/// Step() realises the first step of a plan as integer decisions with deficit counters (SPEC §7.4).
 ///
 /// libsumo is a process-wide singleton: at most one SumoNodePlant (one SumoSession) exists at a time.
 
@@ -18,7 +18,8 @@ namespace bagflow::sumo_plant {
 class SumoNodePlant : public SumoPlantBase {
  public:
   /// Exports the scenario, starts SUMO and spawns the fleet (before t = 0). `model` must outlive the plant.
-  /// Throws core::RuntimeError when SUMO fails or the fleet does not spawn within the limit.
+  /// Throws core::InputError for invalid options, core::RuntimeError when SUMO fails or the fleet does not
+  /// spawn within the limit.
   SumoNodePlant(const model::NodeModel& model, const SumoPlantOptions& options);
 
   network::View view() const override { return network::View::kNode; }
@@ -28,26 +29,20 @@ class SumoNodePlant : public SumoPlantBase {
 
   int BagsOnCarts() const override;
   int BagsStored() const override;
+  int unmapped_carts() const override { return unmapped_; }
 
   /// A station's carts as the Observation counts them (stack or EBS + carts on its in- and out-spur).
   int StationCarts(int station) const;
   const model::NodeModel& model() const { return model_; }
 
-  /// A station's leaving carts are taken spread over its parking area (farthest from the station's carts
-  /// already in handling or leaving), so that SUMO lets them back onto the in-spur together rather than one
-  /// per ~1.2 s (docs/sumo-plant.md). Default on; off: the lowest-numbered carts first.
-  void set_spread_departures(bool on) { spread_departures_ = on; }
-  /// A cart sent past a full station re-decides its next link while it stands at the end of its track, as
-  /// soon as the station has room again (docs/sumo-plant.md). Default on.
-  void set_redecide_diverted(bool on) { redecide_diverted_ = on; }
-
  private:
   enum class Phase { kStack, kOutHandling, kDeparting, kMoving, kInHandling, kEbs };
+  /// One cart, keyed by its fleet index (its place on the network is the fleet's CartState).
   struct Cart {
     Phase phase = Phase::kStack;
     int station = -1;          ///< stack / handling / EBS: the station
     int dest = -1;             ///< NetworkGraph destination while dispatched or stored; -1 in a stack
-    int bag = -1;              ///< index into bags_, or -1
+    int bag = -1;              ///< index into the ledger, or -1
     double ready_s = 0.0;      ///< handling: when it ends (model time)
     int decided_link = -1;     ///< the link whose successor was last chosen
     bool to_ebs = false;       ///< moving: heading for the EBS parking area (Park issued)
@@ -56,10 +51,14 @@ class SumoNodePlant : public SumoPlantBase {
     bool next_applied = true;  ///< SetNextTrack for next_link done (else retried every SUMO step)
     bool held = false;         ///< holding at the end of decided_link: every successor closed or full
     bool diverted = false;     ///< next_link was chosen with its station's in-spur left out for lack of room
-    int link = -1;             ///< the link it is (or was last) on, from the fleet's track events
-    int prev_link = -1;        ///< the link before `link` (-1: it came from a parking area)
+    int prev_link = -1;        ///< the track it left last (-1: it came from a parking area since)
     double last_pos_m = 0.0;   ///< on a track: its position at the last SUMO step
     double lot_m = 0.0;  ///< parked: where along its parking area's edge it stands (see the constructor)
+  };
+  /// A station's virtual links (-1 when none).
+  struct StationSpurs {
+    int in = -1;
+    int out = -1;
   };
 
   void DispatchDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step);
@@ -68,7 +67,6 @@ class SumoNodePlant : public SumoPlantBase {
   void FinishHandling(model::PlantStep* step);
   bool Depart(int cart, model::PlantStep* step);
   int DepartingFrom(int station) const;
-  int Servers(int station) const;
   void Decide(const Eigen::VectorXd& inputs, model::PlantStep* step) override {
     DispatchDecisions(inputs, step);
   }
@@ -86,17 +84,14 @@ class SumoNodePlant : public SumoPlantBase {
   void MapStraddlingCarts(const std::vector<int>& candidates, model::Observation* o) const;
 
   const model::NodeModel& model_;
-  bool spread_departures_ = true;  ///< set_spread_departures
-  bool redecide_diverted_ = true;  ///< set_redecide_diverted
   std::vector<Cart> carts_;
-  std::vector<double> dispatch_credit_;      ///< per input (dispatches): the deficit counter, carts
-  std::vector<bool> exported_route_;         ///< per input: a route SUMO has (dispatches: true)
-  std::vector<double> route_credit_;         ///< per input (routes): the smooth round-robin credit
-  std::vector<int> in_link_, out_link_;      ///< per station: its virtual links (-1 when none)
+  std::vector<InputRealisation> inputs_;     ///< per input: dispatches gated, routes shared at diverges
+  std::vector<StationSpurs> spurs_;          ///< per station
   std::vector<std::vector<int>> ebs_state_;  ///< [station][destination]: the EBS queue state, or -1
   /// Per station: its carts in the Observation + carts committed to its in-spur not yet on it (admission).
   std::vector<int> station_load_;
   std::vector<int> track_load_;  ///< per link under a capacity drop: its carts and those committed to it
+  mutable int unmapped_ = 0;     ///< carts the last Observation could not place
 };
 
 }  // namespace bagflow::sumo_plant

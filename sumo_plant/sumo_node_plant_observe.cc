@@ -1,5 +1,5 @@
-// The SUMO plant's measurement (SPEC §7.3: the fleet mapped into the node view, in one place), its records
-// and KPIs (SPEC §9: bags.csv, the SUMO-only keys of summary.json).
+// The node view's SUMO plant (sumo_plant/sumo_node_plant.h) observed: the fleet mapped into the node model's
+// Observation (SPEC §7.3, in one place), the timeseries.csv columns and the snapshot (SPEC §9).
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
-#include "core/csv.h"
 #include "core/error.h"
 #include "model/node_occupancy.h"
 #include "sumo_plant/sumo_node_plant.h"
+#include "sumo_plant/tolerance.h"
 
 namespace bagflow::sumo_plant {
 namespace {
@@ -23,7 +23,7 @@ using sumo_bridge::CartPlace;
 // The pipeline slot of something that reaches the end of its link in `seconds`: in_transit[j] arrives
 // during step k + j, so j = ⌈seconds / Δt⌉ − 1, within [0, max delay].
 int Slot(double seconds, double dt, int max_slot) {
-  const int steps = static_cast<int>(std::ceil(std::max(0.0, seconds) / dt - 1e-9));
+  const int steps = static_cast<int>(std::ceil(std::max(0.0, seconds) / dt - kEps));
   return std::clamp(steps - 1, 0, max_slot);
 }
 
@@ -34,12 +34,12 @@ model::Observation SumoNodePlant::Observe() const {
   const int max_slot = model_.max_delay_steps();
   model::Observation o;
   o.view = network::View::kNode;
-  o.step = step_;
-  o.time_s = step_ * dt;
+  o.step = step_index();
+  o.time_s = step_index() * dt;
   o.state = Eigen::VectorXd::Zero(static_cast<int>(model_.states().size()));
   o.in_transit.assign(max_slot + 1, Eigen::VectorXd::Zero(static_cast<int>(model_.link_dests().size())));
   for (int p = 0; p < model_.demand().size(); ++p)
-    o.state[model_.BagQueueState(p)] = static_cast<double>(waiting_[p].size());
+    o.state[model_.BagQueueState(p)] = static_cast<double>(ledger().Waiting(p));
   unmapped_ = 0;
   const double now = Now();
   std::vector<int> straddling;  // moving carts whose rear is not yet on their track
@@ -54,12 +54,12 @@ model::Observation SumoNodePlant::Observe() const {
         state = ebs_state_[cart.station][cart.dest];
         break;
       case Phase::kOutHandling:  // on the virtual out-link: loading or release
-        pair = out_link_[cart.station] >= 0 ? model_.PairIndex(out_link_[cart.station], cart.dest) : -1;
+        pair = spurs_[cart.station].out >= 0 ? model_.PairIndex(spurs_[cart.station].out, cart.dest) : -1;
         break;
       case Phase::kInHandling: {  // on the virtual in-link: unloading or storing
         const int z =
-            cart.dest >= 0 ? cart.dest : graph_.DestinationIndex(scenario_.stations[cart.station].id);
-        pair = in_link_[cart.station] >= 0 && z >= 0 ? model_.PairIndex(in_link_[cart.station], z) : -1;
+            cart.dest >= 0 ? cart.dest : graph().DestinationIndex(scenario().stations[cart.station].id);
+        pair = spurs_[cart.station].in >= 0 && z >= 0 ? model_.PairIndex(spurs_[cart.station].in, z) : -1;
         break;
       }
       case Phase::kDeparting:
@@ -68,12 +68,12 @@ model::Observation SumoNodePlant::Observe() const {
           ++unmapped_;
           continue;
         }
-        const sumo_bridge::CartState& cs = fleet_->cart(c);
+        const sumo_bridge::CartState& cs = fleet().cart(c);
         const int link = cs.place == CartPlace::kOnTrack ? cs.track : -1;
-        if (cart.phase == Phase::kMoving && link >= 0 && cart.link == link && cart.prev_link >= 0 &&
-            graph_.links()[link].kind == LinkKind::kTrack &&
-            graph_.links()[cart.prev_link].kind == LinkKind::kTrack &&
-            cs.position_m < scenario_.carts.length_m && model_.PairIndex(cart.prev_link, cart.dest) >= 0)
+        if (cart.phase == Phase::kMoving && link >= 0 && cart.prev_link >= 0 &&
+            graph().links()[link].kind == LinkKind::kTrack &&
+            graph().links()[cart.prev_link].kind == LinkKind::kTrack &&
+            cs.position_m < scenario().carts.length_m && model_.PairIndex(cart.prev_link, cart.dest) >= 0)
           straddling.push_back(c);
         continue;
       }
@@ -97,22 +97,22 @@ model::Observation SumoNodePlant::Observe() const {
 // takes a mapping back.
 bool SumoNodePlant::MapMovingCart(int c, model::Observation* o, bool straddling, double sign) const {
   const Cart& cart = carts_[c];
-  const sumo_bridge::CartState& cs = fleet_->cart(c);
+  const sumo_bridge::CartState& cs = fleet().cart(c);
   const int max_slot = model_.max_delay_steps();
   int link = cs.track;
-  if (cart.phase == Phase::kDeparting && (cs.place != CartPlace::kOnTrack || link == in_link_[cart.station]))
-    link = out_link_[cart.station];
+  if (cart.phase == Phase::kDeparting && (cs.place != CartPlace::kOnTrack || link == spurs_[cart.station].in))
+    link = spurs_[cart.station].out;
   if (straddling) link = cart.prev_link;
   const int pair = link >= 0 ? model_.PairIndex(link, cart.dest) : -1;
   if (pair < 0) return false;
   const model::LinkDest& ld = model_.link_dests()[pair];
   const bool on_lane = !straddling && cs.place == CartPlace::kOnTrack && link == cs.track;
-  if ((on_lane || straddling) && ld.queue_state >= 0 && cs.speed_mps < fleet_->options().halting_speed_mps) {
+  if ((on_lane || straddling) && ld.queue_state >= 0 && cs.speed_mps < fleet().options().halting_speed_mps) {
     o->state[ld.queue_state] += sign;
     return true;
   }
-  const double remaining = on_lane ? std::max(0.0, edge_length_[link] - cs.position_m) : 0.0;
-  const double v = std::max(0.1, scenario_.carts.max_speed_mps);
+  const double remaining = on_lane ? std::max(0.0, EdgeLengthM(link) - cs.position_m) : 0.0;
+  const double v = std::max(0.1, scenario().carts.max_speed_mps);
   o->in_transit[Slot(remaining / v, model_.dt_s(), max_slot)][pair] += sign;
   return true;
 }
@@ -127,11 +127,11 @@ void SumoNodePlant::MapStraddlingCarts(const std::vector<int>& candidates, model
   if (candidates.empty()) return;
   std::vector<int> order = candidates;
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return fleet_->cart(a).position_m < fleet_->cart(b).position_m; });
+                   [&](int a, int b) { return fleet().cart(a).position_m < fleet().cart(b).position_m; });
   for (int c : order) {
-    const int link = fleet_->cart(c).track;
+    const int link = fleet().cart(c).track;
     const model::NodeOccupancy occupancy(model_, o->state, o->in_transit);
-    if (occupancy.Carts(link) <= graph_.links()[link].capacity_carts + 1e-9) continue;
+    if (occupancy.Carts(link) <= graph().links()[link].capacity_carts + kEps) continue;
     MapMovingCart(c, o, /*straddling=*/false, -1.0);
     MapMovingCart(c, o, /*straddling=*/true, 1.0);
   }
@@ -145,46 +145,46 @@ int SumoNodePlant::StationCarts(int station) const {
 
 std::vector<std::string> SumoNodePlant::RecordColumns() const {
   std::vector<std::string> columns;
-  for (int o : scenario_.StationsOfKind(StationKind::kLoading))
-    columns.push_back(fmt::format("bag[{}]", scenario_.stations[o].id));
-  for (int st = 0; st < static_cast<int>(scenario_.stations.size()); ++st) {
-    if (model_.StackState(st) >= 0) columns.push_back(fmt::format("stack[{}]", scenario_.stations[st].id));
+  for (int o : scenario().StationsOfKind(StationKind::kLoading))
+    columns.push_back(fmt::format("bag[{}]", scenario().stations[o].id));
+  for (int st = 0; st < static_cast<int>(scenario().stations.size()); ++st) {
+    if (model_.StackState(st) >= 0) columns.push_back(fmt::format("stack[{}]", scenario().stations[st].id));
   }
-  for (int e : scenario_.StationsOfKind(StationKind::kStorage))
-    columns.push_back(fmt::format("ebs[{}]", scenario_.stations[e].id));
-  for (const network::Track& t : scenario_.tracks) columns.push_back(fmt::format("track[{}]", t.id));
+  for (int e : scenario().StationsOfKind(StationKind::kStorage))
+    columns.push_back(fmt::format("ebs[{}]", scenario().stations[e].id));
+  for (const network::Track& t : scenario().tracks) columns.push_back(fmt::format("track[{}]", t.id));
   return columns;
 }
 
 model::PlantSnapshot SumoNodePlant::Snapshot() const {
-  const int num_stations = static_cast<int>(scenario_.stations.size());
+  const int num_stations = static_cast<int>(scenario().stations.size());
   std::vector<double> bags(num_stations, 0.0), stack(num_stations, 0.0), ebs(num_stations, 0.0);
   for (int p = 0; p < model_.demand().size(); ++p)
-    bags[model_.demand().pairs()[p].origin_station] += static_cast<double>(waiting_[p].size());
+    bags[model_.demand().pairs()[p].origin_station] += static_cast<double>(ledger().Waiting(p));
   for (const Cart& cart : carts_) {
     if (cart.phase == Phase::kStack) stack[cart.station] += 1.0;
     if (cart.phase == Phase::kEbs) ebs[cart.station] += 1.0;
   }
-  std::vector<double> on_track(scenario_.tracks.size(), 0.0);
-  for (int c = 0; c < fleet_->size(); ++c) {
-    const sumo_bridge::CartState& cs = fleet_->cart(c);
+  std::vector<double> on_track(scenario().tracks.size(), 0.0);
+  for (int c = 0; c < fleet().size(); ++c) {
+    const sumo_bridge::CartState& cs = fleet().cart(c);
     if (cs.place != CartPlace::kOnTrack) continue;
-    if (const int t = graph_.links()[cs.track].track; t >= 0) on_track[t] += 1.0;
+    if (const int t = graph().links()[cs.track].track; t >= 0) on_track[t] += 1.0;
   }
   model::PlantSnapshot snap;
-  for (int o : scenario_.StationsOfKind(StationKind::kLoading)) snap.values.push_back(bags[o]);
+  for (int o : scenario().StationsOfKind(StationKind::kLoading)) snap.values.push_back(bags[o]);
   for (int st = 0; st < num_stations; ++st) {
     if (model_.StackState(st) >= 0) snap.values.push_back(stack[st]);
   }
-  for (int e : scenario_.StationsOfKind(StationKind::kStorage)) {
+  for (int e : scenario().StationsOfKind(StationKind::kStorage)) {
     snap.values.push_back(ebs[e]);
     snap.ebs_carts += ebs[e];
   }
-  for (int t = 0; t < static_cast<int>(scenario_.tracks.size()); ++t) {
+  for (int t = 0; t < static_cast<int>(scenario().tracks.size()); ++t) {
     snap.values.push_back(on_track[t]);
-    const network::Link& link = graph_.links()[graph_.LinkIndex(scenario_.tracks[t].id)];
+    const network::Link& link = graph().links()[graph().LinkIndex(scenario().tracks[t].id)];
     if (on_track[t] > snap.max_track_carts) snap.max_track_carts = on_track[t], snap.max_track = link.id;
-    if (on_track[t] > link.capacity_carts + 1e-9) ++snap.tracks_over_capacity;
+    if (on_track[t] > link.capacity_carts + kEps) ++snap.tracks_over_capacity;
   }
   FleetTotals(&snap);
   return snap;

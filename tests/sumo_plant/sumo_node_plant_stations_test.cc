@@ -69,8 +69,9 @@ TEST(SumoNodeStations, SpreadDeparturesLeaveTheStacksFaster) {
   const Ch2 ch2(Ch2Text(80));
   int left[2] = {0, 0};
   for (const bool spread : {false, true}) {
-    SumoNodePlant plant(ch2.model, {test::FreshTempDir(), 1});
-    plant.set_spread_departures(spread);
+    SumoPlantOptions options{test::FreshTempDir(), 1};
+    options.spread_departures = spread;
+    SumoNodePlant plant(ch2.model, options);
     mpc::NodeStaticController controller(ch2.model);
     test::RunSteps(ch2, plant, controller, 80, [](int) {});
     for (const BagRecord& b : plant.bags()) left[spread] += b.load_s.has_value();
