@@ -224,6 +224,7 @@ class SumoFleet {
   /// A parking stop at `area` lasting FleetOptions::stop_duration_s.
   SumoResult<> StopAtArea(const std::string& id, const StationArea& area) const;
   CommandResult ApplyRoute(int cart, const std::vector<std::string>& route, bool resume_first);
+  CommandResult RouteTo(int cart, const std::vector<std::string>& start, int park_target, bool resume_first);
   CommandResult CheckChain(const std::string& cart, const std::vector<std::string>& chain) const;
   std::vector<std::string> SuccessorIds(const std::string& track) const;
   std::vector<std::string> WithTail(std::vector<std::string> route, int park_target) const;

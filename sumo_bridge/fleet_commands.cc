@@ -200,6 +200,23 @@ CommandResult SumoFleet::ApplyRoute(int index, const std::vector<std::string>& r
   return {};
 }
 
+// `start` extended on to `park_target`'s parking area, which becomes the cart's park target when SUMO takes
+// the route (ApplyRoute); rejected when there is no path.
+CommandResult SumoFleet::RouteTo(int index, const std::vector<std::string>& start, int park_target,
+                                 bool resume_first) {
+  CartState& cart = carts_[index].state;
+  const std::vector<std::string> route = WithTail(start, park_target);
+  if (route.empty()) {
+    return Reject(fmt::format("cart '{}': no path from track '{}' to station '{}'", cart.id, start.back(),
+                              StationId(park_target)));
+  }
+  const int previous_target = cart.park_target;
+  cart.park_target = park_target;
+  CommandResult result = ApplyRoute(index, route, resume_first);
+  if (!result.ok()) cart.park_target = previous_target;
+  return result;
+}
+
 CommandResult SumoFleet::Dispatch(int index, const std::vector<int>& tracks, int park_at) {
   CartState& cart = carts_[RequireCart(index)].state;
   const std::string& id = cart.id;
@@ -223,16 +240,7 @@ CommandResult SumoFleet::Dispatch(int index, const std::vector<int>& tracks, int
   if (view_ == network::View::kNode && TrackId(tracks.front()) != exit) chain.push_back(exit);
   for (const int track : tracks) chain.push_back(TrackId(track));
   if (CommandResult checked = CheckChain(id, chain); !checked.ok()) return checked;
-  const std::vector<std::string> route = WithTail(chain, park_at);
-  if (route.empty()) {
-    return Reject(fmt::format("cart '{}': no path from track '{}' to station '{}'", id, chain.back(),
-                              StationId(park_at)));
-  }
-  const int previous_target = cart.park_target;
-  cart.park_target = park_at;
-  CommandResult result = ApplyRoute(index, route, /*resume_first=*/true);
-  if (!result.ok()) cart.park_target = previous_target;
-  return result;
+  return RouteTo(index, chain, park_at, /*resume_first=*/true);
 }
 
 CommandResult SumoFleet::SetNextTrack(int index, int track) {
@@ -244,14 +252,9 @@ CommandResult SumoFleet::SetNextTrack(int index, int track) {
   }
   if (TrackId(track).empty())
     return Reject(fmt::format("cart '{}': track {} is not in the SUMO export", id, track));
-  if (CommandResult checked = CheckChain(id, {TrackId(cart.track), TrackId(track)}); !checked.ok())
-    return checked;
-  const std::vector<std::string> route = WithTail({TrackId(cart.track), TrackId(track)}, cart.park_target);
-  if (route.empty()) {
-    return Reject(fmt::format("cart '{}': no path from track '{}' to station '{}'", id, TrackId(track),
-                              StationId(cart.park_target)));
-  }
-  return ApplyRoute(index, route, /*resume_first=*/false);
+  const std::vector<std::string> start = {TrackId(cart.track), TrackId(track)};
+  if (CommandResult checked = CheckChain(id, start); !checked.ok()) return checked;
+  return RouteTo(index, start, cart.park_target, /*resume_first=*/false);
 }
 
 CommandResult SumoFleet::Hold(int index) {
@@ -297,16 +300,7 @@ CommandResult SumoFleet::Park(int index, int station) {
     MarkCommanded(index);
     return {};
   }
-  const std::vector<std::string> new_route = WithTail({TrackId(cart.track)}, station);
-  if (new_route.empty()) {
-    return Reject(fmt::format("cart '{}': no path from track '{}' to station '{}'", id, TrackId(cart.track),
-                              StationId(station)));
-  }
-  const int previous_target = cart.park_target;
-  cart.park_target = station;
-  CommandResult result = ApplyRoute(index, new_route, /*resume_first=*/false);
-  if (!result.ok()) cart.park_target = previous_target;
-  return result;
+  return RouteTo(index, {TrackId(cart.track)}, station, /*resume_first=*/false);
 }
 
 CommandResult SumoFleet::Resume(int index) {

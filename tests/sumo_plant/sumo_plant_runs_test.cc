@@ -27,15 +27,14 @@ using co_sim::Validation;
 using test::Ch2Text;
 using test::Ch4Text;
 
-TEST(SumoNodePlant, BagsCsvIsDeterministicAndSummaryValidates) {
-  const std::string dir = test::FreshTempDir();
-  const network::Scenario s =
-      network::LoadScenarioFromString(Ch2Text(60), test::ScenarioPath("ch2-integrated"));
-  std::string bags[2];
+// Runs `controller` on the SUMO plant twice, into dir/run0 and dir/run1, and checks each run's accounts:
+// every bag counted, no collision, no fleet violation. The runs' outputs are read from the directories.
+void RunTwiceOnSumo(const network::Scenario& s, const std::string& controller, const std::string& dir,
+                    std::vector<RunResult>* runs) {
   for (int run = 0; run < 2; ++run) {
     RunRequest request;
     request.plant = "sumo";
-    request.controller = "static";
+    request.controller = controller;
     request.out_dir = dir + "/run" + std::to_string(run);
     request.plots = false;
     const RunResult r = RunScenario(s, request, nullptr);
@@ -44,8 +43,19 @@ TEST(SumoNodePlant, BagsCsvIsDeterministicAndSummaryValidates) {
     ASSERT_TRUE(r.kpi.collisions.has_value());
     EXPECT_EQ(*r.kpi.collisions, 0);
     EXPECT_EQ(r.kpi.fleet_violations, 0);
-    bags[run] = test::ReadFile(request.out_dir + "/bags.csv");
+    runs->push_back(r);
   }
+}
+
+TEST(SumoNodePlant, BagsCsvIsDeterministicAndSummaryValidates) {
+  const std::string dir = test::FreshTempDir();
+  const network::Scenario s =
+      network::LoadScenarioFromString(Ch2Text(60), test::ScenarioPath("ch2-integrated"));
+  std::vector<RunResult> runs;
+  RunTwiceOnSumo(s, "static", dir, &runs);
+  if (HasFatalFailure()) return;
+  const std::string bags[2] = {test::ReadFile(dir + "/run0/bags.csv"),
+                               test::ReadFile(dir + "/run1/bags.csv")};
   EXPECT_THAT(bags[0], ::testing::StartsWith("bag,origin,destination,arrival_s"));
   EXPECT_EQ(bags[0], bags[1]);
   const Validation v = ValidateAgainstSchema(test::ReadFile(dir + "/run0/summary.json"), dir, "summary");
@@ -55,25 +65,12 @@ TEST(SumoNodePlant, BagsCsvIsDeterministicAndSummaryValidates) {
 TEST(SumoLinkPlant, RunIsDeterministicAndSummaryValidates) {
   const std::string dir = test::FreshTempDir();
   const network::Scenario s = network::LoadScenarioFromString(Ch4Text(300), test::ScenarioPath("ch4-robust"));
-  std::string bags[2], series[2];
-  for (int run = 0; run < 2; ++run) {
-    RunRequest request;
-    request.plant = "sumo";
-    request.controller = "soa";
-    request.out_dir = dir + "/run" + std::to_string(run);
-    request.plots = false;
-    const RunResult r = RunScenario(s, request, nullptr);
-    EXPECT_EQ(r.plant, "sumo");
-    EXPECT_EQ(r.kpi.bags_total, r.kpi.bags_delivered + r.kpi.bags_undelivered);
-    ASSERT_TRUE(r.kpi.collisions.has_value());
-    EXPECT_EQ(*r.kpi.collisions, 0);
-    EXPECT_EQ(r.kpi.fleet_violations, 0);
-    EXPECT_FALSE(r.kpi.gridlock);
-    bags[run] = test::ReadFile(request.out_dir + "/bags.csv");
-    series[run] = test::ReadFile(request.out_dir + "/timeseries.csv");
-  }
-  EXPECT_EQ(bags[0], bags[1]);
-  EXPECT_EQ(series[0], series[1]);
+  std::vector<RunResult> runs;
+  RunTwiceOnSumo(s, "soa", dir, &runs);
+  if (HasFatalFailure()) return;
+  for (const RunResult& r : runs) EXPECT_FALSE(r.kpi.gridlock);
+  EXPECT_EQ(test::ReadFile(dir + "/run0/bags.csv"), test::ReadFile(dir + "/run1/bags.csv"));
+  EXPECT_EQ(test::ReadFile(dir + "/run0/timeseries.csv"), test::ReadFile(dir + "/run1/timeseries.csv"));
   const Validation v = ValidateAgainstSchema(test::ReadFile(dir + "/run0/summary.json"), dir, "summary");
   EXPECT_EQ(v.exit_code, 0) << v.output;
 }
