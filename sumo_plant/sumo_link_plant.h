@@ -25,7 +25,8 @@ namespace bagflow::sumo_plant {
 class SumoLinkPlant : public SumoPlantBase {
  public:
   /// Exports the scenario, starts SUMO and spawns the fleet (before t = 0). `model` must outlive the plant.
-  /// Throws core::RuntimeError when SUMO fails or the fleet does not spawn within the limit.
+  /// Throws core::InputError for invalid options, core::RuntimeError when SUMO fails or the fleet does not
+  /// spawn within the limit.
   SumoLinkPlant(const model::LinkModel& model, const SumoPlantOptions& options);
 
   network::View view() const override { return network::View::kLink; }

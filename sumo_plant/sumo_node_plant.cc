@@ -174,6 +174,8 @@ void SumoNodePlant::FinishHandling(model::PlantStep* step) {
   if (!ready.empty()) {
     for (int st = 0; st < static_cast<int>(departing.size()); ++st) departing[st] = DepartingFrom(st);
   }
+  // `servers` carts of a station leave at a time: SUMO lets a parked cart back onto its lane only behind a
+  // gap, and carts crawling out of a stack block the carts arriving on the same spur (docs/sumo-plant.md).
   for (int c : ready) {  // counted once per SUMO step, not once per ready cart
     const int st = carts_[c].station;
     if (departing[st] < Servers(st) && Depart(c, step)) {
