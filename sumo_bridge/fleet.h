@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The DCV fleet as SUMO vehicles (SPEC §7.2, §7.4; docs/sumo-bridge.md), in network terms: carts live on
+/// The DCV fleet as SUMO vehicles (docs/sumo-bridge.md), in network terms: carts live on
 /// the exported network's edges (scenario tracks and, node view, the stations' spurs "<station>.in" /
 /// "<station>.out" — the network graph's links, called tracks here) and rest in the stations' parking areas.
 /// No libsumo type appears in this header.

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The SUMO plants' single bags (SPEC §7.2, §9): each bag's record from its arrival to its delivery, the
-/// queue of waiting bags per demand pair (oldest first), and bags.csv. A bag is waiting, on a cart, stored
-/// or delivered; the ledger changes only through its methods, which keep those apart.
+/// The SUMO plants' single bags (docs/sumo-plant.md "Station logic", docs/outputs.md): each bag's record from
+/// its arrival to its delivery, the queue of waiting bags per demand pair (oldest first), and bags.csv. A bag
+/// is waiting, on a cart, stored or delivered; the ledger changes only through its methods, which keep those
+/// apart.
 
 #include <optional>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Where a moving cart gets its next link (SPEC §7.4, docs/sumo-plant.md "Actuation"): within what it covers
+/// Where a moving cart gets its next link (docs/sumo-plant.md, "Actuation"): within what it covers
 /// in a look-ahead time plus its braking distance plus a margin of the end of its link. Both plants decide
 /// there; the link plant also asks whether a cart can still stop before the end (no look-ahead).
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// A flow realised as whole carts (SPEC §7.4): the counter gains the flow's carts of each step and gives
-/// the whole part; the fraction is carried to the next step, so the carts realised follow the flow without
-/// drift. The stations' dispatches and gates and the link plant's permits count this way.
+/// A flow realised as whole carts (docs/sumo-plant.md, "Actuation"): the counter gains the flow's carts of
+/// each step and gives the whole part; the fraction is carried to the next step, so the carts realised follow
+/// the flow without drift. The stations' dispatches and gates and the link plant's permits count this way.
 
 #include <algorithm>
 #include <cmath>

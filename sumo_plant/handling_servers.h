@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// Station handling on servers (SPEC §7.2): loading, release, unloading and storing take the station's
-/// out- or in-time on one of its `servers` servers (at least one), first come first served, per station
-/// and direction.
+/// Station handling on servers (docs/sumo-plant.md, "Station logic"): loading, release, unloading and storing
+/// take the station's out- or in-time on one of its `servers` servers (at least one), first come first
+/// served, per station and direction.
 
 #include <vector>
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// How a SUMO plant realises one input of its model's plan (SPEC §7.4): at a station, gated by a deficit
-/// counter (dispatches, loading, release, unloading); at a diverge, as the input's share of the carts that
-/// choose there, by smooth weighted round robin (SumoPlantBase::RoundRobin).
+/// How a SUMO plant realises one input of its model's plan (docs/sumo-plant.md, "Actuation"): at a station,
+/// gated by a deficit counter (dispatches, loading, release, unloading); at a diverge, as the input's share
+/// of the carts that choose there, by smooth weighted round robin (SumoPlantBase::RoundRobin).
 
 #include "sumo_plant/deficit_counter.h"
 

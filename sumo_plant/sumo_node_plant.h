@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// The SUMO plant of the node view (SPEC §7, docs/sumo-plant.md): the station logic of SPEC §7.2 on top of
+/// The SUMO plant of the node view (docs/sumo-plant.md): the station logic ("Station logic") on top of
 /// SumoPlantBase — bag queues, loading with load time and servers, EBS storage, unloading, per-bag records.
-/// Observe() maps the fleet into the node model's Observation (SPEC §7.3, sumo_node_plant_observe.cc) and
-/// Step() realises the first step of a plan as integer decisions with deficit counters (SPEC §7.4).
+/// Observe() maps the fleet into the node model's Observation ("Carts", sumo_node_plant_observe.cc) and
+/// Step() realises the first step of a plan as integer decisions with deficit counters ("Actuation").
 ///
 /// libsumo is a process-wide singleton: at most one SumoNodePlant (one SumoSession) exists at a time.
 

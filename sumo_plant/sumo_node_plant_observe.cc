@@ -1,5 +1,6 @@
 // The node view's SUMO plant (sumo_plant/sumo_node_plant.h) observed: the fleet mapped into the node model's
-// Observation (SPEC §7.3, in one place), the timeseries.csv columns and the snapshot (SPEC §9).
+// Observation (docs/sumo-plant.md "Carts", in one place), the timeseries.csv columns and the snapshot
+// (docs/outputs.md).
 
 #include <algorithm>
 #include <cmath>

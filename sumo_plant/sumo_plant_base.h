@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// What both SUMO plants share (SPEC §7, docs/sumo-plant.md): the scenario exported to SUMO, the fleet
+/// What both SUMO plants share (docs/sumo-plant.md): the scenario exported to SUMO, the fleet
 /// driven in-process through libsumo (sumo_bridge/), single bags released from the realised demand and their
 /// records, station handling on servers. libsumo is a process-wide singleton: at most one SUMO plant (one
 /// SumoSession) exists at a time.
@@ -29,7 +29,7 @@ namespace bagflow::sumo_plant {
 /// What both SUMO plants (node view: SumoNodePlant, sumo_plant/sumo_node_plant.h; link view: SumoLinkPlant,
 /// sumo_plant/sumo_link_plant.h) share: the export, the session and the fleet (spawned before t = 0), single
 /// bags and their records, station handling on `servers` servers, the gridlock detector, the traversal
-/// records (SPEC §7.5) and the faults' flags.
+/// records (docs/travel-time.md) and the faults' flags.
 ///
 /// Its data is private; a view's plant reaches it through the small protected methods below. So the step
 /// counter moves only in Step, a bag changes only through the ledger (waiting, on a cart, stored or
