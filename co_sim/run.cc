@@ -12,8 +12,6 @@
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
 #include "co_sim/provenance.h"
-#include "co_sim/sumo_link_plant.h"
-#include "co_sim/sumo_plant.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/steps.h"
@@ -25,6 +23,8 @@
 #include "model/vertical_model.h"
 #include "model/vertical_plant.h"
 #include "mpc/sumo_reroute.h"
+#include "sumo_plant/sumo_link_plant.h"
+#include "sumo_plant/sumo_node_plant.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -42,8 +42,9 @@ struct Assembly {
 
 constexpr const char* kSumoReroute = "sumo-reroute";
 
-SumoPlantOptions PlantOptions(const std::string& sumo_dir, const RunRequest& request, bool reroute) {
-  SumoPlantOptions o{sumo_dir, request.seed};
+sumo_plant::SumoPlantOptions PlantOptions(const std::string& sumo_dir, const RunRequest& request,
+                                          bool reroute) {
+  sumo_plant::SumoPlantOptions o{sumo_dir, request.seed};
   o.sumo_reroute = reroute;
   return o;
 }
@@ -55,7 +56,8 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<model::NodePlant>(*a->node_model);
   } else {
-    a->plant = std::make_unique<SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
+    a->plant =
+        std::make_unique<sumo_plant::SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
   }
   a->control = AssembleNodeControllers(s, *a->node_model, controller, request);
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->node_model);
@@ -67,7 +69,8 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<model::LinkPlant>(*a->link_model);
   } else {
-    a->plant = std::make_unique<SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
+    a->plant =
+        std::make_unique<sumo_plant::SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
   }
   a->control = AssembleLinkControllers(s, *a->link_model, controller, request);
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->link_model);
@@ -204,7 +207,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
     r->options.disturbance = request.disturbance;
     r->options.duration_s = scenario.time.duration_s;
     r->options.control_every_steps = scenario.controller.control_every_steps;
-    r->provenance = MakeProvenance(scenario);
+    r->provenance = MakeProvenance(scenario, sumo_plant::SumoVersion());
   };
   RunResult result, partial;
   try {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace bagflow::sumo_bridge {
@@ -16,28 +17,15 @@ struct LaneCount {
   int halting = 0;
 };
 
-LaneCount CountLane(const SumoFleet& fleet, const std::string& track) {
+LaneCount CountLane(const SumoFleet& fleet, int track) {
   LaneCount lane;
-  for (const CartState& c : fleet.carts()) {
+  for (int i = 0; i < fleet.size(); ++i) {
+    const CartState& c = fleet.cart(i);
     if (c.place != CartPlace::kOnTrack || c.track != track) continue;
     ++lane.carts;
     if (c.speed_mps < fleet.options().halting_speed_mps) ++lane.halting;
   }
   return lane;
-}
-
-// As co_sim's CsvNumber (docs/outputs.md): 10 significant digits, shortest form, never the locale.
-std::string Number(double value) { return fmt::format("{:.10g}", value); }
-
-// Cart and track ids are free text in the scenario: quoted per RFC 4180 when needed.
-std::string Field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
 }
 
 }  // namespace
@@ -46,25 +34,26 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
   if (static_cast<int>(open_.size()) < fleet.size()) open_.resize(fleet.size(), -1);
   // Exits first: a cart seen on a new track this step left its previous one in the same step.
   for (const TrackEvent& e : events.left) {
-    const int cart = e.index;
+    const int cart = e.cart;
     if (cart < 0 || open_[cart] < 0) continue;  // entered before the recorder started
     Traversal& t = traversals_[open_[cart]];
-    BAGFLOW_ASSERT(t.track == e.track, "cart '{}' left track '{}' but was recorded on '{}'", e.cart, e.track,
-                   t.track);
+    BAGFLOW_ASSERT(t.track == fleet.TrackId(e.track), "cart '{}' left track '{}' but was recorded on '{}'",
+                   t.cart, fleet.TrackId(e.track), t.track);
     t.exit_s = e.time_s;
     t.to_parking = e.parking;
     open_[cart] = -1;
   }
   for (const TrackEvent& e : events.entered) {
-    const int cart = e.index;
-    BAGFLOW_ASSERT(cart >= 0, "entry of unknown cart '{}' on track '{}'", e.cart, e.track);
-    BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", e.cart, e.track,
-                   traversals_[open_[cart]].track);
-    const CartState& self = fleet.carts()[cart];
+    const int cart = e.cart;
+    BAGFLOW_ASSERT(cart >= 0 && cart < fleet.size(), "entry of unknown cart {} on track '{}'", cart,
+                   fleet.TrackId(e.track));
+    const CartState& self = fleet.cart(cart);
+    BAGFLOW_ASSERT(open_[cart] < 0, "cart '{}' entered track '{}' while still on track '{}'", self.id,
+                   fleet.TrackId(e.track), traversals_[open_[cart]].track);
     const LaneCount lane = CountLane(fleet, e.track);
     Traversal t;
-    t.cart = e.cart;
-    t.track = e.track;
+    t.cart = self.id;
+    t.track = fleet.TrackId(e.track);
     t.entry_s = e.time_s;
     t.from_parking = e.parking;
     if (lane.carts > 0) {
@@ -78,8 +67,8 @@ void TraversalRecorder::Update(const StepEvents& events, const SumoFleet& fleet)
     traversals_.push_back(std::move(t));
   }
   for (const TrackEvent& e : events.held) {
-    const int cart = e.index;
-    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == e.track)
+    const int cart = e.cart;
+    if (cart >= 0 && open_[cart] >= 0 && traversals_[open_[cart]].track == fleet.TrackId(e.track))
       traversals_[open_[cart]].held = true;
   }
 }
@@ -93,10 +82,11 @@ std::string TraversalsCsv(const std::vector<Traversal>& traversals) {
       "cart,track,entry_s,exit_s,travel_s,carts_on_track,halting_on_track,from_parking,to_parking,held\n";
   for (const Traversal& t : traversals) {
     const std::optional<double> travel = t.travel_s();
-    text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", Field(t.cart), Field(t.track), Number(t.entry_s),
-                        t.exit_s ? Number(*t.exit_s) : "", travel ? Number(*travel) : "",
-                        t.carts_on_track_at_entry, t.halting_on_track_at_entry, t.from_parking ? 1 : 0,
-                        t.to_parking ? 1 : 0, t.held ? 1 : 0);
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", core::CsvField(t.cart), core::CsvField(t.track),
+                        core::CsvNumber(t.entry_s), t.exit_s ? core::CsvNumber(*t.exit_s) : "",
+                        travel ? core::CsvNumber(*travel) : "", t.carts_on_track_at_entry,
+                        t.halting_on_track_at_entry, t.from_parking ? 1 : 0, t.to_parking ? 1 : 0,
+                        t.held ? 1 : 0);
   }
   return text;
 }

@@ -8,18 +8,18 @@
 
 #include <gtest/gtest.h>
 
-#include "co_sim/sumo_plant.h"
 #include "model/demand.h"
 #include "model/node_model.h"
 #include "model/node_occupancy.h"
 #include "mpc/node_heuristics.h"
 #include "mpc/node_lp_mpc.h"
 #include "sumo_bridge/export.h"
-#include "tests/co_sim/loaded_scenario.h"
-#include "tests/co_sim/observed_carts.h"
+#include "sumo_plant/sumo_node_plant.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
+#include "tests/sumo_plant/observed_carts.h"
 
-namespace bagflow::co_sim {
+namespace bagflow::sumo_plant {
 namespace {
 
 using test::Ch2Text;
@@ -69,8 +69,9 @@ TEST(SumoNodeStations, SpreadDeparturesLeaveTheStacksFaster) {
   const Ch2 ch2(Ch2Text(80));
   int left[2] = {0, 0};
   for (const bool spread : {false, true}) {
-    SumoNodePlant plant(ch2.model, {test::FreshTempDir(), 1});
-    plant.set_spread_departures(spread);
+    SumoPlantOptions options{test::FreshTempDir(), 1};
+    options.spread_departures = spread;
+    SumoNodePlant plant(ch2.model, options);
     mpc::NodeStaticController controller(ch2.model);
     test::RunSteps(ch2, plant, controller, 80, [](int) {});
     for (const BagRecord& b : plant.bags()) left[spread] += b.load_s.has_value();
@@ -105,4 +106,4 @@ TEST(SumoNodeStations, ObservedTracksStayWithinCapacity) {
 }
 
 }  // namespace
-}  // namespace bagflow::co_sim
+}  // namespace bagflow::sumo_plant
