@@ -25,7 +25,7 @@ function(bagflow_target_defaults target)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
 endfunction()
 
-# One library target per layer (SPEC §2, docs/architecture.md). A layer folder without a CMakeLists.txt has no
+# One library target per layer (docs/architecture.md). A layer folder without a CMakeLists.txt has no
 # code yet and is skipped.
 foreach(layer core network solvers model positive sumo_bridge sumo_plant mpc co_sim studies apps)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)

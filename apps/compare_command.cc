@@ -1,5 +1,5 @@
 // `bagflow compare SCENARIO --plant flow --controllers soa,lp,ilp --horizons 2,4,6,8 [--ilp-iterations 2,4,6]
-// [--disturbance d1,d2] [--seed N] --out DIR` (C18): a thin layer over studies::RunCompare. The link
+// [--disturbance d1,d2] [--seed N] --out DIR`: a thin layer over studies::RunCompare. The link
 // view with several disturbances prints Table 4.61's layout instead of Table 2.2's.
 #include <cstdio>
 #include <memory>

@@ -1,5 +1,5 @@
 // `bagflow export-sumo SCENARIO --out DIR`: writes the SUMO network of a node- or link-view scenario, builds
-// it with netconvert and prints the physics report of SPEC §7.1 (docs/sumo-export.md): per track the model's
+// it with netconvert and prints the physics report (docs/sumo-export.md): per track the model's
 // length, capacity and u_max next to the SUMO lane's capacity, the junction length SUMO adds and the flow a
 // SUMO lane carries (measured by a short SUMO run in DIR/physics/ unless --no-physics).
 #include <cstdio>

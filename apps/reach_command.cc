@@ -1,5 +1,6 @@
 // `bagflow reach`: reachability of a single-input linear positive system x(t+1) = A x(t) + b u(t) from the
-// origin (thesis ch. 5, SPEC §6). The analysis lives in positive/; this file maps the command line onto it.
+// origin (thesis ch. 5; docs/reachability.md). The analysis lives in positive/; this file maps the command
+// line onto it.
 #include <iostream>
 #include <memory>
 #include <optional>

@@ -1,4 +1,4 @@
-// `bagflow report RUN_DIR`: re-draws the plots of a run directory from its files (SPEC §9, docs/outputs.md)
+// `bagflow report RUN_DIR`: re-draws the plots of a run directory from its files (docs/outputs.md)
 // and prints the PNGs written. The drawing lives in co_sim/plots.h; this file maps the command line onto it.
 #include <filesystem>
 #include <memory>

@@ -1,8 +1,8 @@
 // `bagflow synth-l2 --A a.csv --B1 b1.csv --B2 b2.csv [--c-gamma C]`: the L2-gain-optimal state feedback of
-// thesis §3.4 on generic matrices (SPEC §5.4 C10): γ, λ_max(γQ), K = Y Q⁻¹ and the check of (3.16) with
-// P = Q⁻¹; `--sweep-c-gamma LO:HI` prints the trade-off of Fig. 3.3 (γ against the semi-major-axis bound) and
-// `--plot FILE.png` draws it with gnuplot. The synthesis lives in mpc/l2_synthesis.h; this file reads the
-// matrices, checks them against each other (naming the file) and prints.
+// thesis §3.4 on generic matrices (docs/l2-two-level.md): γ, λ_max(γQ), K = Y Q⁻¹ and the check of (3.16)
+// with P = Q⁻¹; `--sweep-c-gamma LO:HI` prints the trade-off of Fig. 3.3 (γ against the semi-major-axis
+// bound) and `--plot FILE.png` draws it with gnuplot. The synthesis lives in mpc/l2_synthesis.h; this file
+// reads the matrices, checks them against each other (naming the file) and prints.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

@@ -1,4 +1,4 @@
-// `bagflow travel-time SCENARIO [--out DIR] [--seed N] [--bins N] [--controller C]` (C17,
+// `bagflow travel-time SCENARIO [--out DIR] [--seed N] [--bins N] [--controller C]` (
 // docs/travel-time.md): runs the scenario on the SUMO plant under a stress ramp and compares the measured
 // track traversal times with free flow and the thesis' queue-dependent travel time. The study lives in
 // studies/travel_time.h; this file maps the command line onto it.

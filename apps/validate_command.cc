@@ -1,4 +1,4 @@
-// `bagflow validate SCENARIO`: loads and checks a scenario and prints what it describes (SPEC §9).
+// `bagflow validate SCENARIO`: loads and checks a scenario and prints what it describes (docs/outputs.md).
 #include <cstdio>
 #include <string>
 

@@ -1,4 +1,4 @@
-# bagflow-bench: timing figures, never asserted in tests (SPEC §9).
+# bagflow-bench: timing figures, never asserted in tests (docs/outputs.md).
 add_executable(bagflow-bench bench_main.cc bench.cc plant_bench.cc lp_mpc_bench.cc
                              synth_feedback_bench.cc tb_mpc_bench.cc sumo_bench.cc)
 bagflow_target_defaults(bagflow-bench)

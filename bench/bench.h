@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// bagflow-bench: machine-readable timing figures (SPEC §9). Each bench file exposes one Register function;
-/// bench_main.cc calls them all. A bench returns one or more results; one that cannot run returns a result
-/// with `skipped` set. Output with --json: one object a line,
+/// bagflow-bench: machine-readable timing figures (docs/outputs.md). Each bench file exposes one Register
+/// function; bench_main.cc calls them all. A bench returns one or more results; one that cannot run returns a
+/// result with `skipped` set. Output with --json: one object a line,
 ///   {"bench": "<dotted.name>", "value": <number>, "unit": "ms"|"ratio"|…, "details": {…, "machine": {…}}}
 ///   {"bench": "<dotted.name>", "skipped": "<reason>"}
 

@@ -1,4 +1,4 @@
-// bagflow-bench [--json] [--filter PREFIX]: runs the benchmarks and prints their figures (SPEC §9).
+// bagflow-bench [--json] [--filter PREFIX]: runs the benchmarks and prints their figures (docs/outputs.md).
 #include <cstdio>
 #include <exception>
 #include <string>

@@ -1,4 +1,4 @@
-// Benches of LP-MPC and ILP-MPC on ch2-integrated (issue 5): median controller time per closed-loop step on
+// Benches of LP-MPC and ILP-MPC on ch2-integrated: median controller time per closed-loop step on
 // the flow plant, its growth with N_p, and warm against cold re-solves.
 #include <memory>
 
@@ -92,7 +92,7 @@ BenchResult WarmOverCold(const Ch2& c) {
           ""};
 }
 
-// NLP-MPC (issue 6) from the ILP-MPC plan (the default 3 LP solves); `solves` counts LP solves plus Ipopt
+// NLP-MPC from the ILP-MPC plan (the default 3 LP solves); `solves` counts LP solves plus Ipopt
 // iterations, `fallbacks` include the steps whose NLP solve failed (the LP plan was applied).
 BenchResult NlpStepMedian(const Ch2& c, int horizon) {
   mpc::NodeNlpMpcOptions o;

@@ -1,4 +1,4 @@
-// Benches of the SUMO plant (issue 8, docs/bench-sumo.md): the bridge's share of a step next to SUMO's own
+// Benches of the SUMO plant (docs/bench-sumo.md): the bridge's share of a step next to SUMO's own
 // step on ch4-robust, the co-simulation against bare SUMO replaying the same carts on the same routes, and
 // the real-time factor of `bagflow run` on ch2-integrated with its default controller.
 //

@@ -1,4 +1,4 @@
-// Benches of the link-view MPCs on ch4-robust (issue 10): median controller time per closed-loop step of
+// Benches of the link-view MPCs on ch4-robust: median controller time per closed-loop step of
 // TB-MPC (and, for comparison, MPC and TB-MPC with optimised base) on the flow plant under disturbance
 // scenario V, N_h = 25, every LP warm-started.
 #include <algorithm>

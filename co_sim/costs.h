@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The closed-loop cost of each view on the realised trajectory (SPEC §9 `closed_loop_cost`).
+/// The closed-loop cost of each view on the realised trajectory (`closed_loop_cost`, docs/outputs.md).
 
 #include "co_sim/engine.h"
 #include "model/link_cost.h"
@@ -10,7 +10,7 @@
 
 namespace bagflow::co_sim {
 
-/// Node view: Σ_k [J₁(k+1) + α₁J₂(k) + α₂Jᵉ(k)] of (2.27) with SPEC §5.2's decisions.
+/// Node view: Σ_k [J₁(k+1) + α₁J₂(k) + α₂Jᵉ(k)] of (2.27) with the decisions of docs/lp-mpc.md.
 class NodeStageCost : public StageCost {
  public:
   explicit NodeStageCost(const model::NodeModel& model) : cost_(model) {}
@@ -23,7 +23,8 @@ class NodeStageCost : public StageCost {
   model::NodeCost cost_;
 };
 
-/// Link view: Σ_k [w_z(k+1)ᵀx(k+1) + 12·w_u(k)ᵀu(k)] with SPEC §10.3's reference weights (the thesis' J_cl).
+/// Link view: Σ_k [w_z(k+1)ᵀx(k+1) + 12·w_u(k)ᵀu(k)] with the reference weights of docs/design.md, "Link-view
+/// reference weights" (the thesis' J_cl).
 class LinkStageCost : public StageCost {
  public:
   explicit LinkStageCost(const model::LinkModel& model) : cost_(model) {}

@@ -39,8 +39,8 @@ class KpiAccount {
     for (int i = 0; i < q.size(); ++i) bags_[p_.demand->pairs()[i].destination].arrived += q[i] * dt;
   }
 
-  // A bag is on time when it reaches its station's stack within [open, close) (SPEC §9): steps [k_open,
-  // k_close).
+  // A bag is on time when it reaches its station's stack within [open, close) (docs/outputs.md): steps
+  // [k_open, k_close).
   void Step(int k, const model::PlantStep& s, const model::PlantSnapshot& snap) {
     const auto& dests = p_.graph->destinations();
     for (int z = 0; z < s.delivered_bags.size(); ++z) {
@@ -303,9 +303,9 @@ class Engine {
     last_step_ = k + 1;
   }
 
-  // SPEC §8: carts on tracks that do not move for gridlock_s stop the run. On a flow plant an LP's plan may
-  // leave a few 1e-8 of a cart behind for good (cheaper than moving them, e.g. at an unloading station after
-  // its window): below kDustCarts neither counts as carts to move nor as movement.
+  // docs/engine.md, "Gridlock": carts on tracks that do not move for gridlock_s stop the run. On a flow plant
+  // an LP's plan may leave a few 1e-8 of a cart behind for good (cheaper than moving them, e.g. at an
+  // unloading station after its window): below kDustCarts neither counts as carts to move nor as movement.
   void Gridlock(int k, const model::PlantStep& s, const model::PlantSnapshot& after) {
     constexpr double kDustCarts = 1e-6;
     const bool stuck = s.moved_carts < kDustCarts && after.carts_to_move > kDustCarts;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The event-driven co-simulation engine (C16): couples any Plant with any Controller, feeds demand
+/// The event-driven co-simulation engine: couples any Plant with any Controller, feeds demand
 /// (nominal + disturbance; the controller sees only the nominal forecast), applies faults, falls back when
 /// the controller fails (PlanSupervisor), detects gridlock, and accounts the KPIs into a RunResult
 /// (docs/engine.md, docs/outputs.md).

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The engine's time-ordered event queue (SPEC §8): events at model steps, processed in step order, then by
-/// kind (faults before control before the plant step before recording), then in the order they were scheduled
-/// — a deterministic tie-break.
+/// The engine's time-ordered event queue (docs/engine.md): events at model steps, processed in step order,
+/// then by kind (faults before control before the plant step before recording), then in the order they were
+/// scheduled — a deterministic tie-break.
 
 #include <cstdint>
 #include <queue>

@@ -19,7 +19,8 @@
 namespace bagflow::co_sim {
 namespace {
 
-// ordered_json keeps keys in insertion order: SPEC §9's order, and per_destination in scenario order.
+// ordered_json keeps keys in insertion order: the order of docs/outputs.md, and per_destination in scenario
+// order.
 using Json = nlohmann::ordered_json;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -120,7 +121,8 @@ Json DestinationJson(const DestinationKpi& d) {
   j["bags_late"] = Finite(d.bags_late, "per_destination.bags_late");
   j["bags_undelivered"] = Finite(d.bags_undelivered, "per_destination.bags_undelivered");
   j["on_time_share"] = Finite(d.on_time_share, "per_destination.on_time_share");
-  // An extension of SPEC §9 for reports; left out when the station has no (finite) window.
+  // An extension of the summary for reports (docs/outputs.md); left out when the station has no (finite)
+  // window.
   if (std::isfinite(d.window_open_s) && std::isfinite(d.window_close_s)) {
     j["window_s"] = Json::array({d.window_open_s, d.window_close_s});
   }

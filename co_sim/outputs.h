@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The run directory (SPEC §9, docs/outputs.md): writing a RunResult as summary.json, timeseries.csv and
+/// The run directory (docs/outputs.md): writing a RunResult as summary.json, timeseries.csv and
 /// controller.csv, and reading them back (for `bagflow report` and for tests). The plots are made from the
 /// written files by co_sim/plots.h. The CSV building blocks (RFC 4180 quoting, the number format) are public
 /// so that every CSV bagflow writes (compare.csv, …) looks the same.
@@ -31,7 +31,7 @@ void WriteRunDirectory(const RunResult& result, const std::string& dir);
 /// malformed. A per-destination window that summary.json does not give reads as NaN.
 RunResult ReadRunDirectory(const std::string& dir);
 
-/// The text of summary.json: pretty-printed JSON ending in a newline, keys in SPEC §9's order,
+/// The text of summary.json: pretty-printed JSON ending in a newline, keys in the order of docs/outputs.md,
 /// per_destination in the order of `result.per_destination` (scenario order), nullopt written as null.
 std::string SummaryJson(const RunResult& result);
 /// Parses summary.json text into the summary part of a RunResult (timeseries and controller_log stay empty).

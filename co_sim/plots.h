@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The plots of a run directory (SPEC §9, docs/outputs.md), drawn by gnuplot from the files the run wrote:
+/// The plots of a run directory (docs/outputs.md), drawn by gnuplot from the files the run wrote:
 /// per unloading station its inflow with the time window shaded (as the thesis' Fig. 2.14/2.15), EBS
 /// occupancy, cart stacks, bag queues and the controller's solve time per step. The gnuplot script is kept in
 /// the run directory (plots.gp), so a plot can be re-drawn or restyled by hand: `cd RUN_DIR && gnuplot

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// One closed-loop run from a scenario file: builds the view's model, plant and controller, runs the engine
-/// and writes the run directory (SPEC §9). `bagflow run` is a thin layer over RunScenario.
+/// and writes the run directory (docs/outputs.md). `bagflow run` is a thin layer over RunScenario.
 
 #include <functional>
 #include <optional>

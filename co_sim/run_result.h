@@ -28,7 +28,7 @@ struct DestinationKpi {
   double bags_late = 0.0;
   double bags_undelivered = 0.0;
   double on_time_share = 0.0;  ///< of bags_total; 0 when no bags
-  double window_open_s = 0.0;  ///< the station's window, for reports (an extension of SPEC §9)
+  double window_open_s = 0.0;  ///< the station's window, for reports (docs/outputs.md)
   double window_close_s = 0.0;
 };
 

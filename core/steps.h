@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// Conversion of times to whole model steps (SPEC §3): a value within 1e-6 (relative) of an integer snaps to
-/// it, otherwise it is rounded up; the result is at least `min_steps`. Whether rounding happened is reported
-/// so that callers can tell the user (rounding is reported, never refused).
+/// Conversion of times to whole model steps (docs/scenario-format.md): a value within 1e-6 (relative) of an
+/// integer snaps to it, otherwise it is rounded up; the result is at least `min_steps`. Whether rounding
+/// happened is reported so that callers can tell the user (rounding is reported, never refused).
 
 #include <string>
 

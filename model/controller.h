@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// What controllers see and return, in model terms (SPEC §2, §5): an Observation of the plant's state in the
-/// scenario's model view, a Forecast of nominal demand (the disturbance part is never forecast), and a
-/// ControlPlan of inputs over the horizon of which the plant applies the first step, with the typed status of
-/// the step (SolveInfo).
+/// What controllers see and return, in model terms (docs/architecture.md; docs/design.md, "Controllers:
+/// common rules"): an Observation of the plant's state in the scenario's model view, a Forecast of nominal
+/// demand (the disturbance part is never forecast), and a ControlPlan of inputs over the horizon of which the
+/// plant applies the first step, with the typed status of the step (SolveInfo).
 
 #include <string>
 #include <string_view>

@@ -41,7 +41,8 @@ class DemandIndex {
 /// Q(k) in bags/s per demand pair: the nominal rates (and manifest bags) averaged over step k.
 Eigen::VectorXd NominalDemandAtStep(const network::Scenario& scenario, const DemandIndex& index, int step);
 
-/// The nominal forecast a controller sees (SPEC §5): Q(k) … Q(k + steps − 1), at least one step.
+/// The nominal forecast a controller sees (docs/design.md, "Controllers: common rules"): Q(k) … Q(k + steps −
+/// 1), at least one step.
 Forecast NominalForecast(const network::Scenario& scenario, const DemandIndex& index, int first_step,
                          int steps);
 

@@ -13,7 +13,7 @@ namespace {
 
 const std::vector<std::string> kTableScenarios = {"I", "II", "III", "IV", "V", "VI", "VII"};
 
-// I–VII (SPEC §10.3).
+// I–VII (docs/design.md, "ch4-robust").
 DisturbanceSequence TableScenario(const network::Scenario& s, const DemandIndex& index,
                                   const std::string& name, int num_steps) {
   const double dt = s.time.dt_s;
@@ -56,7 +56,7 @@ DisturbanceSequence TableScenario(const network::Scenario& s, const DemandIndex&
   return seq;
 }
 
-// "perturbed" (SPEC §10.2).
+// "perturbed" (docs/design.md, "ch3-single-od").
 DisturbanceSequence Perturbed(const network::Scenario& s, const DemandIndex& index, int num_steps) {
   const network::DisturbanceSpec& d = s.demand.disturbance;
   std::mt19937_64 rng(d.perturbation_seed);

@@ -2,10 +2,12 @@
 /// \file
 /// The disturbance part of the demand (never forecast): a realised sequence ω(k) in bags/s per demand pair.
 ///  - "nominal": none.
-///  - "I" … "VII" (SPEC §10.3, Table 4.61): per pair and step while the pair's nominal demand is on, ω drawn
-///    uniform in [0, ω_M]; a factor s found by bisection so that Σ min(s·ω, ω_M)·Δt is the scenario's target
-///    (normalised demand − 1) × nominal total; the seed is the scenario number (I = 1 … VII = 7).
-///  - "perturbed" (SPEC §10.2): d̃ ~ U(0, 1) per step on the perturbation's steps, at the origin of every
+///  - "I" … "VII" (docs/design.md, "ch4-robust"; Table 4.61): per pair and step while the pair's nominal
+///    demand is on, ω drawn uniform in [0, ω_M]; a factor s found by bisection so that Σ min(s·ω, ω_M)·Δt is
+///    the scenario's target (normalised demand − 1) × nominal total; the seed is the scenario number (I = 1 …
+///    VII = 7).
+///  - "perturbed" (docs/design.md, "ch3-single-od"): d̃ ~ U(0, 1) per step on the perturbation's steps, at
+///    the origin of every
 ///  pair,
 ///    scaled so that Σ d̃² equals the stated energy; its seed is the scenario's.
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// The link view's reference stage cost (SPEC §10.3, after the thesis' Fig. 4.62): Σ w_z·x + 12·Σ w_u·u with
-/// x in carts and u in carts/s, the weights depending on the absolute time t = k·Δt:
+/// The link view's reference stage cost (docs/design.md, "ch4-robust"; after the thesis' Fig. 4.62): Σ w_z·x
+/// + 12·Σ w_u·u with x in carts and u in carts/s, the weights depending on the absolute time t = k·Δt:
 ///  - w_z for a loaded queue x_{n,d} (origin links' bags included): with τ = t + (seconds from entering n to
 ///    leaving d on the shortest route), 0.05 for the EBS and 1 elsewhere while τ < open; 1 + (τ − open)/30
 ///    inside the window; 1 + (close − open)/30 + 2(τ − close)/30 after it. Empty carts: 0.

@@ -65,7 +65,7 @@ class LinkModelBuilder {
     return result;
   }
   [[noreturn]] void Fail(const std::string& detail) const {
-    throw core::InputError(scenario_.source_path, "link-density model (C4): " + detail);
+    throw core::InputError(scenario_.source_path, "link-density model: " + detail);
   }
 
   // One CDS link; every destination link feeds it and it feeds every source link directly (§4.5: empty
@@ -302,9 +302,9 @@ class LinkModelBuilder {
 
 LinkModel LinkModel::Build(const network::Scenario& scenario, const network::NetworkGraph& graph) {
   if (scenario.view != network::View::kLink || graph.view() != network::View::kLink) {
-    throw core::InputError(scenario.source_path,
-                           fmt::format("the link-density model (C4) needs view 'link', not '{}'",
-                                       network::ToString(scenario.view)));
+    throw core::InputError(
+        scenario.source_path,
+        fmt::format("the link-density model needs view 'link', not '{}'", network::ToString(scenario.view)));
   }
   LinkModel model;
   model.scenario_ = &scenario;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The link-density model C4 (thesis §4.5, (4.25)–(4.52)) of a scenario in the link view: its states,
+/// The link-density model (thesis §4.5, (4.25)–(4.52)) of a scenario in the link view: its states,
 /// inputs and disturbances, the compact form without delay states and the augmented linear positive system
 /// (4.52) with the delayed inputs as explicit states, and the capacity data (4.43)–(4.51). The flow plant
 /// that steps it is model/link_plant.h.

@@ -38,7 +38,7 @@ void LinkPlant::Reset() {
   step_ = 0;
   delivered_ = 0.0;
   arrived_ = 0.0;
-  // Initial bags beyond an origin link's capacity wait before it (SPEC §4.1).
+  // Initial bags beyond an origin link's capacity wait before it (docs/design.md, "Plants enforce capacity").
   const std::vector<double> occupancy = Occupancy();  // origin links: the initial bags on them
   const std::vector<double> empty(occupancy.size(), 0.0);
   for (int p = 0; p < model_.num_disturbances(); ++p) {

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The link-density model C4 as a flow plant (SPEC §4.1, §4.3): commanded flows are clipped to what is there
-/// and to the room downstream, and the state then evolves exactly by (4.52a) with the flows applied. Bags
-/// that cannot enter a full origin link wait before it, still counted. Carts and bags are conserved exactly:
+/// The link-density model as a flow plant (docs/design.md, "Plants enforce capacity";
+/// docs/flow-models-vertical-link.md): commanded flows are clipped to what is there and to the room
+/// downstream, and the state then evolves exactly by (4.52a) with the flows applied. Bags that cannot enter a
+/// full origin link wait before it, still counted. Carts and bags are conserved exactly:
 ///   fleet   = CDS + source links + loaded carts queued + carts in transit,
 ///   arrived = waiting + on origin links + on loaded carts (queued and in transit) + delivered.
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The node view's cost (2.18)–(2.27) with SPEC §5.2's decisions, as weights on the node model's states and
-/// inputs at an absolute step k. The MPCs use them as LP coefficients; the engine uses them for the
-/// closed-loop cost of a run, Σ_{k=0}^{N_sim−1} [J₁(k+1) + α₁J₂(k) + α₂Jᵉ(k)].
+/// The node view's cost (2.18)–(2.27) with the decisions of docs/lp-mpc.md, as weights on the node model's
+/// states and inputs at an absolute step k. The MPCs use them as LP coefficients; the engine uses them for
+/// the closed-loop cost of a run, Σ_{k=0}^{N_sim−1} [J₁(k+1) + α₁J₂(k) + α₂Jᵉ(k)].
 ///
 /// Where each term applies (docs/flow-models-node.md, "Cost"):
 ///  - J₁ (2.25) on states: bag queues C^q(k, o, d) (2.19); track queues x_{l,d}, l = (v, w), C^q(k, w, d)
@@ -12,10 +12,10 @@
 ///  station
 ///    out-link l = (v, w), C^f(k, w, d); flows into the EBS in-link C^{f,in}_{v*}(k + k_in, d) and EBS
 ///    releases C^{f,out}_{v*}(k, d) (2.22); flows into an unloading station's in-link C^f(k + k_in, d) (2.23,
-///    with (2.18e) as SPEC §5.2 decides). Flows entering an in-link are weighted at the step they arrive at
-///    its end.
+///    with (2.18e) as docs/lp-mpc.md decides). Flows entering an in-link are weighted at the step they arrive
+///    at its end.
 ///  - Jᵉ (2.24) on inputs: t₁ on every empty routing flow q_{l,p,o}.
-/// The normalisers J_{1,nom}, J_{2,nom}, J^e_nom are 1 (SPEC §5.2).
+/// The normalisers J_{1,nom}, J_{2,nom}, J^e_nom are 1 (docs/lp-mpc.md).
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The queue-dependent node model C2 (thesis §2.2, (2.1)–(2.17)): its structure, built once from a scenario
+/// The queue-dependent node model (thesis §2.2, (2.1)–(2.17)): its structure, built once from a scenario
 /// in the node view. The plant that steps it is model/node_plant.h; the MPCs (mpc/) build their LPs from this
 /// structure.
 ///

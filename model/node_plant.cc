@@ -132,8 +132,8 @@ void NodePlant::ReceiveAtStations(const Eigen::VectorXd& arrivals, PlantStep* re
 }
 
 // Requested amounts (carts this step) per input, clipped to [0, u_max], to what is there, and to each track's
-// discharge limit (SPEC §5.2). Flows arriving at the end of a virtual out-link must go on: they are split by
-// the commanded shares (the shortest route when none is commanded).
+// discharge limit (docs/lp-mpc.md). Flows arriving at the end of a virtual out-link must go on: they are
+// split by the commanded shares (the shortest route when none is commanded).
 Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::VectorXd& arrivals,
                                     const Eigen::VectorXd& demand_bags_per_s, PlantStep* report) const {
   const double dt = model_.dt_s();
@@ -241,7 +241,8 @@ void NodePlant::Apply(const Eigen::VectorXd& admitted, const Eigen::VectorXd& ar
   for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
     const network::Link& link = model_.graph().links()[pairs[p].link];
     if (link.kind != LinkKind::kStationOut || left_out_link[p] <= 1e-15) continue;
-    // No room after the out-link: the cart waits in the stack it came from (SPEC §4.1).
+    // No room after the out-link: the cart waits in the stack it came from (docs/design.md, "Plants enforce
+    // capacity").
     const auto& st = model_.scenario().stations[link.station];
     const double back = left_out_link[p];
     for (int i : model_.InputsEntering(p)) {

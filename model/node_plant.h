@@ -1,12 +1,12 @@
 #pragma once
 /// \file
-/// The node model C2 stepped as a plant (SPEC §4.1): flows are realised as commanded where the carts are
-/// there and the room downstream allows; capacities are enforced physically, as SUMO does. A track accepts
-/// inflow only while its carts (queued and in transit) stay within capacity; a stack (or the EBS) only while
-/// its carts, those on its in-link and those on its out-link (which may come back) stay within capacity. What
-/// cannot move waits upstream: at a track's end it stays in the queue; at the end of a station's virtual
-/// out-link it returns to the stack it came from (a loaded cart back to the stack with its bag back in the
-/// bag queue). Carts and bags are conserved exactly.
+/// The node model stepped as a plant (docs/design.md, "Plants enforce capacity"): flows are realised as
+/// commanded where the carts are there and the room downstream allows; capacities are enforced physically, as
+/// SUMO does. A track accepts inflow only while its carts (queued and in transit) stay within capacity; a
+/// stack (or the EBS) only while its carts, those on its in-link and those on its out-link (which may come
+/// back) stay within capacity. What cannot move waits upstream: at a track's end it stays in the queue; at
+/// the end of a station's virtual out-link it returns to the stack it came from (a loaded cart back to the
+/// stack with its bag back in the bag queue). Carts and bags are conserved exactly.
 
 #include <vector>
 

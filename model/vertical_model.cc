@@ -143,7 +143,7 @@ class VerticalModelBuilder {
 VerticalModel VerticalModel::Build(const network::Scenario& scenario, const network::NetworkGraph& graph) {
   if (scenario.view != network::View::kVertical || graph.view() != network::View::kVertical) {
     throw core::InputError(scenario.source_path,
-                           fmt::format("the vertical-queue model (C3) needs view 'vertical', not '{}'",
+                           fmt::format("the vertical-queue model needs view 'vertical', not '{}'",
                                        network::ToString(scenario.view)));
   }
   VerticalModel model;

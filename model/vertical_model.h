@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The vertical-queue node model C3 (thesis §3.2, (3.1)–(3.4)); its flow plant is model/vertical_plant.h.
+/// The vertical-queue node model (thesis §3.2, (3.1)–(3.4)); its flow plant is model/vertical_plant.h.
 ///
 /// Structure (docs/flow-models-vertical-link.md):
 ///  - queues x_{v,d} [carts] at every node v ∈ V_d that is not a destination node (A4: destinations absorb);

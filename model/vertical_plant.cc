@@ -54,7 +54,7 @@ void VerticalPlant::Reset() {
   step_ = 0;
   delivered_ = 0.0;
   arrived_ = x_.head(model_.num_queues()).sum();
-  // Initial bags beyond an origin's capacity wait before it (SPEC §4.1).
+  // Initial bags beyond an origin's capacity wait before it (docs/design.md, "Plants enforce capacity").
   std::vector<double> bags_at(node_capacity_.size(), 0.0);
   for (int p = 0; p < model_.demand().size(); ++p) {
     bags_at[model_.queues()[model_.DemandQueue(p)].node] += x_[model_.DemandQueue(p)];

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The vertical-queue model C3 (model/vertical_model.h) stepped as a flow plant. Carts appear at the origin
+/// The vertical-queue model (model/vertical_model.h) stepped as a flow plant. Carts appear at the origin
 /// with their bags and leave at the destination (§3.2, A2), so there is no fleet to conserve.
 
 #include <map>
@@ -15,8 +15,8 @@
 
 namespace bagflow::model {
 
-/// How the vertical plant enforces capacities (SPEC §4.1). Chapter 3's nodes and tracks have none (A4), so
-/// everything is unlimited by default.
+/// How the vertical plant enforces capacities (docs/design.md, "Plants enforce capacity"). Chapter 3's nodes
+/// and tracks have none (A4), so everything is unlimited by default.
 struct VerticalPlantOptions {
   /// Capacity [carts] of a node's vertical queues (all destinations together, carts in transit to the node
   /// included), by node id. Nodes not listed are unlimited; destination nodes always are.

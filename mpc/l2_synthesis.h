@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// L2-gain-optimal state feedback by LMIs (thesis §3.4, (3.14)–(3.34); SPEC §5.4 second part, C10), on
+/// L2-gain-optimal state feedback by LMIs (thesis §3.4, (3.14)–(3.34); docs/l2-two-level.md), on
 /// generic matrices. For x(k+1) = A x + B₁ d + B₂ u, z = C₁ x + D₁ d + D₂ u and u = K x:
 ///  - kNone: minimise γ subject to (3.19) and Q > 0;
 ///  - kHard: the same with the state constraints a_iᵀx ≤ 1 (3.23) by the convex (3.29), or (3.30) with a

@@ -104,7 +104,7 @@ double LinkSoaController::ClearanceTime(const model::Observation& obs, int link)
       weighted += carts * (in.delay_steps - lag);  // steps still to travel
     }
   }
-  // (2.33), the middle term in steps × Δt (SPEC §5.1).
+  // (2.33), the middle term in steps × Δt (docs/design.md, "SOA").
   return queue / q_max + (in_flight > 0.0 ? dt * weighted / in_flight : 0.0) + in_flight / q_max;
 }
 

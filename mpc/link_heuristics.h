@@ -1,10 +1,10 @@
 #pragma once
 /// \file
-/// The heuristic baselines on the link view (SPEC §3's table, §5.1, §5.6), applied at the nodes between
-/// links: at the end of each origin or network link the loaded flow for d is split over the successors;
-/// destination links unload what they hold; the CDS dispatches empty carts to the source links (SOA's empty
-/// rule there). The total outflow of a link is kept within u_max (4.43)–(4.45), shared over destinations by
-/// their queues.
+/// The heuristic baselines on the link view (docs/design.md, "Model views", "SOA" and "Static baseline"),
+/// applied at the nodes between links: at the end of each origin or network link the loaded flow for d is
+/// split over the successors; destination links unload what they hold; the CDS dispatches empty carts to the
+/// source links (SOA's empty rule there). The total outflow of a link is kept within u_max (4.43)–(4.45),
+/// shared over destinations by their queues.
 
 #include <string>
 #include <vector>

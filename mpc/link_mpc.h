@@ -1,11 +1,12 @@
 #pragma once
 /// \file
-/// Baseline MPC on the link-density model (thesis §4.4.1, (4.10)) with SPEC §10.3's reference weights, the
-/// terminal cost V_f = r‖P_f⁻¹ξ(N)‖∞ and the terminal box X_f of Prop 4.5/4.6 (hard, soft, or hard falling
-/// back to soft; SPEC §5.5). The sparse LP (mpc/link_mpc_problem.h) is built once; each control step sets
-/// the observed state and input history, the forecast and the weights, and re-solves warm on Clp. Only
-/// model::Observation and model::Forecast are used, so the controller runs on any link-view plant.
-/// docs/tube-mpc.md has the formulation and the decisions.
+/// Baseline MPC on the link-density model (thesis §4.4.1, (4.10)) with the reference weights of
+/// docs/design.md, "Link-view reference weights", the terminal cost V_f = r‖P_f⁻¹ξ(N)‖∞ and the terminal box
+/// X_f of Prop 4.5/4.6 (hard, soft, or hard falling back to soft; docs/design.md, "Positive systems and tube
+/// MPC"). The sparse LP (mpc/link_mpc_problem.h) is built once; each control step sets the observed state and
+/// input history, the forecast and the weights, and re-solves warm on Clp. Only model::Observation and
+/// model::Forecast are used, so the controller runs on any link-view plant. docs/tube-mpc.md has the
+/// formulation and the decisions.
 
 #include <limits>
 #include <memory>
@@ -24,18 +25,20 @@ namespace bagflow::mpc {
 /// How the terminal box enters.
 enum class TerminalBox {
   kHard,  ///< ξ(N) ∈ X_f (as the thesis); infeasible when the state cannot reach it in N steps
-  kSoft,  ///< s_f = ‖P_f⁻¹ξ(N)‖∞ above 1 is paid at `terminal_slack_cost` per unit (SPEC §5.5's default)
+  kSoft,  ///< s_f = ‖P_f⁻¹ξ(N)‖∞ above 1 is paid at `terminal_slack_cost` per unit (the default,
+          ///< docs/tube-mpc.md)
   kAuto,  ///< hard; when that LP is infeasible, the same step is re-solved soft
 };
 std::string_view ToString(TerminalBox box);
 
-/// Options shared by MPC, TB-MPC and TB-MPC with optimised base. Defaults are SPEC §10.3's.
+/// Options shared by MPC, TB-MPC and TB-MPC with optimised base. Defaults are those of docs/design.md,
+/// "ch4-robust".
 struct LinkMpcOptions {
   int horizon_steps = 25;            ///< N_h
   double time_limit_s = 10.0;        ///< wall time per control step, over all LP solves
   int lp_iteration_limit = 100'000;  ///< simplex iterations per solve
   TerminalBox terminal_box = TerminalBox::kSoft;
-  bool terminal_cost = true;  ///< V_f in the objective (SPEC §5.5: always); off only for studies
+  bool terminal_cost = true;  ///< V_f in the objective (always, docs/tube-mpc.md); off only for studies
   /// Cost per unit of s_f above 1 with the soft box, on top of V_f's r per unit; NaN: r (the slope doubles).
   double terminal_slack_cost = std::numeric_limits<double>::quiet_NaN();
   LinkTerminalOptions terminal;

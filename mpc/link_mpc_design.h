@@ -4,9 +4,10 @@
 /// mpc/link_positive_system.h (the loaded states of (4.52), the empty-cart queues dropped) and returned in
 /// model units (carts, bags, carts/s) over the augmented state ξ = [x; u(t−1); …; u(t−d)]:
 ///  - the terminal box X_f = {‖P_f⁻¹ξ‖∞ ≤ 1} and the terminal cost V_f = r‖P_f⁻¹ξ‖∞ of Prop 4.5/4.6 over the
-///    demand-free tail (SPEC §5.5), positive/terminal.h;
+///    demand-free tail (docs/design.md, "Positive systems and tube MPC"), positive/terminal.h;
 ///  - the tube of TB-MPC: Thm 4.2's feedback K ≥ 0 and its robustly positively invariant box 0 ≤ e ≤ p of the
-///    error system (4.17), positive/invariance.h, with SPEC §10.3's U = 10 carts/min, M = I, Y₂ = 0.
+///    error system (4.17), positive/invariance.h, with U = 10 carts/min (docs/design.md, "Feedback synthesis
+///    on ch4-robust"), M = I, Y₂ = 0.
 /// docs/tube-mpc.md gives the figures for ch4-robust.
 
 #include <string>
@@ -21,10 +22,11 @@ namespace bagflow::mpc {
 
 struct LinkTerminalOptions {
   double lambda = 0.99;  ///< contraction factor of (4.24c)
-  /// ‖q_z‖ of (4.24h) as a weight per cart (SPEC §10.3's w_z before a window opens: 1); the LP sees it per
-  /// carts/m, i.e. times the link length.
+  /// ‖q_z‖ of (4.24h) as a weight per cart (w_z before a window opens, 1: docs/design.md, "Link-view
+  /// reference weights"); the LP sees it per carts/m, i.e. times the link length.
   double state_weight_max = 1.0;
-  /// ‖q_u‖ of (4.24h) as SPEC §10.3's w_u per carts/s before the factor 12 (0.02: a loaded flow).
+  /// ‖q_u‖ of (4.24h) as the w_u of docs/design.md, "Link-view reference weights", per carts/s before the
+  /// factor 12 (0.02: a loaded flow).
   double input_weight_max = 0.02;
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
@@ -46,7 +48,7 @@ struct LinkTerminalDesign {
 LinkTerminalDesign DesignLinkTerminal(const model::LinkModel& model, const LinkTerminalOptions& options);
 
 struct LinkTubeOptions {
-  double control_budget_per_min = 10.0;  ///< U per input (SPEC §10.3), carts/min
+  double control_budget_per_min = 10.0;  ///< U per input (docs/design.md, "ch4-robust"), carts/min
   std::string Validate() const;
 };
 

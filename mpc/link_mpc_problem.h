@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The sparse LP of the link-view MPCs (thesis (4.10), (4.21); SPEC §5.5, §10.3) over a fixed horizon N on
+/// The sparse LP of the link-view MPCs (thesis (4.10), (4.21); docs/tube-mpc.md) over a fixed horizon N on
 /// the compact form of the link-density model (model/link_model.h): built once, then per control step only
 /// the column bounds (the base x(0) and the input history), the right-hand sides (forecast demand) and the
 /// costs (the time-varying reference weights) change, and Clp re-solves warm. One LP serves MPC, TB-MPC and
@@ -33,7 +33,7 @@ struct LinkMpcConstraints {
   /// with V_f = r·s_f = r‖P_f⁻¹ξ(N)‖∞ (Prop 4.5/4.6); entries 0 are outside the box (n + n_d entries).
   Eigen::VectorXd terminal_inverse_box;
   double terminal_cost = 0.0;  ///< r
-  /// Cost per unit of s_f above 1 when the box is soft (SPEC §5.5: penalised slack).
+  /// Cost per unit of s_f above 1 when the box is soft (penalised slack, docs/tube-mpc.md).
   double terminal_slack_cost = 0.0;
 };
 

@@ -1,11 +1,11 @@
 #pragma once
 /// \file
 /// The link-density model (4.52) as a generic positive system for the LPs of positive/ (Thm 4.2, Prop 4.6),
-/// in the thesis' units (SPEC §5.5): outputs z as densities in carts/m, ω and u in per-minute units, delay
-/// states in carts/min. Optionally without the empty-cart queues (source links, CDS), which the feedback
-/// cannot regulate: (4.34) ties a loaded cart leaving an origin link to an empty cart leaving its source
-/// link, and carts are conserved, so no box that contains them is invariant for λ < 1 (docs/positive-lps.md).
-/// Used by `bagflow synth-feedback`, its bench and the tube MPCs.
+/// in the thesis' units (docs/design.md, "Positive systems and tube MPC"): outputs z as densities in carts/m,
+/// ω and u in per-minute units, delay states in carts/min. Optionally without the empty-cart queues (source
+/// links, CDS), which the feedback cannot regulate: (4.34) ties a loaded cart leaving an origin link to an
+/// empty cart leaving its source link, and carts are conserved, so no box that contains them is invariant for
+/// λ < 1 (docs/positive-lps.md). Used by `bagflow synth-feedback`, its bench and the tube MPCs.
 
 #include <string>
 #include <vector>

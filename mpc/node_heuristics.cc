@@ -38,9 +38,10 @@ int NodeOfStation(const NodeModel& m, int station) {
   return -1;
 }
 
-// Station policies shared by SOA and static (SPEC §5.1, §5.6): loading stations load whenever a bag and an
-// empty cart are there (the stack shared over destinations in proportion to their bags); the EBS releases a
-// cart once its nominal remaining time reaches the window's opening.
+// Station policies shared by SOA and static (docs/design.md, "SOA"; docs/design.md, "Static baseline"):
+// loading stations load whenever a bag and an empty cart are there (the stack shared over destinations in
+// proportion to their bags); the EBS releases a cart once its nominal remaining time reaches the window's
+// opening.
 void LoadingAndEbsDispatches(const NodeModel& m, const Observation& obs, const model::Forecast& forecast,
                              Eigen::VectorXd* u) {
   const double dt = m.dt_s();
@@ -84,7 +85,7 @@ int InputInto(const NodeModel& m, const std::vector<int>& leaving, int link) {
 
 double NodeSoaController::ClearanceTime(const Observation& obs, int link) const {
   const network::Link& l = model_.graph().links()[link];
-  if (l.kind != LinkKind::kTrack) return 0.0;  // SPEC §5.1: station in-links have no waiting
+  if (l.kind != LinkKind::kTrack) return 0.0;  // station in-links have no waiting (docs/design.md, "SOA")
   const double q_max = model_.u_max_carts_per_s();
   const double dt = model_.dt_s();
   double queue = 0.0, in_flight = 0.0, weighted = 0.0;
@@ -98,9 +99,9 @@ double NodeSoaController::ClearanceTime(const Observation& obs, int link) const 
       weighted += obs.in_transit[j][p] * j;
     }
   }
-  // (2.33): the queue's clearance, the mean remaining travel of the flows on the link (steps, × Δt, SPEC
-  // §5.1), and their clearance once they arrive. The in-transit pipeline holds exactly those flows with their
-  // arrival.
+  // (2.33): the queue's clearance, the mean remaining travel of the flows on the link (steps, × Δt:
+  // docs/design.md, "SOA"), and their clearance once they arrive. The in-transit pipeline holds exactly those
+  // flows with their arrival.
   const double travelling = in_flight > 0.0 ? dt * weighted / in_flight : 0.0;
   return queue / q_max + travelling + in_flight / q_max;
 }

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// The two heuristic baselines on the node view (SPEC §5.1, §5.6): the SOA heuristic of the thesis (§2.4 a–b,
-/// (2.33)) and static shortest-path routing. Both plan one step from the observed state.
+/// The two heuristic baselines on the node view (docs/design.md, "SOA"; docs/design.md, "Static baseline"):
+/// the SOA heuristic of the thesis (§2.4 a–b, (2.33)) and static shortest-path routing. Both plan one step
+/// from the observed state.
 
 #include <string>
 
@@ -13,10 +14,10 @@ namespace bagflow::mpc {
 
 /// SOA (§2.4): at each diverge, loaded flows for d split ∝ 1/max(|t + t_{l,p,d} − t_d^open|, Δt/2) and empty
 /// flows for o ∝ 1/t_{l,p,o}, with t_{l,p,z} = t_p(k) + t*_{l,p,z} ((2.33), seconds), each times u_max;
-/// candidates without room get nothing. Station policies (SPEC §5.1): load whenever a bag and an empty cart
-/// are there; the EBS releases a cart once its nominal remaining time reaches its window's opening; an
-/// unloading station (and the depot) releases empties split by the loading stations' bag-queue shares, none
-/// while no bags wait.
+/// candidates without room get nothing. Station policies (docs/design.md, "SOA"): load whenever a bag and an
+/// empty cart are there; the EBS releases a cart once its nominal remaining time reaches its window's
+/// opening; an unloading station (and the depot) releases empties split by the loading stations' bag-queue
+/// shares, none while no bags wait.
 class NodeSoaController : public model::Controller {
  public:
   explicit NodeSoaController(const model::NodeModel& model) : model_(model) {}
@@ -36,9 +37,10 @@ class NodeSoaController : public model::Controller {
   const model::NodeModel& model_;
 };
 
-/// Static shortest-path routing (SPEC §5.6): each destination's carts take the shortest route; empties go to
-/// the loading station with the most waiting bags per cart already heading there; the EBS is used only when a
-/// cart would otherwise arrive before its window opens. Nothing is sent into a link without room.
+/// Static shortest-path routing (docs/design.md, "Static baseline"): each destination's carts take the
+/// shortest route; empties go to the loading station with the most waiting bags per cart already heading
+/// there; the EBS is used only when a cart would otherwise arrive before its window opens. Nothing is sent
+/// into a link without room.
 class NodeStaticController : public model::Controller {
  public:
   explicit NodeStaticController(const model::NodeModel& model) : model_(model) {}

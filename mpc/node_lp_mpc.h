@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// LP-MPC (thesis §2.3.2, assumption A-LP, (2.28)–(2.29)) and iterated-LP MPC (§2.3.3, (2.30)–(2.31)) on the
-/// node model C2, with the cost (2.18)–(2.27) and SPEC §5.2's decisions. The sparse LP
+/// node model, with the cost (2.18)–(2.27) and the decisions of docs/lp-mpc.md. The sparse LP
 /// (mpc/node_lp_problem.h) is built once in the constructor; each control step rewrites its bounds,
 /// right-hand sides, costs and delay taps and re-solves warm on Clp. docs/lp-mpc.md has the formulation and
 /// the decisions.
@@ -18,7 +18,8 @@
 
 namespace bagflow::mpc {
 
-/// Options of NodeLpMpc. Defaults are SPEC §5's default controller (ILP-MPC, N_p = 8, 3 LP solves per step).
+/// Options of NodeLpMpc. Defaults are the default controller (docs/design.md, "Controllers: common rules")
+/// (ILP-MPC, N_p = 8, 3 LP solves per step).
 struct NodeLpMpcOptions {
   int horizon_steps = 8;                       ///< N_p
   int ilp_iterations = 3;                      ///< LP solves per step at most; 1 = LP-MPC (A-LP)

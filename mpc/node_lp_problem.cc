@@ -85,8 +85,8 @@ class NodeLpProblem::Builder {
     }
   }
 
-  // A return slack on every station out-link pair fed by a dispatch (SPEC §4.1: a cart that finds no room
-  // after the out-link waits in the stack it came from).
+  // A return slack on every station out-link pair fed by a dispatch (docs/design.md, "Plants enforce
+  // capacity": a cart that finds no room after the out-link waits in the stack it came from).
   void AddReturns() {
     const auto& pairs = m_.link_dests();
     return_dispatch_.clear();
@@ -174,7 +174,7 @@ class NodeLpProblem::Builder {
         if (const int bag = BagStateOfDispatch(in); bag >= 0) Add(dyn_row_[j][bag], col, dt_);  // (2.4)
       } else if (in.from_state >= 0) {
         Add(dyn_row_[j][in.from_state], col, dt_);       // (2.16): F^out of the track's end
-        Add(discharge_row_[j][in.from_link], col, 1.0);  // SPEC §5.2: Σ_{p,z} q_{l,p,z} ≤ u_max
+        Add(discharge_row_[j][in.from_link], col, 1.0);  // docs/lp-mpc.md: Σ_{p,z} q_{l,p,z} ≤ u_max
       } else {
         BAGFLOW_ASSERT(balance_row_[j][in.from_pair] >= 0, "route {} leaves a link without a balance", i);
         Add(balance_row_[j][in.from_pair], col, dt_);  // (2.5), (2.9), (2.13): no queue on the out-link

@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// The sparse LP of the node-view LP-MPC and ILP-MPC (SPEC §5.2; thesis (2.28)–(2.31)) over a fixed horizon:
-/// built once from the node model, then per control step only column bounds (the observed x(k)), row bounds
-/// (known arrivals, forecast demand), costs (the weights of (2.27) at k + j) and the 0/1 coefficients of the
-/// delay taps (the frozen travel times) change. docs/lp-mpc.md describes the variables and rows.
+/// The sparse LP of the node-view LP-MPC and ILP-MPC (docs/lp-mpc.md; thesis (2.28)–(2.31)) over a fixed
+/// horizon: built once from the node model, then per control step only column bounds (the observed x(k)), row
+/// bounds (known arrivals, forecast demand), costs (the weights of (2.27) at k + j) and the 0/1 coefficients
+/// of the delay taps (the frozen travel times) change. docs/lp-mpc.md describes the variables and rows.
 
 #include <memory>
 #include <vector>
@@ -26,7 +26,8 @@ struct NodeLpSolution {
   std::vector<Eigen::VectorXd> states;  ///< x(k + j), j = 0 … N_p (states[0] = the observed x(k))
   std::vector<Eigen::VectorXd> inputs;  ///< u(k + j), j = 0 … N_p − 1, carts/s, clamped to [0, u_max]
   /// Carts sent back from the end of a station out-link to the stack they came from (per LinkDest pair, per
-  /// step); zero unless the tracks after the out-link are full (the plant's "waits in the stack", SPEC §4.1).
+  /// step); zero unless the tracks after the out-link are full (the plant's "waits in the stack",
+  /// docs/design.md, "Plants enforce capacity").
   std::vector<Eigen::VectorXd> returned;
   double objective = 0.0;  ///< the predicted cost (2.27) with normalisers 1, plus any return penalty
   Eigen::VectorXd primal;  ///< the LP's whole column vector, unclamped (the NLP-MPC starts from it)

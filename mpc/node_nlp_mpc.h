@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// NLP-MPC on the node model C2 (thesis §2.3.4, (2.32); SPEC §5.3): the LP-MPC's problem with the frozen
+/// NLP-MPC on the node model (thesis §2.3.4, (2.32); docs/nlp-mpc.md): the LP-MPC's problem with the frozen
 /// 0/1 delay taps replaced by the smooth delay relaxation — a flow entering track l at k + j with fractional
 /// delay τ_l(x(j)) = clamp((s_l − x_l(j)·l_DCV)/(v·Δt), 1, k_l^free) arrives at k + j + d with weight
 /// w_d(τ) = max(0, 1 − |τ − d|) — so arrivals are bilinear in (flow, queue); everything else is the LP's.

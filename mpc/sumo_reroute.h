@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The `sumo-reroute` baseline's station side (issue 8, docs/sumo-plant.md): the static controller's station
+/// The `sumo-reroute` baseline's station side (docs/sumo-plant.md): the static controller's station
 /// decisions — loading first come first served, empties to the loading station with the most waiting bags
 /// per cart heading there, unloading what arrives — with every routing input set to zero, because on the
 /// SUMO plant in `sumo-reroute` mode SUMO's own travel-time rerouting chooses the tracks.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Tube-based MPC on the link-density model (thesis §4.4.2; SPEC §5.5, C13): a nominal MPC (4.10) on the
+/// Tube-based MPC on the link-density model (thesis §4.4.2; docs/tube-mpc.md): a nominal MPC (4.10) on the
 /// nominal system x̄⁺ = model(x̄, ū, ω̄) with the constraints tightened by the tube 0 ≤ x − x̄ ≤ p of Thm
 /// 4.2's feedback K — x̄ ≤ x_max − p, G ū ≤ u_max − G K p (row by row), the plant's room less the tube — and
 /// u = ū + K(ξ − ξ̄) applied (4.16). With `optimise_base` the base is itself a decision, x − p ≤ v ≤ x

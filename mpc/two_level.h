@@ -1,11 +1,11 @@
 #pragma once
 /// \file
-/// The two-level controller of thesis §3.5 (Fig. 3.1; SPEC §5.4 C10), `two-level`: the vertical-queue LP-MPC
-/// (`vlp`) plans on the base demand d* along its own nominal trajectory x*, and an L2-gain-optimal feedback
-/// rejects the unpredicted part: u = u* + K (y − y*), with y the measured queues (with the carts arriving
-/// during the step) and y* the nominal ones, realised within the MPC's bounds [0, u_max]. K comes from
-/// SynthesizeL2 (mpc/l2_synthesis.h) on the queue deviation model built here. docs/l2-two-level.md has the
-/// model and the decisions.
+/// The two-level controller of thesis §3.5 (Fig. 3.1; docs/l2-two-level.md), `two-level`: the vertical-queue
+/// LP-MPC (`vlp`) plans on the base demand d* along its own nominal trajectory x*, and an L2-gain-optimal
+/// feedback rejects the unpredicted part: u = u* + K (y − y*), with y the measured queues (with the carts
+/// arriving during the step) and y* the nominal ones, realised within the MPC's bounds [0, u_max]. K comes
+/// from SynthesizeL2 (mpc/l2_synthesis.h) on the queue deviation model built here. docs/l2-two-level.md has
+/// the model and the decisions.
 
 #include <memory>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// LP-MPC on the vertical-queue model C3 (thesis §3.3, (3.5)–(3.13), App. 3.A; SPEC §5.4 first part, C9):
+/// LP-MPC on the vertical-queue model (thesis §3.3, (3.5)–(3.13), App. 3.A; docs/vertical-lp-mpc.md):
 /// time-window queue weights (3.6), flow weights (3.8), energy (3.9) and the switching penalty (3.10)
 /// through auxiliary variables s ≥ |Δq| (Remark R2). The sparse LP is built once in the constructor; each
 /// control step rewrites the fixed x(k), the right-hand sides (demand, carts in transit, the last applied

@@ -149,7 +149,7 @@ class GraphBuilder {
   }
 
   // Node view (§2.2.1): a station is a super node with a virtual in-link from its junction and a virtual
-  // out-link back to it; their delays are the station times (SPEC §4.1).
+  // out-link back to it; their delays are the station times (docs/design.md, "Plants enforce capacity").
   void AddVirtualLinks(int s) {
     const Station& st = scenario_.stations[s];
     const int station_node = static_cast<int>(

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The derived network of a scenario (C1): the graph of the scenario's model view with its links (tracks and,
+/// The derived network of a scenario: the graph of the scenario's model view with its links (tracks and,
 /// in the node view, the stations' virtual links of §2.2.1), the destinations z (V1: loading stations, for
 /// empty carts; V3: unloading stations, for loaded carts), the sets L_z of links on some directed path to z,
 /// shortest paths and nominal travel times in steps (virtual-link delays included) and the relative window
@@ -71,7 +71,7 @@ struct Destination {
   bool window_rounded = false;
 };
 
-/// One rounding the model had to make (reported, never refused; SPEC §3).
+/// One rounding the model had to make (reported, never refused; docs/design.md, "Time steps and rounding").
 struct Rounding {
   std::string what;  ///< e.g. "track '2-3': travel time 1.6 steps"
   double exact = 0.0;

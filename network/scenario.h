@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// A bagflow scenario as loaded from its YAML file (SPEC §3, docs/scenario-format.md): the layout in one of
+/// A bagflow scenario as loaded from its YAML file (docs/scenario-format.md): the layout in one of
 /// three model views, the carts, time, destinations' windows, demand, and the controller / plant / SUMO /
 /// fault sections as plain data. Everything here is in SI units with the unit in the name (s, m, m/s, carts,
 /// bags); demand rates are stored in bags/s whatever unit the file used.
@@ -14,7 +14,7 @@
 
 namespace bagflow::network {
 
-/// The model view a scenario is written for (SPEC §3's table).
+/// The model view a scenario is written for (docs/design.md, "Model views").
 enum class View {
   kNode,      ///< stations attached to a junction by a virtual in- and out-link (§2.2.1)
   kVertical,  ///< stations are graph nodes; origins create loaded carts, destinations absorb them (§3.2)
@@ -56,8 +56,9 @@ struct TimeWindow {
 ///  - vertical view: `junction` is the graph node the station is;
 ///  - link view: loading stations have an `origin_link` (bags) and a `source_link` (empties from the CDS);
 ///    unloading stations, the EBS and the CDS have `link`.
-/// The virtual-link times (SPEC §4.1): loading: in = store-empty time, out = load time; unloading: in =
-/// unload-and-store time, out = release time; storage and depot: in = store time, out = release time.
+/// The virtual-link times (docs/design.md, "Plants enforce capacity"): loading: in = store-empty time, out =
+/// load time; unloading: in = unload-and-store time, out = release time; storage and depot: in = store time,
+/// out = release time.
 struct Station {
   std::string id;
   StationKind kind = StationKind::kLoading;
@@ -91,7 +92,7 @@ struct TimeSpec {
   double duration_s = 0.0;  ///< simulated time
 };
 
-/// The SUMO block (SPEC §7.1); defaults as there.
+/// The SUMO block (docs/sumo-export.md); defaults as there.
 struct SumoSpec {
   double step_s = 0.1;  ///< never above tau_s
   double tau_s = 0.1;
@@ -135,7 +136,8 @@ struct DisturbanceSpec {
   std::map<std::pair<std::string, std::string>, double> bound_bags_per_s;
   /// Target normalised demands (nominal + disturbance total) / nominal total, by scenario name ("I" … "VII").
   std::map<std::string, double> normalised_demand;
-  /// For the vertical view's perturbation (SPEC §10.2): Σ d̃² over the perturbed steps, the steps, the seed.
+  /// For the vertical view's perturbation (docs/design.md, "ch3-single-od"): Σ d̃² over the perturbed steps,
+  /// the steps, the seed.
   std::optional<double> perturbation_energy;
   int perturbation_first_step = 0;
   int perturbation_end_step = 0;
@@ -151,7 +153,7 @@ struct DemandSpec {
   DisturbanceSpec disturbance;
 };
 
-/// Cost weights of the node view, Table 2.1 and SPEC §5.2's decisions.
+/// Cost weights of the node view, Table 2.1 and the decisions of docs/lp-mpc.md.
 struct NodeCostWeights {
   double alpha1 = 1.0, alpha2 = 1.0;
   double s0 = 1.0, s1 = 1.0, n1 = 1.0, n2 = 2.0;
@@ -168,9 +170,10 @@ struct VerticalCostWeights {
 
 /// The controller section, as data; the controllers (mpc/) turn it into their own options.
 struct ControllerSpec {
-  std::string name = "ilp";    ///< the default controller (SPEC §5): ILP-MPC
-  int horizon_steps = 8;       ///< N_p
-  int ilp_iterations = 3;      ///< LP solves per step
+  std::string name =
+      "ilp";               ///< the default controller (docs/design.md, "Controllers: common rules"): ILP-MPC
+  int horizon_steps = 8;   ///< N_p
+  int ilp_iterations = 3;  ///< LP solves per step
   double time_limit_s = 10.0;  ///< per control step
   bool warm_start_from_previous = false;
   int control_every_steps = 1;  ///< the controller runs every this many model steps
@@ -182,7 +185,8 @@ struct ControllerSpec {
 
 struct PlantSpec {
   std::string kind = "sumo";  ///< "sumo" or "flow"
-  double gridlock_s = 60.0;   ///< SPEC §8: no cart that could move moves for this long → gridlock
+  double gridlock_s =
+      60.0;  ///< docs/engine.md, "Gridlock": no cart that could move moves for this long → gridlock
 };
 
 enum class FaultKind { kTrackClosure, kCapacityDrop, kStationOutage, kDemandSurge, kControllerBudget };

@@ -1,4 +1,4 @@
-// YAML → Scenario. Parsing only; the rules of SPEC §3 are checked in scenario_validation.cc.
+// YAML → Scenario. Parsing only; the rules of docs/scenario-format.md are checked in scenario_validation.cc.
 #include "network/scenario_loader.h"
 
 #include <algorithm>
@@ -179,7 +179,7 @@ void ParseStations(const Section& root, Scenario* s) {
     Station station;
     station.id = st.Require<std::string>("id");
     station.kind = ParseStationKind(st);
-    // The names of the two virtual-link times depend on the kind (SPEC §4.1's table).
+    // The names of the two virtual-link times depend on the kind (docs/scenario-format.md).
     const char* in_key = "store_time_s";
     const char* out_key = "release_time_s";
     if (station.kind == StationKind::kLoading) {

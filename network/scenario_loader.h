@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Loading and validating scenario files (SPEC §3; every field in docs/scenario-format.md).
+/// Loading and validating scenario files (docs/scenario-format.md; every field in docs/scenario-format.md).
 
 #include <string>
 
@@ -9,14 +9,15 @@
 namespace bagflow::network {
 
 /// Reads a YAML scenario file, resolves its bag manifest (relative to the file), applies defaults and checks
-/// every rule of SPEC §3. Throws core::InputError whose message names the file, the entry, the value and the
-/// rule, e.g. "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
+/// every rule of docs/scenario-format.md. Throws core::InputError whose message names the file, the entry,
+/// the value and the rule, e.g. "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
 Scenario LoadScenario(const std::string& path);
 
 /// The same from YAML text; `source_name` stands for the file in messages and resolves relative paths.
 Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name);
 
-/// Checks every rule of SPEC §3 on a scenario built in code (LoadScenario calls it). Throws core::InputError.
+/// Checks every rule of docs/scenario-format.md on a scenario built in code (LoadScenario calls it). Throws
+/// core::InputError.
 void ValidateScenario(const Scenario& scenario);
 
 /// Reads a bag manifest CSV (header `bag_id,arrival_s,origin,destination`). Throws core::InputError naming

@@ -1,5 +1,5 @@
-// The rules of SPEC §3, checked on a parsed scenario. Each failure names the file, the entry, the value and
-// the rule: "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
+// The rules of docs/scenario-format.md, checked on a parsed scenario. Each failure names the file, the entry,
+// the value and the rule: "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
 #include <cmath>
 #include <numeric>
 #include <set>

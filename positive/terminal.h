@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// Terminal ingredients for (tube-based) MPC (thesis §4.4.3, Prop 4.5 / 4.6) over a terminal phase in which
-/// the nominal demand is zero (SPEC §5.5): ω̄ = 0, so (4.24e) holds with ū = 0 and the T-periodic family
-/// collapses to one set of inequalities in p, Y, r:
+/// the nominal demand is zero (docs/design.md, "Positive systems and tube MPC"): ω̄ = 0, so (4.24e) holds
+/// with ū = 0 and the T-periodic family collapses to one set of inequalities in p, Y, r:
 ///     p > 0, A P + B₂Y ≥ 0, C P + D₁₂Y ≥ 0                                  (4.24a, b, f)
 ///     ((A − λI)P + B₂Y) 1 + B₁ω_M < 0                                         (4.24c)
 ///     0 ≤ Y 1,  G Y 1 ≤ u_max − G ū                                           (4.24d), G = I or rows

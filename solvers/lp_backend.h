@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The LP backend interface (SPEC §2): build a sparse LP once; update bounds, right-hand sides, costs and
-/// coefficients on the existing nonzero pattern; re-solve warm from the previous basis; rebuild when the
-/// pattern changes. Vendor headers never appear here: this file speaks Eigen, std and our own types.
+/// The LP backend interface (docs/architecture.md): build a sparse LP once; update bounds, right-hand sides,
+/// costs and coefficients on the existing nonzero pattern; re-solve warm from the previous basis; rebuild
+/// when the pattern changes. Vendor headers never appear here: this file speaks Eigen, std and our own types.
 ///
 /// The LP is
 ///     minimise (or maximise)  cᵀx + offset

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The NLP backend interface (SPEC §2, §5.3): a smooth NLP given by callbacks with sparse first (and
-/// optionally second) derivatives, solved by Ipopt. Vendor headers never appear here: Ipopt stays in
-/// solvers/ipopt_nlp_backend.cc. The result is the LP backend's SolveResult, with the same contract.
+/// The NLP backend interface (docs/architecture.md; docs/nlp-mpc.md): a smooth NLP given by callbacks with
+/// sparse first (and optionally second) derivatives, solved by Ipopt. Vendor headers never appear here: Ipopt
+/// stays in solvers/ipopt_nlp_backend.cc. The result is the LP backend's SolveResult, with the same contract.
 ///
 /// The NLP is
 ///     minimise  f(x)   subject to   g_lower ≤ g(x) ≤ g_upper,   x_lower ≤ x ≤ x_upper,

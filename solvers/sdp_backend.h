@@ -1,10 +1,11 @@
 #pragma once
 /// \file
-/// The SDP backend interface (SPEC §2, §5.4 C10): a semidefinite program in LMI form with block-diagonal
-/// structure and a linear objective, solved by SDPA (solvers/sdpa_sdp_backend.cc; docs/l2-two-level.md says
-/// why SDPA). Vendor headers never appear here: this file speaks Eigen, std and our own types. The result
-/// keeps the LP backend's contract: "did the call work" (CallStatus) apart from "what the answer is"
-/// (ModelStatus), with the raw backend code kept for logs; an infeasible SDP is a status, never an exception.
+/// The SDP backend interface (docs/architecture.md; docs/l2-two-level.md): a semidefinite program in LMI form
+/// with block-diagonal structure and a linear objective, solved by SDPA (solvers/sdpa_sdp_backend.cc;
+/// docs/l2-two-level.md says why SDPA). Vendor headers never appear here: this file speaks Eigen, std and our
+/// own types. The result keeps the LP backend's contract: "did the call work" (CallStatus) apart from "what
+/// the answer is" (ModelStatus), with the raw backend code kept for logs; an infeasible SDP is a status,
+/// never an exception.
 ///
 /// The SDP is
 ///     minimise   cᵀx + offset

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// `bagflow compare` as a library (C18): runs one scenario with several controllers, horizons,
+/// `bagflow compare` as a library: runs one scenario with several controllers, horizons,
 /// ILP iteration counts and disturbances on the same plant and demand, each in DIR/<row name>/ via
 /// RunScenario, and tabulates them as the thesis' Table 2.2 (or, for the link view with several
 /// disturbances, Table 4.61) and as compare.csv; for the link view it draws Fig. 4.65's unloading flows.

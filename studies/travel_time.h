@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Travel-time validation against SUMO (C17; docs/travel-time.md). A scenario is run on the SUMO
+/// Travel-time validation against SUMO (docs/travel-time.md). A scenario is run on the SUMO
 /// plant under a stress demand that ramps the network up from empty to jammed; every cart's pass over every
 /// track (the run directory's traversals.csv, sumo_bridge/traversal.h) is compared with four predictions:
 ///  - free flow: s_l / v;

@@ -1,4 +1,4 @@
-# sumo_bridge: everything that touches libsumo or SUMO's files, in network terms (SPEC §2, §7). libsumo is a
+# sumo_bridge: everything that touches libsumo or SUMO's files, in network terms (docs/architecture.md; docs/sumo-plant.md). libsumo is a
 # PRIVATE dependency: its headers appear only in this folder's .cc files.
 add_library(bagflow_sumo_bridge
   export.cc fleet.cc fleet_commands.cc gridlock.cc libsumo_call.cc measurement.cc physics.cc sumo_files.cc

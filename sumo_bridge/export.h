@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Export of a scenario's layout to SUMO (SPEC §7.1; docs/sumo-export.md): plain XML node, edge and
+/// Export of a scenario's layout to SUMO (docs/sumo-export.md): plain XML node, edge and
 /// connection files, netconvert run as a child process to build the network, an additional file with one
 /// parking area per station stack (stacks, EBS, depot), a route file with the cart's vType and a .sumocfg
 /// that opens in sumo-gui.

@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// Gridlock detection on the SUMO fleet (SPEC §8): when no cart that has somewhere to go — on a track or
-/// between tracks, i.e. not parked in a stack and not being spawned — has moved for `timeout_s`, the network
-/// is in gridlock; the report says where (the track with the most halting carts). Carts holding at the end
-/// of their route (waiting for SetNextTrack) count as having somewhere to go.
+/// Gridlock detection on the SUMO fleet (docs/engine.md): when no cart that has somewhere to go — on a track
+/// or between tracks, i.e. not parked in a stack and not being spawned — has moved for `timeout_s`, the
+/// network is in gridlock; the report says where (the track with the most halting carts). Carts holding at
+/// the end of their route (waiting for SetNextTrack) count as having somewhere to go.
 
 #include <string>
 
@@ -12,7 +12,7 @@
 namespace bagflow::sumo_bridge {
 
 struct GridlockOptions {
-  double timeout_s = 60.0;        ///< SPEC §8's default (the scenario's plant.gridlock_s)
+  double timeout_s = 60.0;        ///< docs/engine.md's default (the scenario's plant.gridlock_s)
   double moving_speed_mps = 0.1;  ///< a cart at least this fast is moving
 
   /// "" when valid, else the first rule broken, with the value.

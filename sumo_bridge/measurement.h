@@ -1,10 +1,11 @@
 #pragma once
 /// \file
-/// Measurement of the SUMO fleet in network terms (SPEC §7.3; docs/sumo-bridge.md): per track (every edge
-/// of the export: tracks and, node view, station spurs) the carts on it, the carts halting on it (queued:
-/// slower than FleetOptions::halting_speed_mps, 0.1 m/s by default) and the carts that entered it since the
-/// last Take; per station the carts in its stack (parking area). Each count is also split by the carts'
-/// destination tags (SumoFleet::SetDestinationTag; "" = untagged). The SUMO plant maps these to a model view.
+/// Measurement of the SUMO fleet in network terms (docs/design.md, "SUMO plant: measurement";
+/// docs/sumo-bridge.md): per track (every edge of the export: tracks and, node view, station spurs) the carts
+/// on it, the carts halting on it (queued: slower than FleetOptions::halting_speed_mps, 0.1 m/s by default)
+/// and the carts that entered it since the last Take; per station the carts in its stack (parking area). Each
+/// count is also split by the carts' destination tags (SumoFleet::SetDestinationTag; "" = untagged). The SUMO
+/// plant maps these to a model view.
 
 #include <map>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The export's physics report (SPEC §7.1; docs/sumo-export.md, "Physics report"): the flow a SUMO lane
+/// The export's physics report (docs/sumo-export.md, "Physics report"): the flow a SUMO lane
 /// carries with the scenario's cart type and SUMO options, measured by a short real SUMO run on a synthetic
 /// straight network, next to the flow model's values per track (length, capacity, u_max) and the junction
 /// length SUMO adds after each track.

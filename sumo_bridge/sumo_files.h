@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Internal to sumo_bridge: what the export and the physics measurement both write and run — netconvert with
-/// the export's options, and a .sumocfg with SPEC §7.1's processing options.
+/// the export's options, and a .sumocfg with the processing options of docs/sumo-export.md.
 
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Per-cart track traversals for travel-time validation (SPEC §7.5, docs/travel-time.md): for every cart
+/// Per-cart track traversals for travel-time validation (docs/travel-time.md): for every cart
 /// and track, the entry and exit times and the carts on / queued (halting) on the track at entry. Fed with
 /// every SumoFleet::Step()'s events by the SUMO plants; in network terms, no libsumo type.
 

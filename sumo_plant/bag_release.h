@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Single bags from the demand, for the SUMO plants (SPEC §2 "Demand", §7.2; docs/sumo-plant.md "Bags").
+/// Single bags from the demand, for the SUMO plants (docs/design.md, "Demand and bags"; docs/sumo-plant.md,
+/// "Bags").
 ///
 /// The engine gives a plant the realised demand of each step as rates (bags/s per demand pair: the nominal
 /// profiles, the manifest's bags averaged over the step, the disturbance). A SUMO plant needs single bags:

@@ -88,9 +88,9 @@ void SumoLinkPlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
   RouteDecisions(step);
 }
 
-// SPEC §7.4 at the stations: per gated input a deficit counter gains u·Δt carts; its whole part is commanded
-// and the fraction carried. What cannot be realised (no cart, no bag) is counted unavailable, not carried;
-// a flow into a closed link or out of a station in outage is blocked.
+// At the stations (docs/design.md, "SUMO plant: actuation"): per gated input a deficit counter gains u·Δt
+// carts; its whole part is commanded and the fraction carried. What cannot be realised (no cart, no bag) is
+// counted unavailable, not carried; a flow into a closed link or out of a station in outage is blocked.
 void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   const double dt = dt_s();
   const double u_max = scenario().controller.u_max_carts_per_s;
@@ -107,8 +107,8 @@ void SumoLinkPlant::GateDecisions(const Eigen::VectorXd& inputs, model::PlantSte
     }
     // Admission: the link the input feeds holds at most its capacity, counting every cart already on it
     // (parked, handled or moving); the rest is blocked, as on the flow plant. Without it, empties sent to a
-    // full loading station queued on its source link in front of the full parking area, and the loaded
-    // carts could not leave it (ch4 static: 119 bags waiting at LS2 next to 48 idle empties).
+    // full loading station would queue on its source link in front of the full parking area, and the loaded
+    // carts could not leave it.
     // A capacity drop (fault) lowers the room: SUMO's lane keeps its length.
     const int room = static_cast<int>(std::floor(
                          capacity_factor(in.to_link) * model_.LinkCapacityCarts(in.to_link) + kEps)) -
@@ -300,9 +300,10 @@ bool SumoLinkPlant::Depart(int c) {
   return true;
 }
 
-// SPEC §7.4 at the diverges: a cart on a link with a choice gets its next link when it nears the link's end
-// (within what it covers in a model step plus its braking distance); refused changes are retried every SUMO
-// step. A cart released from the EBS gets the successor its release chose.
+// At the diverges (docs/design.md, "SUMO plant: actuation"): a cart on a link with a choice gets its next
+// link when it nears the link's end (within what it covers in a model step plus its braking distance);
+// refused changes are retried every SUMO step. A cart released from the EBS gets the successor its release
+// chose.
 void SumoLinkPlant::RouteDecisions(model::PlantStep* step) {
   const double dt = dt_s();
   const double decel = scenario().carts.decel_mps2;
@@ -547,8 +548,8 @@ bool SumoLinkPlant::NearLinkEnd(int c) const {
 // j of the delay state u(k − j)[i] a cart is in: it entered its link by input i during step e = k − j, j ≤
 // t_y ((4.52): it joins the queue x(e + t_y + 1)); -1 when it is in its link's queue — parked, without a
 // known input, past t_y, or already near its link's end. There it gets its next link, so the plan must have
-// it in the queue: a SUMO lane takes ~8.1 s where the model takes t_y + 1 = 9 steps, and a cart counted in
-// transit there had no outflow in the plan and left by the shortest route (ch4 MPC: 1099 of 1934 decisions).
+// it in the queue: a SUMO lane can be faster than the model's t_y + 1 steps, and a cart counted in transit
+// there would have no outflow in the plan and leave by the shortest route.
 int SumoLinkPlant::TransitLag(int c) const {
   const Cart& cart = carts_[c];
   if (cart.phase == Phase::kParked || cart.entry_input < 0) return -1;
@@ -561,9 +562,10 @@ int SumoLinkPlant::QueueStateOf(const Cart& cart) const {
   return cart.link >= 0 ? model_.StateIndex(cart.link, cart.dest) : -1;
 }
 
-// SPEC §7.3 for the link view: a cart that entered its link during step e by input i is in the delay state
-// u(k − j)[i], j = k − e, while j ≤ t_y (it joins the queue x(e + t_y + 1), as in (4.52)); after that, and
-// whenever parked at a station, it is in its link's queue. Waiting bags are the origin links' queues.
+// Measurement in the link view (docs/design.md, "SUMO plant: measurement"): a cart that entered its link
+// during step e by input i is in the delay state u(k − j)[i], j = k − e, while j ≤ t_y (it joins the queue
+// x(e + t_y + 1), as in (4.52)); after that, and whenever parked at a station, it is in its link's queue.
+// Waiting bags are the origin links' queues.
 model::Observation SumoLinkPlant::Observe() const {
   const double dt = dt_s();
   model::Observation o;

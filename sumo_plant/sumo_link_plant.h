@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The SUMO plant of the link view (SPEC §7, docs/sumo-plant.md, "Link view"): the link-density model's
+/// The SUMO plant of the link view (docs/sumo-plant.md, "Link view"): the link-density model's
 /// network (thesis ch. 4) exported to SUMO with the stations on their links — loading stations' stacks on
 /// their source links (the origin links are bag conveyors, no edges), unloading stations on their
 /// destination links, the EBS on its storage link, the depot (CDS) on its link — and the fleet driven

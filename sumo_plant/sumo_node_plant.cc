@@ -78,8 +78,9 @@ void SumoNodePlant::SubStep(model::PlantStep* step, std::vector<bool>* moved) {
   RouteDecisions(step);
 }
 
-// SPEC §7.4: per dispatch input a deficit counter gains u·Δt carts; its whole part is commanded and the
-// fraction carried. What cannot be realised (no cart, no bag) is counted unavailable, not carried.
+// docs/design.md, "SUMO plant: actuation": per dispatch input a deficit counter gains u·Δt carts; its whole
+// part is commanded and the fraction carried. What cannot be realised (no cart, no bag) is counted
+// unavailable, not carried.
 void SumoNodePlant::DispatchDecisions(const Eigen::VectorXd& inputs, model::PlantStep* step) {
   const double dt = model_.dt_s();
   const double u_max = model_.u_max_carts_per_s();
@@ -283,9 +284,9 @@ void SumoNodePlant::HandleEvents(const sumo_bridge::StepEvents& events, model::P
   }
 }
 
-// SPEC §7.4: a cart on a link with a choice gets its next link when it nears the link's end (within what it
-// covers in a model step plus its braking distance — on ch2's short tracks, at entry); refused changes are
-// retried every SUMO step (the fleet counts them).
+// docs/design.md, "SUMO plant: actuation": a cart on a link with a choice gets its next link when it nears
+// the link's end (within what it covers in a model step plus its braking distance — on ch2's short tracks, at
+// entry); refused changes are retried every SUMO step (the fleet counts them).
 void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
   const double dt = model_.dt_s();
   const double decel = scenario().carts.decel_mps2;

@@ -165,7 +165,7 @@ sumo_bridge::StepEvents SumoPlantBase::StepFleet(std::vector<bool>* moved) {
 }
 
 // The snapshot's fleet figures: every cart (our places; SUMO's count when they agree) and the carts with
-// somewhere to go (on a track or between tracks; SPEC §8).
+// somewhere to go (on a track or between tracks; docs/engine.md, "Gridlock").
 void SumoPlantBase::FleetTotals(model::PlantSnapshot* snap) const {
   const sumo_bridge::FleetCounts counts = fleet_->Counts();
   const int places = counts.pending + counts.parked + counts.on_track + counts.between;

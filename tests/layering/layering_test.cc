@@ -264,5 +264,33 @@ TEST(Layering, OneFileCatchesLibsumosExceptions) {
   EXPECT_EQ(catching, (std::vector<std::string>{"sumo_bridge/libsumo_call.cc"}));
 }
 
+// The flow plants implement model::Plant themselves: no adapter files sit between them and the engine.
+TEST(Layering, NoFlowPlantAdaptersRemain) {
+  std::vector<std::string> layers = {"apps", "bench", "tests"};
+  for (const auto& [layer, allowed] : kAllowed) layers.push_back(layer);
+  for (const std::string& layer : layers) {
+    for (const fs::path& file : SourcesOf(layer)) {
+      EXPECT_EQ(file.stem().string().find("_flow_plant"), std::string::npos)
+          << file.string() << ": an adapter between a flow plant and model::Plant";
+    }
+  }
+}
+
+// A run reaches what only a plant knows through model::Plant (Report, WriteOutputs), never by asking which
+// plant it is: no library or command casts down.
+TEST(Layering, NoDynamicCastInTheLibrariesOrTheCommands) {
+  static const std::regex kCast(R"(\bdynamic_cast\s*<)");
+  std::vector<std::string> layers = {"apps"};
+  for (const auto& [layer, allowed] : kAllowed) layers.push_back(layer);
+  for (const std::string& layer : layers) {
+    for (const fs::path& file : SourcesOf(layer)) {
+      std::ifstream in(file);
+      std::stringstream text;
+      text << in.rdbuf();
+      EXPECT_FALSE(std::regex_search(text.str(), kCast)) << file.string() << " casts down with dynamic_cast";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace bagflow

@@ -397,7 +397,7 @@ TEST(LinkModel, RefusesOtherViewsAndMissingCds) {
     FAIL() << "missing CDS accepted";
   } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "no-cds.yaml: link-density model (C4): no CDS link (a station of kind 'depot' with a link)");
+              "no-cds.yaml: link-density model: no CDS link (a station of kind 'depot' with a link)");
   }
 }
 
