@@ -240,15 +240,10 @@ PlantStep LinkPlant::Step(const Eigen::VectorXd& inputs, const Eigen::VectorXd& 
   step.unavailable_carts = r.clipped_carts;
   step.delivered_bags = r.delivered_bags;
   step.realised_inputs = r.applied;
-  const double dt = model_.dt_s();
-  for (int i = 0; i < model_.num_inputs(); ++i) {
-    const double carts = r.applied[i] * dt;
-    if (carts <= 0.0) continue;
-    step.moved_carts += carts;
-    const LinkInput& in = model_.inputs()[i];
-    const double length = model_.graph().links()[in.to_link].length_m;
-    (in.kind == LinkInputKind::kRoute ? step.cart_m_loaded : step.cart_m_empty) += carts * length;
-  }
+  // Route inputs carry loaded carts, the others empties; each enters its link at its start.
+  CountMovedCarts(
+      model_.dt_s(), [&](int i) { return model_.graph().links()[model_.inputs()[i].to_link].length_m; },
+      [&](int i) { return model_.inputs()[i].kind == LinkInputKind::kRoute; }, &step);
   return step;
 }
 

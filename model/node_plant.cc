@@ -295,18 +295,14 @@ PlantStep NodePlant::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& deman
 
 // Carts that entered a link (gridlock detection), and the metres of those entering tracks, loaded apart.
 void NodePlant::CountMovedCarts(PlantStep* report) const {
-  const double dt = model_.dt_s();
   const auto& graph = model_.graph();
-  for (int i = 0; i < report->realised_inputs.size(); ++i) {
-    const double carts = report->realised_inputs[i] * dt;
-    if (carts <= 0.0) continue;
-    report->moved_carts += carts;
-    const NodeInput& in = model_.inputs()[i];
-    const network::Link& to = graph.links()[in.to_link];
-    if (to.kind != LinkKind::kTrack) continue;
-    const bool loaded = graph.destinations()[in.destination].cart_class == network::CartClass::kLoaded;
-    (loaded ? report->cart_m_loaded : report->cart_m_empty) += carts * to.length_m;
-  }
+  const auto to = [&](int i) -> const network::Link& { return graph.links()[model_.inputs()[i].to_link]; };
+  model::CountMovedCarts(
+      model_.dt_s(), [&](int i) { return to(i).kind == LinkKind::kTrack ? to(i).length_m : 0.0; },
+      [&](int i) {
+        return graph.destinations()[model_.inputs()[i].destination].cart_class == network::CartClass::kLoaded;
+      },
+      report);
 }
 
 std::vector<std::string> NodePlant::RecordColumns() const {

@@ -6,6 +6,7 @@
 /// folder step the thesis' models (NodePlant, LinkPlant, VerticalPlant); the SUMO plants (sumo_plant/) drive
 /// libsumo. A plant also reports what only it can measure (PlantReport) and writes its own files.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,12 @@ struct PlantStep {
                                ///< carts × track length at entry)
   double cart_m_empty = 0.0;
 };
+
+/// Counts what a flow plant's realised inputs moved in a step of `dt_s` (carts/s × Δt): every input i that
+/// moved carts adds them to step->moved_carts, and carts × `entry_m(i)` (the length of the track they enter;
+/// 0 for a virtual link) to cart_m_loaded or cart_m_empty as `loaded(i)` says. step->realised_inputs is set.
+void CountMovedCarts(double dt_s, const std::function<double(int)>& entry_m,
+                     const std::function<bool(int)>& loaded, PlantStep* step);
 
 /// Per-step figures the engine records and turns into KPIs.
 struct PlantSnapshot {

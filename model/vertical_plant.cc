@@ -205,12 +205,10 @@ PlantStep VerticalPlant::Step(const Eigen::VectorXd& inputs, const Eigen::Vector
   step.unavailable_carts = r.clipped_carts;
   step.delivered_bags = r.delivered_carts;
   step.realised_inputs = r.applied;
-  const double dt = model_.graph().dt_s();
-  for (int i = 0; i < r.applied.size(); ++i) {
-    const double carts = r.applied[i] * dt;
-    step.moved_carts += carts;
-    step.cart_m_loaded += carts * model_.graph().links()[model_.inputs()[i].link].length_m;
-  }
+  // Every cart carries its bag (A2) along its input's whole track.
+  CountMovedCarts(
+      model_.graph().dt_s(), [&](int i) { return model_.graph().links()[model_.inputs()[i].link].length_m; },
+      [](int) { return true; }, &step);
   return step;
 }
 
