@@ -2,7 +2,6 @@
 // during the run ends it after the current step, its outputs written with status interrupted (exit 130).
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,40 +9,11 @@
 #include <fmt/format.h>
 
 #include "apps/command.h"
+#include "apps/interrupt.h"
 #include "co_sim/run.h"
 #include "network/scenario_loader.h"
 
 namespace bagflow::apps {
-namespace {
-
-// Set by the signal handler; a signal is process-wide, so is the flag.
-volatile std::sig_atomic_t interrupt_signal = 0;
-
-extern "C" void OnInterruptSignal(int signal) { interrupt_signal = signal; }
-
-// Catches SIGINT and SIGTERM while it lives, restoring the previous handlers after.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    interrupt_signal = 0;
-    previous_int_ = std::signal(SIGINT, OnInterruptSignal);
-    previous_term_ = std::signal(SIGTERM, OnInterruptSignal);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-  static bool Interrupted() { return interrupt_signal != 0; }
-
- private:
-  void (*previous_int_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
-
-}  // namespace
-
 void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
   struct Args {
@@ -79,7 +49,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
     const bool interrupted = run.status == co_sim::RunStatus::kInterrupted;
     fmt::print("{}{}run directory: {}\n", co_sim::KpiTable(run), interrupted ? "interrupted\n" : "", dir);
     std::fflush(stdout);
-    result.exit_code = interrupted ? 130 : 0;
+    result.exit_code = interrupted ? kInterruptedExitCode : 0;
   });
 }
 
