@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "model/controller.h"
 #include "model/demand.h"
 #include "model/plant.h"
@@ -39,6 +41,8 @@ void RunSteps(const LoadedScenario<Model>& loaded, model::Plant& plant, model::C
     forecast.first_step = k;
     forecast.demand.push_back(model::NominalDemandAtStep(loaded.scenario, loaded.model.demand(), k));
     const model::ControlPlan plan = controller.Plan(plant.Observe(), forecast);
+    ASSERT_FALSE(plan.inputs.empty()) << "step " << k << ": " << controller.name() << " made no plan ("
+                                      << model::ToString(plan.info.status) << ")";
     plant.Step(plan.inputs.front(), forecast.demand.front());
     check(k);
   }
