@@ -23,5 +23,6 @@ void RegisterSynthFeedbackCommand(CLI::App& app, CommandResult& result);
 void RegisterSynthL2Command(CLI::App& app, CommandResult& result);
 void RegisterTwoLevelStudyCommand(CLI::App& app, CommandResult& result);
 void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result);
+void RegisterStressCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

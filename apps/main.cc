@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   apps::RegisterSynthL2Command(app, result);
   apps::RegisterTwoLevelStudyCommand(app, result);
   apps::RegisterTravelTimeCommand(app, result);
+  apps::RegisterStressCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {

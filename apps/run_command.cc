@@ -1,8 +1,8 @@
-// `bagflow run [SCENARIO] [--plant sumo|flow] [--controller …] [--out DIR] [--seed N]`. SIGINT or SIGTERM
-// during the run ends it after the current step, its outputs written with status interrupted (exit 130).
+// `bagflow run [SCENARIO] [--plant sumo|flow] [--controller …] [--out DIR] [--seed N] [--demand-factor F]
+// [--fleet-factor F] [--capacity-factor F]`. SIGINT or SIGTERM during the run ends it after the current
+// step, its outputs written with status interrupted (exit 130).
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,39 +10,11 @@
 #include <fmt/format.h>
 
 #include "apps/command.h"
+#include "apps/interrupt_guard.h"
 #include "co_sim/run.h"
 #include "network/scenario_loader.h"
 
 namespace bagflow::apps {
-namespace {
-
-// Set by the signal handler; a signal is process-wide, so is the flag.
-volatile std::sig_atomic_t interrupt_signal = 0;
-
-extern "C" void OnInterruptSignal(int signal) { interrupt_signal = signal; }
-
-// Catches SIGINT and SIGTERM while it lives, restoring the previous handlers after.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    interrupt_signal = 0;
-    previous_int_ = std::signal(SIGINT, OnInterruptSignal);
-    previous_term_ = std::signal(SIGTERM, OnInterruptSignal);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-  static bool Interrupted() { return interrupt_signal != 0; }
-
- private:
-  void (*previous_int_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
-
-}  // namespace
 
 void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
@@ -64,6 +36,16 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
                   "nominal, I … VII, perturbed (as the scenario has)");
   cmd->add_option("--horizon", args->horizon, "prediction horizon N_p in steps (MPCs)");
   cmd->add_option("--ilp-iterations", args->iterations, "LP solves per step (ILP-MPC)");
+  cmd->add_option("--demand-factor", args->request.overrides.demand_factor,
+                  "every demand rate and initial bag count x this (docs/stress.md)");
+  cmd->add_option("--fleet-factor", args->request.overrides.fleet_factor,
+                  "the fleet x this, shared over the stations' initial carts");
+  cmd->add_option("--capacity-factor", args->request.overrides.capacity_factor,
+                  "every track's capacity and u_max x this");
+  cmd->add_option("--sumo-output", args->request.sumo_outputs,
+                  "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, detectors "
+                  "(comma-separated)")
+      ->delimiter(',');
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;

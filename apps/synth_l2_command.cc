@@ -16,7 +16,7 @@
 
 #include "apps/command.h"
 #include "core/error.h"
-#include "core/process.h"
+#include "core/gnuplot.h"
 #include "mpc/l2_synthesis.h"
 #include "positive/matrix_csv.h"
 
@@ -190,12 +190,9 @@ void WritePlot(const std::string& png, const std::vector<mpc::L2SynthesisResult>
       << dat.string() << "' using 4:2 with linespoints pt 6 title 'actual sqrt(lambda_max(gamma Q))'\n";
     if (!g) throw core::RuntimeError(fmt::format("cannot write '{}'", gp.string()));
   }
-  core::ProcessOptions p;
-  p.argv = {"gnuplot", gp.string()};
-  p.output_path = std::filesystem::path(png).replace_extension(".log").string();
-  const core::ProcessResult r = core::RunProcess(p);
-  if (!r.ok())
-    throw core::RuntimeError(fmt::format("gnuplot failed on {}; see {}", gp.string(), p.output_path));
+  const std::string log = std::filesystem::path(png).replace_extension(".log").string();
+  if (!core::RunGnuplot({"gnuplot", gp.string(), "", log}).ok())
+    throw core::RuntimeError(fmt::format("gnuplot failed on {}; see {}", gp.string(), log));
 }
 
 int RunSweep(const SynthL2Args& args, const mpc::L2System& s, mpc::L2SynthesisOptions o) {

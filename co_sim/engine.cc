@@ -307,6 +307,7 @@ class Engine {
   // an LP's plan may leave a few 1e-8 of a cart behind for good (cheaper than moving them, e.g. at an
   // unloading station after its window): below kDustCarts neither counts as carts to move nor as movement.
   void Gridlock(int k, const model::PlantStep& s, const model::PlantSnapshot& after) {
+    if (p_.scenario->plant.gridlock_s <= 0.0) return;  // 0: the stop is off (a jam held on purpose)
     constexpr double kDustCarts = 1e-6;
     const bool stuck = s.moved_carts < kDustCarts && after.carts_to_move > kDustCarts;
     still_steps_ = stuck ? still_steps_ + 1 : 0;

@@ -79,6 +79,12 @@ Json OptionsJson(const RunOptionsEcho& o) {
   j["sumo_step_s"] = OrNull(o.sumo_step_s, "options.sumo_step_s");
   j["duration_s"] = Finite(o.duration_s, "options.duration_s");
   j["control_every_steps"] = o.control_every_steps;
+  if (!o.scenario_overrides.empty()) {
+    Json overrides = Json::object();
+    for (const auto& [name, factor] : o.scenario_overrides)
+      overrides[name] = Finite(factor, "options.scenario_overrides");
+    j["scenario_overrides"] = overrides;
+  }
   return j;
 }
 
@@ -223,6 +229,11 @@ RunOptionsEcho ReadOptions(const ObjectReader& r) {
   o.sumo_step_s = r.OptionalNumber("sumo_step_s");
   o.duration_s = r.Number("duration_s");
   o.control_every_steps = r.Integer("control_every_steps");
+  if (r.Find("scenario_overrides") != nullptr) {
+    const ObjectReader overrides = r.Object("scenario_overrides");
+    for (const auto& [name, value] : r.Get("scenario_overrides").items())
+      o.scenario_overrides.emplace_back(name, overrides.Number(name.c_str()));
+  }
   return o;
 }
 

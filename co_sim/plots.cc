@@ -13,6 +13,7 @@
 #include "co_sim/outputs.h"
 #include "co_sim/run_result.h"
 #include "core/error.h"
+#include "core/gnuplot.h"
 #include "core/process.h"
 
 namespace bagflow::co_sim {
@@ -30,20 +31,7 @@ struct Figure {
   std::string commands;
 };
 
-// A gnuplot double-quoted string literal (backslash escapes are processed in those; "\n" breaks a title
-// line).
-std::string GpString(std::string_view text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '\\' || c == '"') quoted += '\\';
-    if (c == '\n') {
-      quoted += "\\n";
-      continue;
-    }
-    quoted += c;
-  }
-  return quoted + "\"";
-}
+using core::GnuplotString;
 
 // Coordinates in the script keep the CSV's precision; numbers in titles are for reading.
 std::string GpNumber(double value) { return fmt::format("{:.10g}", value); }
@@ -113,9 +101,9 @@ struct PlotContext {
   // `key_entries` sizes the bottom margin: gnuplot lets a key below the plot run into the x label.
   std::string Head(const std::string& png, const std::string& title, const std::string& ylabel,
                    int key_entries) const {
-    std::string out = fmt::format("\n# ---- {}\nset output {}\n", png, GpString(png));
-    out += fmt::format("set title {}\n", GpString(title + "\n" + RunLine()));
-    out += fmt::format("set xlabel {}\nset ylabel {}\n", GpString("time t (s)"), GpString(ylabel));
+    std::string out = fmt::format("\n# ---- {}\nset output {}\n", png, GnuplotString(png));
+    out += fmt::format("set title {}\n", GnuplotString(title + "\n" + RunLine()));
+    out += fmt::format("set xlabel {}\nset ylabel {}\n", GnuplotString("time t (s)"), GnuplotString(ylabel));
     const double t_end = std::max(t_last_s, t_first_s + 1.0);
     out += fmt::format("set xrange [{}:{}]\nset yrange [0:*]\n", GpNumber(t_first_s), GpNumber(t_end));
     const int key_rows = (key_entries + kKeyColumns - 1) / kKeyColumns;
@@ -124,7 +112,7 @@ struct PlotContext {
   }
   // "'timeseries.csv' skip 1 using <t>:<y>" for a plot element.
   std::string Data(const std::string& y) const {
-    return fmt::format("{} skip 1 using {}:{}", GpString(kTimeSeriesFile), time_column, y);
+    return fmt::format("{} skip 1 using {}:{}", GnuplotString(kTimeSeriesFile), time_column, y);
   }
 };
 
@@ -149,12 +137,12 @@ std::optional<Figure> InflowFigure(const PlotContext& ctx, const DestinationKpi&
   if (has_window) {
     out += fmt::format(
         "set object 1 rect from {}, graph 0 to {}, graph 1 behind clip fc rgb {} fs solid 1.0 noborder\n",
-        GpNumber(d.window_open_s), GpNumber(d.window_close_s), GpString(kWindowColour));
+        GpNumber(d.window_open_s), GpNumber(d.window_close_s), GnuplotString(kWindowColour));
     window_key = fmt::format(", keyentry with boxes fs solid 1.0 noborder fc rgb {} title {}",
-                             GpString(kWindowColour), GpString("time window [open, close)"));
+                             GnuplotString(kWindowColour), GnuplotString("time window [open, close)"));
   }
   out += fmt::format("plot {} with steps lw 2 lc rgb {} title {}{}\n", ctx.Data(std::to_string(*column)),
-                     GpString(kLineColour), GpString("inflow " + d.id), window_key);
+                     GnuplotString(kLineColour), GnuplotString("inflow " + d.id), window_key);
   out += "unset object 1\n";
   return Figure{png, out};
 }
@@ -168,13 +156,13 @@ std::string PlotSeries(const PlotContext& ctx, const std::vector<Series>& series
     // gnuplot cycles 8 colours; the dash pattern changes with each cycle so that every line stays distinct.
     elements.push_back(fmt::format("{} with steps lw 2 dt {} title {}",
                                    ctx.Data(std::to_string(series[i].column)), 1 + (i / 8) % 5,
-                                   GpString(series[i].id)));
+                                   GnuplotString(series[i].id)));
   }
   if (!total_title.empty() && series.size() > 1) {
     std::string sum;
     for (const Series& s : series) sum += fmt::format("{}column({})", sum.empty() ? "" : "+", s.column);
     elements.push_back(fmt::format("{} with steps lw 2 dt 2 lc rgb 'black' title {}",
-                                   ctx.Data("(" + sum + ")"), GpString(total_title)));
+                                   ctx.Data("(" + sum + ")"), GnuplotString(total_title)));
   }
   std::string out = "plot ";
   for (std::size_t i = 0; i < elements.size(); ++i) out += (i > 0 ? ", \\\n     " : "") + elements[i];
@@ -207,12 +195,12 @@ std::optional<Figure> ControllerFigure(const PlotContext& ctx) {
   const std::string png = "controller_time.png";
   std::string out = ctx.Head(png, title, "solve time (ms)", any_fallback ? 2 : 1);
   // controller.csv: step,t_s,solve_ms,status,objective,iterations,fallback (gnuplot honours the quoting).
-  const std::string data = fmt::format("{} skip 1 using 2:", GpString(kControllerFile));
-  out += fmt::format("plot {}3 with impulses lw 2 lc rgb {} title {}", data, GpString(kLineColour),
-                     GpString("solve time"));
+  const std::string data = fmt::format("{} skip 1 using 2:", GnuplotString(kControllerFile));
+  out += fmt::format("plot {}3 with impulses lw 2 lc rgb {} title {}", data, GnuplotString(kLineColour),
+                     GnuplotString("solve time"));
   if (any_fallback) {
     out += fmt::format(", \\\n     {}($7 == 1 ? $3 : NaN) with points pt 7 ps 1.2 lc rgb 'red' title {}",
-                       data, GpString("fallback"));
+                       data, GnuplotString("fallback"));
   }
   return Figure{png, out + "\n"};
 }
@@ -274,21 +262,11 @@ PlotContext MakeContext(const RunResult& run, const std::string& where) {
   return ctx;
 }
 
-void RunGnuplot(const std::filesystem::path& dir, const PlotOptions& options) {
+void DrawRunPlots(const std::filesystem::path& dir, const PlotOptions& options) {
   const std::string log = (dir / kLogFile).string();
-  core::ProcessOptions process;
   // The script names the run's files relative to its directory, so gnuplot first changes into it.
-  process.argv = {options.gnuplot, "-e", "cd " + GpString(dir.string()), (dir / kScriptFile).string()};
-  process.output_path = log;
-  core::ProcessResult result;
-  try {
-    result = core::RunProcess(process);
-  } catch (const core::RuntimeError& e) {
-    throw core::RuntimeError(
-        fmt::format("cannot run gnuplot ('{}'; Debian package gnuplot-nox) to draw the plots "
-                    "of '{}': {}; log: {}",
-                    options.gnuplot, dir.string(), e.what(), log));
-  }
+  const core::ProcessResult result =
+      core::RunGnuplot({options.gnuplot, (dir / kScriptFile).string(), dir.string(), log});
   if (!result.ok()) {
     const std::string tail = core::FileTail(log);
     throw core::RuntimeError(fmt::format("gnuplot failed (exit code {}) on {}; see {}{}", result.exit_code,
@@ -305,7 +283,7 @@ std::string FlowPanelCommands(const FlowPanel& panel, const RunResult& run) {
   const std::filesystem::path data = std::filesystem::absolute(panel.run_dir) / kTimeSeriesFile;
   const std::optional<int> t = ColumnOf(run.timeseries, "t_s");
   if (!t) throw core::InputError(panel.run_dir, "timeseries.csv has no column 't_s'");
-  std::string out = fmt::format("set title {}\n", GpString(panel.title));
+  std::string out = fmt::format("set title {}\n", GnuplotString(panel.title));
   std::vector<std::string> elements;
   int object = 0;
   for (std::size_t i = 0; i < run.per_destination.size(); ++i) {
@@ -319,13 +297,13 @@ std::string FlowPanelCommands(const FlowPanel& panel, const RunResult& run) {
       out += fmt::format(
           "set object {} rect from {}, graph {} to {}, graph {} behind fc rgb {} fs solid 0.6 noborder\n",
           ++object, GpNumber(d.window_open_s), GpNumber(i / n), GpNumber(d.window_close_s),
-          GpNumber((i + 1) / n), GpString(kStationShades[c]));
+          GpNumber((i + 1) / n), GnuplotString(kStationShades[c]));
     }
     elements.push_back(
-        fmt::format("{} skip 1 using {}:{} with steps lw 2 lc rgb {} title {}", GpString(data.string()), *t,
-                    *column, GpString(kStationColours[c]),
-                    GpString(fmt::format("{} ({:.1f} % on time, {} late)", d.id, 100.0 * d.on_time_share,
-                                         Readable(d.bags_late + d.bags_undelivered)))));
+        fmt::format("{} skip 1 using {}:{} with steps lw 2 lc rgb {} title {}", GnuplotString(data.string()),
+                    *t, *column, GnuplotString(kStationColours[c]),
+                    GnuplotString(fmt::format("{} ({:.1f} % on time, {} late)", d.id, 100.0 * d.on_time_share,
+                                              Readable(d.bags_late + d.bags_undelivered)))));
   }
   if (elements.empty()) throw core::InputError(panel.run_dir, "timeseries.csv has no inflow[...] column");
   out += "plot ";
@@ -352,8 +330,8 @@ void MakeUnloadingFlowFigure(const std::string& png_path, const std::vector<Flow
       "set terminal pngcairo noenhanced size {},{} font 'sans,10'\nset output {}\n"
       "set datafile separator comma\nset grid\nset tics out\nset key top right box\n"
       "set xlabel {}\nset ylabel {}\nset yrange [0:*]\nset multiplot layout {},1\n",
-      options.width_px, panel_px * static_cast<int>(panels.size()), GpString(png.string()),
-      GpString("time t (s)"), GpString("inflow (bags/s)"), panels.size());
+      options.width_px, panel_px * static_cast<int>(panels.size()), GnuplotString(png.string()),
+      GnuplotString("time t (s)"), GnuplotString("inflow (bags/s)"), panels.size());
   for (const FlowPanel& panel : panels) script += FlowPanelCommands(panel, ReadRunDirectory(panel.run_dir));
   script += "unset multiplot\nset output\n";
   std::filesystem::remove(png);
@@ -363,16 +341,8 @@ void MakeUnloadingFlowFigure(const std::string& png_path, const std::vector<Flow
     out.close();
     if (!out) throw core::RuntimeError(fmt::format("cannot write '{}'", script_path.string()));
   }
-  core::ProcessOptions process;
-  process.argv = {options.gnuplot, script_path.string()};
-  process.output_path = log_path.string();
-  core::ProcessResult result;
-  try {
-    result = core::RunProcess(process);
-  } catch (const core::RuntimeError& e) {
-    throw core::RuntimeError(fmt::format("cannot run gnuplot ('{}') for {}: {}; log: {}", options.gnuplot,
-                                         png.string(), e.what(), log_path.string()));
-  }
+  const core::ProcessResult result =
+      core::RunGnuplot({options.gnuplot, script_path.string(), "", log_path.string()});
   std::error_code ec;
   if (!result.ok() || std::filesystem::file_size(png, ec) == 0 || ec) {
     throw core::RuntimeError(
@@ -408,7 +378,7 @@ std::vector<std::string> MakePlots(const std::string& run_dir, const PlotOptions
     if (!script) throw core::RuntimeError(fmt::format("cannot write '{}'", (dir / kScriptFile).string()));
   }
   if (figures.empty()) return pngs;
-  RunGnuplot(dir, options);
+  DrawRunPlots(dir, options);
   for (const Figure& f : figures) {
     std::error_code ec;
     if (std::filesystem::file_size(dir / f.png, ec) == 0 || ec) {

@@ -42,10 +42,18 @@ struct Assembly {
 
 constexpr const char* kSumoReroute = "sumo-reroute";
 
-sumo_plant::SumoPlantOptions PlantOptions(const std::string& sumo_dir, const RunRequest& request,
-                                          bool reroute) {
-  sumo_plant::SumoPlantOptions o{sumo_dir, request.seed};
+sumo_plant::SumoPlantOptions PlantOptions(const network::Scenario& s, const std::string& sumo_dir,
+                                          const RunRequest& request, bool reroute) {
+  sumo_plant::SumoPlantOptions o;
+  o.work_dir = sumo_dir;
+  o.seed = request.seed;
   o.sumo_reroute = reroute;
+  // The scenario's outputs, then the request's that the scenario does not already ask for.
+  o.sumo_outputs = s.sumo.outputs;
+  for (const std::string& name : request.sumo_outputs) {
+    if (std::find(o.sumo_outputs.begin(), o.sumo_outputs.end(), name) == o.sumo_outputs.end())
+      o.sumo_outputs.push_back(name);
+  }
   return o;
 }
 
@@ -56,8 +64,8 @@ void AssembleNode(const network::Scenario& s, const network::NetworkGraph& g, co
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<model::NodePlant>(*a->node_model);
   } else {
-    a->plant =
-        std::make_unique<sumo_plant::SumoNodePlant>(*a->node_model, PlantOptions(sumo_dir, request, reroute));
+    a->plant = std::make_unique<sumo_plant::SumoNodePlant>(*a->node_model,
+                                                           PlantOptions(s, sumo_dir, request, reroute));
   }
   a->control = AssembleNodeControllers(s, *a->node_model, controller, request);
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->node_model);
@@ -69,8 +77,8 @@ void AssembleLink(const network::Scenario& s, const network::NetworkGraph& g, co
   if (sumo_dir.empty()) {
     a->plant = std::make_unique<model::LinkPlant>(*a->link_model);
   } else {
-    a->plant =
-        std::make_unique<sumo_plant::SumoLinkPlant>(*a->link_model, PlantOptions(sumo_dir, request, reroute));
+    a->plant = std::make_unique<sumo_plant::SumoLinkPlant>(*a->link_model,
+                                                           PlantOptions(s, sumo_dir, request, reroute));
   }
   a->control = AssembleLinkControllers(s, *a->link_model, controller, request);
   if (reroute) a->control.controller = std::make_unique<mpc::SumoRerouteController>(*a->link_model);
@@ -111,6 +119,7 @@ std::string RunRequest::Validate() const {
   if (ilp_iterations && *ilp_iterations < 1)
     return fmt::format("--ilp-iterations {} must be >= 1", *ilp_iterations);
   if (seed < 0) return fmt::format("--seed {} must be >= 0", seed);
+  if (const std::string error = overrides.Validate(); !error.empty()) return error;
   return "";
 }
 
@@ -132,9 +141,12 @@ std::vector<std::string> ControllersForView(View view) {
   return {};
 }
 
-RunResult RunScenario(const network::Scenario& scenario, const RunRequest& request, std::string* run_dir) {
+RunResult RunScenario(const network::Scenario& file_scenario, const RunRequest& request,
+                      std::string* run_dir) {
   if (const std::string error = request.Validate(); !error.empty())
     throw core::InputError("bagflow run", error);
+  // Everything below, the plants and controllers included, sees the scenario with the overrides applied.
+  const network::Scenario scenario = network::ApplyOverrides(file_scenario, request.overrides);
   const std::string plant = request.plant.empty() ? scenario.plant.kind : request.plant;
   const std::string controller = request.controller.empty() ? scenario.controller.name : request.controller;
   const std::vector<std::string> available = ControllersForView(scenario.view);
@@ -152,6 +164,10 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
         fmt::format("the SUMO plant needs the node or link view (scenario '{}' is in the vertical view, "
                     "a model of queues without a track layout); use --plant flow",
                     scenario.name));
+  }
+  if (plant == "flow" && (!request.sumo_outputs.empty() || !scenario.sumo.outputs.empty())) {
+    core::Log(core::LogLevel::kWarning,
+              "SUMO outputs apply to the SUMO plant only; the flow plant writes none");
   }
   if (plant == "flow" && scenario.demand.poisson) {
     core::Log(
@@ -207,6 +223,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
     r->options.disturbance = request.disturbance;
     r->options.duration_s = scenario.time.duration_s;
     r->options.control_every_steps = scenario.controller.control_every_steps;
+    r->options.scenario_overrides = request.overrides.Changed();
     r->provenance = MakeProvenance(scenario, sumo_plant::SumoVersion());
   };
   RunResult result, partial;

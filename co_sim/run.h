@@ -6,9 +6,11 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "co_sim/run_result.h"
 #include "network/scenario.h"
+#include "network/scenario_overrides.h"
 
 namespace bagflow::co_sim {
 
@@ -20,6 +22,12 @@ struct RunRequest {
   std::string disturbance = "nominal";
   std::optional<int> horizon_steps;   ///< overrides the scenario's N_p
   std::optional<int> ilp_iterations;  ///< overrides the scenario's LP solves per step
+  /// Demand, fleet and capacities scaled (network/scenario_overrides.h); applied to the scenario before
+  /// anything else, echoed in summary.json's options when any differs from 1.
+  network::ScenarioOverrides overrides;
+  /// SUMO's own outputs for a SUMO run, besides the scenario's `sumo.outputs` (docs/sumo-export.md,
+  /// "SUMO's own outputs"); ignored, with a warning, on the flow plant.
+  std::vector<std::string> sumo_outputs;
   bool plots = true;
   bool progress = false;
   /// Asked after every step; true ends the run there, its outputs written with status interrupted.

@@ -72,6 +72,10 @@ struct RunOptionsEcho {
   std::optional<double> sumo_step_s;  ///< null on the flow plant
   double duration_s = 0.0;
   int control_every_steps = 1;
+  /// The scenario overrides of the run (network/scenario_overrides.h) that differ from 1, as (name, factor):
+  /// summary.json's `options.scenario_overrides`, written only when not empty, so that the summary of a run
+  /// without overrides is what it always was.
+  std::vector<std::pair<std::string, double>> scenario_overrides;
 };
 
 /// Per-step records. Column names follow docs/outputs.md: "step", "t_s", then "bag[<loading station>]",

@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -82,13 +84,8 @@ int OpenOutput(const std::string& output_path) {
   return fd;
 }
 
-ProcessResult WaitFor(pid_t pid, const std::string& program) {
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      throw core::RuntimeError(fmt::format("waiting for '{}' failed: {}", program, std::strerror(errno)));
-    }
-  }
+// How a reaped child ended, from waitpid's status.
+ProcessResult ResultOf(int status) {
   ProcessResult result;
   if (WIFEXITED(status)) {
     result.exit_code = WEXITSTATUS(status);
@@ -97,6 +94,17 @@ ProcessResult WaitFor(pid_t pid, const std::string& program) {
     result.exit_code = 128 + result.signal;
   }
   return result;
+}
+
+// waitpid, retried on EINTR; `options` 0 blocks, WNOHANG polls. The pid (reaped), 0 (still running).
+pid_t Reap(pid_t pid, int options, int* status, const std::string& program) {
+  for (;;) {
+    const pid_t done = waitpid(pid, status, options);
+    if (done >= 0) return done;
+    if (errno != EINTR) {
+      throw core::RuntimeError(fmt::format("waiting for '{}' failed: {}", program, std::strerror(errno)));
+    }
+  }
 }
 
 }  // namespace
@@ -112,9 +120,62 @@ std::string ProcessOptions::Validate() const {
   return "";
 }
 
-ProcessResult RunProcess(const ProcessOptions& options) {
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(other.pid_), program_(std::move(other.program_)), result_(other.result_) {
+  other.pid_ = -1;
+}
+
+ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
+  if (this != &other) {
+    KillAndReap();
+    pid_ = other.pid_;
+    program_ = std::move(other.program_);
+    result_ = other.result_;
+    other.pid_ = -1;
+  }
+  return *this;
+}
+
+ChildProcess::~ChildProcess() { KillAndReap(); }
+
+void ChildProcess::KillAndReap() {
+  if (pid_ < 0 || result_) return;
+  kill(pid_, SIGKILL);
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+std::optional<ProcessResult> ChildProcess::Poll() {
+  if (!result_ && pid_ >= 0) {
+    int status = 0;
+    if (Reap(pid_, WNOHANG, &status, program_) == pid_) result_ = ResultOf(status);
+  }
+  return result_;
+}
+
+ProcessResult ChildProcess::Wait() {
+  if (!result_ && pid_ >= 0) {
+    int status = 0;
+    Reap(pid_, 0, &status, program_);
+    result_ = ResultOf(status);
+  }
+  BAGFLOW_ASSERT(result_.has_value(), "waiting for a child that was moved from");
+  return *result_;
+}
+
+void ChildProcess::Signal(int signal) const {
+  if (pid_ >= 0 && !result_) kill(pid_, signal);
+}
+
+ChildProcess SpawnProcess(const ProcessOptions& options) {
   if (const std::string problem = options.Validate(); !problem.empty()) {
     throw core::InputError("RunProcess", problem);
+  }
+  if (!options.working_dir.empty() && !std::filesystem::is_directory(options.working_dir)) {
+    throw core::RuntimeError(
+        fmt::format("cannot start '{}': working directory '{}' does not exist", options.argv.front(),
+                    options.working_dir));
   }
   const Fd output(OpenOutput(options.output_path));
   const Fd input(open("/dev/null", O_RDONLY | O_CLOEXEC));
@@ -122,6 +183,9 @@ ProcessResult RunProcess(const ProcessOptions& options) {
   if (input.get() >= 0) posix_spawn_file_actions_adddup2(actions.get(), input.get(), STDIN_FILENO);
   posix_spawn_file_actions_adddup2(actions.get(), output.get(), STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(actions.get(), output.get(), STDERR_FILENO);
+  if (!options.working_dir.empty()) {
+    posix_spawn_file_actions_addchdir_np(actions.get(), options.working_dir.c_str());
+  }
 
   std::vector<std::string> args = options.argv;
   std::vector<std::string> env = ChildEnvironment(options.environment);
@@ -134,8 +198,10 @@ ProcessResult RunProcess(const ProcessOptions& options) {
   if (error != 0) {
     throw core::RuntimeError(fmt::format("cannot start '{}': {}", args.front(), std::strerror(error)));
   }
-  return WaitFor(pid, args.front());
+  return ChildProcess(pid, args.front());
 }
+
+ProcessResult RunProcess(const ProcessOptions& options) { return SpawnProcess(options).Wait(); }
 
 std::string FileTail(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);

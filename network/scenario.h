@@ -98,6 +98,9 @@ struct SumoSpec {
   double tau_s = 0.1;
   std::string car_following = "Krauss";
   double sigma = 0.0;
+  /// SUMO's own output files written into a SUMO run's directory (docs/sumo-export.md, "SUMO's own
+  /// outputs"): any of "tripinfo", "fcd", "summary", "stops", "detectors"; none by default.
+  std::vector<std::string> outputs;
 };
 
 /// A piecewise-constant segment of a demand rate: `bags_per_s` on [start_s, end_s).
@@ -185,8 +188,9 @@ struct ControllerSpec {
 
 struct PlantSpec {
   std::string kind = "sumo";  ///< "sumo" or "flow"
-  double gridlock_s =
-      60.0;  ///< docs/engine.md, "Gridlock": no cart that could move moves for this long → gridlock
+  /// docs/engine.md, "Gridlock": no cart that could move moves for this long → gridlock; 0 (`none` in the
+  /// file) = never (a jam held on purpose).
+  double gridlock_s = 60.0;
 };
 
 enum class FaultKind { kTrackClosure, kCapacityDrop, kStationOutage, kDemandSurge, kControllerBudget };

@@ -231,11 +231,12 @@ void ParseCartsTimeSumo(const Section& root, Scenario* s) {
       t.Has("sim_steps") ? t.Require<int>("sim_steps") * s->time.dt_s : t.Require<double>("duration_s");
 
   const Section u = root.Child("sumo");
-  u.AllowOnly({"step_s", "tau_s", "car_following", "sigma"});
+  u.AllowOnly({"step_s", "tau_s", "car_following", "sigma", "outputs"});
   s->sumo.step_s = u.Get<double>("step_s", s->sumo.step_s);
   s->sumo.tau_s = u.Get<double>("tau_s", s->sumo.tau_s);
   s->sumo.car_following = u.Get<std::string>("car_following", s->sumo.car_following);
   s->sumo.sigma = u.Get<double>("sigma", s->sumo.sigma);
+  s->sumo.outputs = u.Get<std::vector<std::string>>("outputs", s->sumo.outputs);
 }
 
 constexpr double kPerMinute = 1.0 / 60.0;
@@ -349,7 +350,9 @@ void ParsePlantAndFaults(const Section& root, Scenario* s) {
   const Section p = root.Child("plant");
   p.AllowOnly({"kind", "gridlock_s"});
   s->plant.kind = p.Get<std::string>("kind", s->plant.kind);
-  s->plant.gridlock_s = p.Get<double>("gridlock_s", s->plant.gridlock_s);
+  const bool no_gridlock = p.Has("gridlock_s") && p.Raw("gridlock_s").IsScalar() &&
+                           p.Raw("gridlock_s").Scalar() == "none";  // the stop switched off
+  s->plant.gridlock_s = no_gridlock ? 0.0 : p.Get<double>("gridlock_s", s->plant.gridlock_s);
   ForEachItem(root, "faults", [&](const Section& f) {
     f.AllowOnly({"kind", "target", "start_s", "end_s", "factor"});
     s->faults.push_back({ParseFaultKind(f), f.Get<std::string>("target", ""), f.Require<double>("start_s"),

@@ -33,6 +33,18 @@ class Checker {
     }
   }
 
+  void ValidateSumoOutputs() const {
+    std::set<std::string> seen;
+    for (const std::string& o : s_.sumo.outputs) {
+      if (o != "tripinfo" && o != "fcd" && o != "summary" && o != "stops" && o != "detectors") {
+        Fail(fmt::format("sumo: outputs: '{}' is not a SUMO output; expected tripinfo, fcd, summary, stops "
+                         "or detectors",
+                         o));
+      }
+      if (!seen.insert(o).second) Fail(fmt::format("sumo: outputs: '{}' is given twice", o));
+    }
+  }
+
   void Run() {
     Basics();
     Layout();
@@ -53,6 +65,7 @@ class Checker {
       Fail(fmt::format("sumo: step_s {} s must not exceed tau_s {} s", FormatNumber(s_.sumo.step_s),
                        FormatNumber(s_.sumo.tau_s)));
     }
+    ValidateSumoOutputs();
     if (s_.sumo.sigma < 0.0 || s_.sumo.sigma > 1.0) {
       Fail(fmt::format("sumo: sigma {} must be in [0, 1]", FormatNumber(s_.sumo.sigma)));
     }
@@ -237,7 +250,7 @@ class Checker {
     if (s_.plant.kind != "sumo" && s_.plant.kind != "flow") {
       Fail(fmt::format("plant: kind '{}' must be sumo or flow", s_.plant.kind));
     }
-    Positive(s_.plant.gridlock_s, "plant: gridlock_s", " s");
+    NonNegative(s_.plant.gridlock_s, "plant: gridlock_s", " s");  // 0: never
     for (const FaultSpec& f : s_.faults) {
       const std::string entry = fmt::format("faults: {} on '{}'", ToString(f.kind), f.target);
       const bool on_track = f.kind == FaultKind::kTrackClosure || f.kind == FaultKind::kCapacityDrop;

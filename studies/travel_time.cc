@@ -12,7 +12,7 @@
 #include "co_sim/outputs.h"
 #include "co_sim/run.h"
 #include "core/error.h"
-#include "core/process.h"
+#include "core/gnuplot.h"
 #include "core/steps.h"
 
 namespace bagflow::studies {
@@ -160,14 +160,7 @@ std::map<int, std::vector<const TravelTimeRow*>> RowsByBin(const TravelTimeAnaly
   return by_bin;
 }
 
-std::string GpString(const std::string& text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '\\' || c == '"') quoted += '\\';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
+using core::GnuplotString;
 
 // The gnuplot script: data blocks for the bin means and the single traversals, then the two figures.
 std::string PlotScript(const TravelTimeAnalysis& a, const std::string& title) {
@@ -190,7 +183,8 @@ std::string PlotScript(const TravelTimeAnalysis& a, const std::string& title) {
   gp += "EOD\n";
   gp += "set terminal pngcairo size 1100,600 noenhanced font 'sans,10'\nset grid\nset key top left\n";
   gp += fmt::format("set output '{}'\n", kMeansPng);
-  gp += "set title " + GpString(title + ": traversal time by occupancy at entry (network tracks)") + "\n";
+  gp +=
+      "set title " + GnuplotString(title + ": traversal time by occupancy at entry (network tracks)") + "\n";
   gp += "set xlabel 'occupancy at entry: other carts on the track x l_DCV / s_l'\n";
   gp += "set ylabel 'traversal time [s] (log scale)'\nset xrange [0:1]\nset logscale y\nset yrange [*:*]\n";
   gp +=
@@ -202,8 +196,8 @@ std::string PlotScript(const TravelTimeAnalysis& a, const std::string& title) {
       "     $bins using 1:5 with linespoints lw 2 lc rgb '#2e7d32' title 'thesis + x_l/u_max', \\\n"
       "     $bins using 1:6 with linespoints lw 2 lc rgb '#ef6c00' title 'thesis + x_l/mu (fitted)'\n";
   gp += fmt::format("set output '{}'\n", kScatterPng);
-  gp +=
-      "set title " + GpString(title + ": predicted against measured traversal time (network tracks)") + "\n";
+  gp += "set title " + GnuplotString(title + ": predicted against measured traversal time (network tracks)") +
+        "\n";
   gp +=
       "set xlabel 'measured [s] (log scale)'\nset ylabel 'predicted [s] (log scale)'\nset logscale xy\n"
       "set xrange [*:*]\nset yrange [*:*]\n";
@@ -225,19 +219,16 @@ std::vector<std::string> DrawPlots(const TravelTimeAnalysis& a, const std::strin
     script << PlotScript(a, title);
     if (!script) throw core::RuntimeError(fmt::format("cannot write '{}'", (d / kScriptFile).string()));
   }
-  core::ProcessOptions process;
-  process.argv = {gnuplot, "-e", "cd " + GpString(d.string()), (d / kScriptFile).string()};
-  process.output_path = (d / kPlotLogFile).string();
-  const core::ProcessResult result = core::RunProcess(process);
+  const std::string log = (d / kPlotLogFile).string();
+  const core::ProcessResult result = core::RunGnuplot({gnuplot, (d / kScriptFile).string(), dir, log});
   if (!result.ok()) {
     throw core::RuntimeError(fmt::format("gnuplot failed (exit code {}) on {}; see {}", result.exit_code,
-                                         (d / kScriptFile).string(), process.output_path));
+                                         (d / kScriptFile).string(), log));
   }
   std::vector<std::string> pngs;
   for (const char* png : {kMeansPng, kScatterPng}) {
     if (!std::filesystem::is_regular_file(d / png)) {
-      throw core::RuntimeError(
-          fmt::format("gnuplot wrote no {}; see {}", (d / png).string(), process.output_path));
+      throw core::RuntimeError(fmt::format("gnuplot wrote no {}; see {}", (d / png).string(), log));
     }
     pngs.push_back((d / png).string());
   }

@@ -14,7 +14,7 @@
 #include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "core/error.h"
-#include "core/process.h"
+#include "core/gnuplot.h"
 #include "model/demand.h"
 #include "model/disturbance.h"
 #include "model/vertical_model.h"
@@ -122,10 +122,9 @@ void PlotOrigin(const TwoLevelStudyRequest& args, const Deviation& nominal, cons
         << "unset multiplot\n";
     }
   }
-  core::ProcessOptions p;
-  p.argv = {"gnuplot", "-e", "cd '" + dir.string() + "'", (dir / "origin_queue.gp").string()};
-  p.output_path = (dir / "origin_queue.log").string();
-  if (!core::RunProcess(p).ok()) throw core::RuntimeError("gnuplot failed; see " + p.output_path);
+  const std::string log = (dir / "origin_queue.log").string();
+  if (!core::RunGnuplot({"gnuplot", (dir / "origin_queue.gp").string(), dir.string(), log}).ok())
+    throw core::RuntimeError("gnuplot failed; see " + log);
 }
 
 // The queues per step of a closed loop on the flow model, run here rather than by the engine: the engine

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/process.h"
 #include "core/steps.h"
+#include "sumo_bridge/detectors.h"
 #include "sumo_bridge/sumo_files.h"
 #include "sumo_bridge/xml.h"
 
@@ -441,8 +442,12 @@ std::string ConnectionsXml(const Plan& plan) {
 
 // roadsideCapacity is the stack's capacity; parked carts are off the lane, so it does not depend on the
 // length.
-std::string AdditionalXml(const Scenario& scenario, const Plan& plan) {
+std::string AdditionalXml(const Scenario& scenario, const Plan& plan, const ExportOptions& options) {
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<additional>\n";
+  if (options.detectors) {
+    for (const ExportedEdge& e : plan.edges)
+      xml += DetectorEntriesXml(e.id, e.length_m, options.detector_period_s);
+  }
   for (const ExportedParkingArea& a : plan.parking_areas) {
     const Station& st = scenario.stations[a.station];
     xml += fmt::format(
@@ -535,6 +540,7 @@ std::string ExportOptions::Validate() const {
   if (!(parking_length_m > 0)) return fmt::format("parking_length_m {} must be > 0", parking_length_m);
   if (!(lane_width_m > 0)) return fmt::format("lane_width_m {} must be > 0", lane_width_m);
   if (!(layout_spacing_m > 0)) return fmt::format("layout_spacing_m {} must be > 0", layout_spacing_m);
+  if (!(detector_period_s > 0)) return fmt::format("detector_period_s {} must be > 0", detector_period_s);
   if (name.find('/') != std::string::npos) return fmt::format("name '{}' must not contain '/'", name);
   return "";
 }
@@ -616,7 +622,12 @@ ExportResult ExportSumo(const Scenario& scenario, const network::NetworkGraph& g
       "");
   result.files_written.push_back(result.net_path);
   CheckNet(result);
-  WriteFile(result.additional_path, AdditionalXml(scenario, plan), result);
+  WriteFile(result.additional_path, AdditionalXml(scenario, plan, options), result);
+  if (options.detectors) {
+    const std::filesystem::path dir(options.output_dir);
+    result.lane_area_output_path = (dir / kLaneAreaOutputFile).string();
+    result.induction_loop_output_path = (dir / kInductionLoopOutputFile).string();
+  }
   WriteFile(result.routes_path, RoutesXml(scenario, options), result);
   WriteFile(result.config_path, internal::SumoConfigXml(name, name + ".rou.xml", scenario.sumo.step_s),
             result);

@@ -44,6 +44,11 @@ struct ExportOptions {
   bool station_right_side = true;
   double layout_spacing_m =
       40.0;  ///< automatic layout: distance between neighbouring junctions on the circle
+  /// SUMO's own detectors (sumo_bridge/detectors.h) on every exported edge: a lane-area detector over the
+  /// lane and an induction loop at its end, writing e2.xml and e1.xml next to the additional file.
+  /// Detectors do not change how vehicles drive.
+  bool detectors = false;
+  double detector_period_s = 60.0;  ///< their aggregation interval
 
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
@@ -104,6 +109,8 @@ struct ExportResult {
   std::string net_path;                                  ///< netconvert's output
   std::string additional_path, routes_path, config_path;
   std::string netconvert_log_path;         ///< netconvert's stdout and stderr
+  /// The detectors' output files SUMO writes (ExportOptions::detectors); "" without detectors.
+  std::string lane_area_output_path, induction_loop_output_path;
   std::vector<std::string> files_written;  ///< all of the above but the log, in writing order
   std::string vtype_id = "dcv";            ///< the cart's vType in the route file
   std::vector<ExportedEdge> edges;

@@ -7,11 +7,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "sumo_bridge/sumo_outputs.h"
 #include "sumo_bridge/version.h"
 #include "sumo_plant/tolerance.h"
 
@@ -32,6 +34,9 @@ sumo_bridge::ExportResult ExportFor(const network::Scenario& scenario, const net
   sumo_bridge::ExportOptions o;
   o.output_dir = options.work_dir;
   o.station_exit_priority = options.station_exit_priority;
+  o.detectors = std::find(options.sumo_outputs.begin(), options.sumo_outputs.end(), "detectors") !=
+                options.sumo_outputs.end();
+  o.detector_period_s = options.detector_period_s;
   std::filesystem::create_directories(options.work_dir);
   return sumo_bridge::ExportSumo(scenario, graph, o);
 }
@@ -45,12 +50,15 @@ sumo_bridge::SumoSession StartSession(const sumo_bridge::ExportResult& exported,
     o.extra_args = {"--device.rerouting.probability", "1", "--device.rerouting.period",
                     fmt::format("{}", options.reroute_period_s)};
   }
+  for (const std::string& arg : sumo_bridge::SumoOutputArgs(options.sumo_outputs, options.work_dir))
+    o.extra_args.push_back(arg);
   return sumo_bridge::SumoSession::Start(o);
 }
 
 sumo_bridge::GridlockOptions DetectorOptions(const network::Scenario& s) {
   sumo_bridge::GridlockOptions o;
-  o.timeout_s = s.plant.gridlock_s;
+  // gridlock_s 0: never (the engine stops nothing either); the detector still says where carts halt.
+  o.timeout_s = s.plant.gridlock_s > 0 ? s.plant.gridlock_s : std::numeric_limits<double>::infinity();
   return o;
 }
 
@@ -60,6 +68,12 @@ std::string SumoPlantOptions::Validate() const {
   if (work_dir.empty()) return "work_dir must be given";
   if (!(spawn_limit_s > 0)) return fmt::format("spawn_limit_s {} must be > 0", spawn_limit_s);
   if (!(reroute_period_s > 0)) return fmt::format("reroute_period_s {} must be > 0", reroute_period_s);
+  for (const std::string& o : sumo_outputs) {
+    if (!sumo_bridge::IsSumoOutput(o))
+      return fmt::format("sumo_outputs: '{}' is not a SUMO output (tripinfo, fcd, summary, stops, detectors)",
+                         o);
+  }
+  if (!(detector_period_s > 0)) return fmt::format("detector_period_s {} must be > 0", detector_period_s);
   return "";
 }
 

@@ -4,6 +4,7 @@
 /// the plants' constructors validate it.
 
 #include <string>
+#include <vector>
 
 namespace bagflow::sumo_plant {
 
@@ -31,6 +32,10 @@ struct SumoPlantOptions {
   /// Tests: the fleet checks every SUMO step that what it keeps without asking SUMO is SUMO's state
   /// (sumo_bridge::FleetOptions::verify_cached_state; SumoFleet::verify_mismatches()).
   bool verify_fleet_state = false;
+  /// SUMO's own outputs written into work_dir (sumo_bridge/sumo_outputs.h): "tripinfo", "fcd", "summary",
+  /// "stops", "detectors"; none by default. They do not change how the carts drive.
+  std::vector<std::string> sumo_outputs;
+  double detector_period_s = 60.0;  ///< the detectors' aggregation interval
 
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;

@@ -1,5 +1,6 @@
 #include "core/process.h"
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -68,6 +69,44 @@ TEST(RunProcess, UnknownProgramIsARuntimeError) {
 
 TEST(RunProcess, UnwritableOutputIsARuntimeError) {
   EXPECT_THROW(RunProcess(Command({"true"}, "/nonexistent-dir/x.log")), core::RuntimeError);
+}
+
+TEST(RunProcess, RunsInTheWorkingDirectoryGiven) {
+  const std::string dir = FreshTempDir();
+  ProcessOptions options = Command({"pwd"}, dir + "/pwd.log");
+  options.working_dir = dir;
+  EXPECT_EQ(RunProcess(options).exit_code, 0);
+  EXPECT_EQ(ReadFile(dir + "/pwd.log"), std::filesystem::canonical(dir).string() + "\n");
+  options.working_dir = dir + "/missing";
+  EXPECT_THROW(RunProcess(options), core::RuntimeError);
+}
+
+TEST(SpawnProcess, ReturnsAtOnceAndIsPolledAndWaitedFor) {
+  ChildProcess sleeping = SpawnProcess(Command({"sleep", "30"}));
+  EXPECT_GT(sleeping.pid(), 0);
+  EXPECT_FALSE(sleeping.Poll().has_value());  // 30 s: still running
+  ChildProcess quick = SpawnProcess(Command({"false"}));
+  EXPECT_EQ(quick.Wait().exit_code, 1);
+  ASSERT_TRUE(quick.Poll().has_value());  // reaped; the same result again
+  EXPECT_EQ(quick.Poll()->exit_code, 1);
+  EXPECT_FALSE(sleeping.Poll().has_value());
+}  // the sleeping child is killed and reaped here
+
+TEST(SpawnProcess, ASignalEndsTheChildAndIsReported) {
+  ChildProcess child = SpawnProcess(Command({"sleep", "30"}));
+  child.Signal(SIGTERM);
+  const ProcessResult r = child.Wait();
+  EXPECT_EQ(r.signal, SIGTERM);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM);
+  child.Signal(SIGTERM);  // after the end: nothing happens
+}
+
+TEST(SpawnProcess, SeveralChildrenRunAtOnce) {
+  std::vector<ChildProcess> children;
+  for (int i = 0; i < 3; ++i) children.push_back(SpawnProcess(Command({"sleep", "30"})));
+  for (ChildProcess& c : children) EXPECT_FALSE(c.Poll().has_value());
+  for (ChildProcess& c : children) c.Signal(SIGTERM);
+  for (ChildProcess& c : children) EXPECT_EQ(c.Wait().signal, SIGTERM);
 }
 
 TEST(ProcessOptions, Validate) {
