@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "apps/command.h"
-#include "apps/interrupt_guard.h"
+#include "apps/interrupt.h"
 #include "co_sim/run.h"
 #include "network/scenario_loader.h"
 
@@ -61,7 +61,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
     const bool interrupted = run.status == co_sim::RunStatus::kInterrupted;
     fmt::print("{}{}run directory: {}\n", co_sim::KpiTable(run), interrupted ? "interrupted\n" : "", dir);
     std::fflush(stdout);
-    result.exit_code = interrupted ? 130 : 0;
+    result.exit_code = interrupted ? kInterruptedExitCode : 0;
   });
 }
 

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "apps/command.h"
-#include "apps/interrupt_guard.h"
+#include "apps/interrupt.h"
 #include "core/error.h"
 #include "network/scenario_loader.h"
 #include "studies/stress.h"
@@ -67,7 +67,7 @@ void RegisterStressCommand(CLI::App& app, CommandResult& result) {
     if (study.failed > 0) fmt::print("{} runs failed (see {}/runs.csv)\n", study.failed, request.out_dir);
     for (const std::string& file : study.files) fmt::print("{}\n", file);
     std::fflush(stdout);
-    result.exit_code = study.interrupted ? 130 : 0;
+    result.exit_code = study.interrupted ? kInterruptedExitCode : 0;
   });
 }
 
