@@ -42,9 +42,10 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
                   "the fleet x this, shared over the stations' initial carts");
   cmd->add_option("--capacity-factor", args->request.overrides.capacity_factor,
                   "every track's capacity and u_max x this");
-  cmd->add_option("--sumo-output", args->request.sumo_outputs,
-                  "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, detectors "
-                  "(comma-separated)")
+  cmd->add_option(
+         "--sumo-output", args->request.sumo_outputs,
+         "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, detectors "
+         "(comma-separated)")
       ->delimiter(',');
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {

@@ -173,9 +173,8 @@ ChildProcess SpawnProcess(const ProcessOptions& options) {
     throw core::InputError("RunProcess", problem);
   }
   if (!options.working_dir.empty() && !std::filesystem::is_directory(options.working_dir)) {
-    throw core::RuntimeError(
-        fmt::format("cannot start '{}': working directory '{}' does not exist", options.argv.front(),
-                    options.working_dir));
+    throw core::RuntimeError(fmt::format("cannot start '{}': working directory '{}' does not exist",
+                                         options.argv.front(), options.working_dir));
   }
   const Fd output(OpenOutput(options.output_path));
   const Fd input(open("/dev/null", O_RDONLY | O_CLOEXEC));

@@ -37,9 +37,10 @@ class Checker {
     std::set<std::string> seen;
     for (const std::string& o : s_.sumo.outputs) {
       if (o != "tripinfo" && o != "fcd" && o != "summary" && o != "stops" && o != "detectors") {
-        Fail(fmt::format("sumo: outputs: '{}' is not a SUMO output; expected tripinfo, fcd, summary, stops "
-                         "or detectors",
-                         o));
+        Fail(
+            fmt::format("sumo: outputs: '{}' is not a SUMO output; expected tripinfo, fcd, summary, stops "
+                        "or detectors",
+                        o));
       }
       if (!seen.insert(o).second) Fail(fmt::format("sumo: outputs: '{}' is given twice", o));
     }

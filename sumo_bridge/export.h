@@ -108,7 +108,7 @@ struct ExportResult {
   std::string nodes_path, edges_path, connections_path;  ///< netconvert's inputs
   std::string net_path;                                  ///< netconvert's output
   std::string additional_path, routes_path, config_path;
-  std::string netconvert_log_path;         ///< netconvert's stdout and stderr
+  std::string netconvert_log_path;  ///< netconvert's stdout and stderr
   /// The detectors' output files SUMO writes (ExportOptions::detectors); "" without detectors.
   std::string lane_area_output_path, induction_loop_output_path;
   std::vector<std::string> files_written;  ///< all of the above but the log, in writing order

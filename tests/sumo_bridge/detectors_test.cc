@@ -28,14 +28,29 @@ constexpr char kE2[] = R"(<?xml version="1.0" encoding="UTF-8"?>
 <!-- generated on 2026-12-18 19:05:00 by Eclipse SUMO sumo Version 1.15.0
 <configuration><input><net-file value="n.net.xml"/></input></configuration>
 -->
-<detector xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/det_e2_file.xsd">
-   <interval begin="0.00" end="10.00" id="e2_e1" sampledSeconds="107.40" nVehEntered="21" nVehLeft="0" nVehSeen="21" meanSpeed="6.12" meanTimeLoss="1.01" meanOccupancy="12.89" maxOccupancy="25.20" meanMaxJamLengthInVehicles="0.13" meanMaxJamLengthInMeters="0.16" maxJamLengthInVehicles="4" maxJamLengthInMeters="5.10" jamLengthInVehiclesSum="13" jamLengthInMetersSum="16.21" meanHaltingDuration="0.82" maxHaltingDuration="1.70" haltingDurationSum="7.40" meanIntervalHaltingDuration="0.82" maxIntervalHaltingDuration="1.70" intervalHaltingDurationSum="7.40" startedHalts="9.00" meanVehicleNumber="10.74" maxVehicleNumber="21" />
-   <interval begin="0.00" end="10.00" id="e2_e2" sampledSeconds="0.00" nVehEntered="0" nVehLeft="0" nVehSeen="0" meanSpeed="-1.00" meanTimeLoss="-1.00" meanOccupancy="0.00" maxOccupancy="0.00" meanMaxJamLengthInVehicles="0.00" meanMaxJamLengthInMeters="0.00" maxJamLengthInVehicles="0" maxJamLengthInMeters="0.00" jamLengthInVehiclesSum="0" jamLengthInMetersSum="0.00" meanHaltingDuration="0.00" maxHaltingDuration="0.00" haltingDurationSum="0.00" meanIntervalHaltingDuration="0.00" maxIntervalHaltingDuration="0.00" intervalHaltingDurationSum="0.00" startedHalts="0.00" meanVehicleNumber="0.00" maxVehicleNumber="0" />
+<detector xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+    xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/det_e2_file.xsd">
+   <interval begin="0.00" end="10.00" id="e2_e1" sampledSeconds="107.40" nVehEntered="21" nVehLeft="0"
+       nVehSeen="21" meanSpeed="6.12" meanTimeLoss="1.01" meanOccupancy="12.89" maxOccupancy="25.20"
+       meanMaxJamLengthInVehicles="0.13" meanMaxJamLengthInMeters="0.16" maxJamLengthInVehicles="4"
+       maxJamLengthInMeters="5.10" jamLengthInVehiclesSum="13" jamLengthInMetersSum="16.21"
+       meanHaltingDuration="0.82" maxHaltingDuration="1.70" haltingDurationSum="7.40"
+       meanIntervalHaltingDuration="0.82" maxIntervalHaltingDuration="1.70" intervalHaltingDurationSum="7.40"
+       startedHalts="9.00" meanVehicleNumber="10.74" maxVehicleNumber="21" />
+   <interval begin="0.00" end="10.00" id="e2_e2" sampledSeconds="0.00" nVehEntered="0" nVehLeft="0"
+       nVehSeen="0" meanSpeed="-1.00" meanTimeLoss="-1.00" meanOccupancy="0.00" maxOccupancy="0.00"
+       meanMaxJamLengthInVehicles="0.00" meanMaxJamLengthInMeters="0.00" maxJamLengthInVehicles="0"
+       maxJamLengthInMeters="0.00" jamLengthInVehiclesSum="0" jamLengthInMetersSum="0.00"
+       meanHaltingDuration="0.00" maxHaltingDuration="0.00" haltingDurationSum="0.00"
+       meanIntervalHaltingDuration="0.00" maxIntervalHaltingDuration="0.00" intervalHaltingDurationSum="0.00"
+       startedHalts="0.00" meanVehicleNumber="0.00" maxVehicleNumber="0" />
 </detector>
 )";
 constexpr char kE1[] = R"(<?xml version="1.0" encoding="UTF-8"?>
-<detector xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/det_e1_file.xsd">
-    <interval begin="20.00" end="30.00" id="e1_e1" nVehContrib="2" flow="720.00" occupancy="13.77" speed="2.04" harmonicMeanSpeed="2.03" length="1.20" nVehEntered="3"/>
+<detector xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+    xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/det_e1_file.xsd">
+    <interval begin="20.00" end="30.00" id="e1_e1" nVehContrib="2" flow="720.00" occupancy="13.77"
+        speed="2.04" harmonicMeanSpeed="2.03" length="1.20" nVehEntered="3"/>
 </detector>
 )";
 
