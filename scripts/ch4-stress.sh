@@ -15,7 +15,11 @@ loss() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['kpi'][
 chosen=""
 for f in 0.9 0.8 0.7 0.6 0.5 0.4 0.3; do
   losing=0
+  left=7
   for d in I II III IV V VI VII; do
+    # Four are out of reach (or already met): the rest cannot change this f's verdict.
+    if [ $((losing + left)) -lt 4 ] || [ "$losing" -ge 4 ]; then break; fi
+    left=$((left - 1))
     out="$work/rule/f$f-$d"
     [ -f "$out/summary.json" ] || "$bagflow" run "$base" --plant flow --controller mpc --disturbance "$d" \
       --capacity-factor "$f" --out "$out" --no-plots >"$work/rule-f$f-$d.log" 2>&1
@@ -23,7 +27,7 @@ for f in 0.9 0.8 0.7 0.6 0.5 0.4 0.3; do
     echo "f=$f $d loss_share=$l"
     if python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) > 1e-6 else 1)" "$l"; then losing=$((losing + 1)); fi
   done
-  echo "f=$f: MPC loses bags under $losing of I-VII"
+  echo "f=$f: MPC loses bags under $losing of I-VII (checked until the verdict was certain)"
   if [ "$losing" -ge 4 ]; then chosen=$f; break; fi
 done
 [ -n "$chosen" ] || { echo "no f in 0.9 … 0.3 meets the rule" >&2; exit 1; }
