@@ -265,8 +265,13 @@ PlotContext MakeContext(const RunResult& run, const std::string& where) {
 void DrawRunPlots(const std::filesystem::path& dir, const PlotOptions& options) {
   const std::string log = (dir / kLogFile).string();
   // The script names the run's files relative to its directory, so gnuplot first changes into it.
-  const core::ProcessResult result =
-      core::RunGnuplot({options.gnuplot, (dir / kScriptFile).string(), dir.string(), log});
+  core::ProcessResult result;
+  try {
+    result = core::RunGnuplot({options.gnuplot, (dir / kScriptFile).string(), dir.string(), log});
+  } catch (const core::RuntimeError& e) {
+    throw core::RuntimeError(
+        fmt::format("{} (drawing the plots of '{}'; log: {})", e.what(), dir.string(), log));
+  }
   if (!result.ok()) {
     const std::string tail = core::FileTail(log);
     throw core::RuntimeError(fmt::format("gnuplot failed (exit code {}) on {}; see {}{}", result.exit_code,
