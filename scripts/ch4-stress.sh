@@ -3,14 +3,17 @@
 # ch4-robust with every track capacity and u_max scaled by the largest f in {0.9, 0.8, …, 0.3} at which the
 # nominal MPC loses bags (loss share > 1e-6, above an LP's dust) on the flow plant under at least four of
 # the disturbances I–VII. Then runs the Table 4.61 comparison of the chosen scenario on the flow plant
-# (and on SUMO with --sumo). Usage: scripts/ch4-stress.sh BAGFLOW WORK_DIR [--sumo]
+# (and on SUMO with --sumo), keeping the rule's verdicts and each comparison (compare.csv and the printed
+# table) in results/ch4-stress/. Usage: scripts/ch4-stress.sh BAGFLOW WORK_DIR [--sumo]
 set -euo pipefail
 bagflow=${1:?usage: ch4-stress.sh BAGFLOW WORK_DIR [--sumo]}
 work=${2:?usage: ch4-stress.sh BAGFLOW WORK_DIR [--sumo]}
 sumo=${3:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 base="$root/scenarios/ch4-robust.yaml"
-mkdir -p "$work"
+kept="$root/results/ch4-stress"
+mkdir -p "$work" "$kept"
+: >"$kept/rule.txt"
 loss() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['kpi']['loss_share'])" "$1"; }
 chosen=""
 for f in 0.9 0.8 0.7 0.6 0.5 0.4 0.3; do
@@ -24,10 +27,10 @@ for f in 0.9 0.8 0.7 0.6 0.5 0.4 0.3; do
     [ -f "$out/summary.json" ] || "$bagflow" run "$base" --plant flow --controller mpc --disturbance "$d" \
       --capacity-factor "$f" --out "$out" --no-plots >"$work/rule-f$f-$d.log" 2>&1
     l=$(loss "$out/summary.json")
-    echo "f=$f $d loss_share=$l"
+    echo "f=$f $d loss_share=$l" | tee -a "$kept/rule.txt"
     if python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) > 1e-6 else 1)" "$l"; then losing=$((losing + 1)); fi
   done
-  echo "f=$f: MPC loses bags under $losing of I-VII (checked until the verdict was certain)"
+  echo "f=$f: MPC loses bags under $losing of I-VII (checked until the verdict was certain)" | tee -a "$kept/rule.txt"
   if [ "$losing" -ge 4 ]; then chosen=$f; break; fi
 done
 [ -n "$chosen" ] || { echo "no f in 0.9 … 0.3 meets the rule" >&2; exit 1; }
@@ -51,9 +54,10 @@ PY
 "$bagflow" validate "$root/scenarios/ch4-stress.yaml" >/dev/null
 ctl=mpc,tb-mpc,tb-mpc-opt
 dist=nominal,I,II,III,IV,V,VI,VII
-"$bagflow" compare "$root/scenarios/ch4-stress.yaml" --plant flow --controllers "$ctl" --disturbance "$dist" \
-  --out "$work/compare-flow"
-if [ "$sumo" = "--sumo" ]; then
-  "$bagflow" compare "$root/scenarios/ch4-stress.yaml" --plant sumo --controllers "$ctl" --disturbance "$dist" \
-    --out "$work/compare-sumo"
-fi
+compare() {  # plant
+  "$bagflow" compare "$root/scenarios/ch4-stress.yaml" --plant "$1" --controllers "$ctl" --disturbance "$dist" \
+    --out "$work/compare-$1" | tee "$kept/compare-$1.txt"
+  cp "$work/compare-$1/compare.csv" "$kept/compare-$1.csv"
+}
+compare flow
+if [ "$sumo" = "--sumo" ]; then compare sumo; fi
