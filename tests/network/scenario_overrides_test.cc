@@ -115,3 +115,25 @@ TEST(ScenarioOverrides, CapacityFactorScalesTracksAndUmax) {
 
 }  // namespace
 }  // namespace bagflow::network
+
+namespace bagflow::network {
+namespace {
+
+// The scenario fields of the stress experiments: the gridlock stop switched off, SUMO's own outputs.
+TEST(ScenarioFields, GridlockNoneAndSumoOutputs) {
+  const std::string ch2 = test::ReadFile(test::ScenarioPath("ch2-integrated"));
+  const std::string off = test::Replace(ch2, "  kind: sumo\n", "  kind: sumo\n  gridlock_s: none\n");
+  EXPECT_EQ(LoadScenarioFromString(off, "off.yaml").plant.gridlock_s, 0.0);
+  EXPECT_EQ(LoadScenarioFromString(ch2, "ch2.yaml").plant.gridlock_s, 60.0);
+  const std::string outputs =
+      test::Replace(ch2, "  sigma: 0\n", "  sigma: 0\n  outputs: [tripinfo, detectors]\n");
+  EXPECT_THAT(LoadScenarioFromString(outputs, "o.yaml").sumo.outputs,
+              ::testing::ElementsAre("tripinfo", "detectors"));
+  EXPECT_THAT([&] { LoadScenarioFromString(test::Replace(outputs, "detectors]", "fcd, fcd]"), "o.yaml"); },
+              ::testing::ThrowsMessage<core::InputError>(HasSubstr("'fcd' is given twice")));
+  EXPECT_THAT([&] { LoadScenarioFromString(test::Replace(outputs, "detectors]", "video]"), "o.yaml"); },
+              ::testing::ThrowsMessage<core::InputError>(HasSubstr("'video' is not a SUMO output")));
+}
+
+}  // namespace
+}  // namespace bagflow::network
