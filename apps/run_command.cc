@@ -1,5 +1,6 @@
-// `bagflow run [SCENARIO] [--plant sumo|flow] [--controller …] [--out DIR] [--seed N]`. SIGINT or SIGTERM
-// during the run ends it after the current step, its outputs written with status interrupted (exit 130).
+// `bagflow run [SCENARIO] [--plant sumo|flow] [--controller …] [--out DIR] [--seed N] [--demand-factor F]
+// [--fleet-factor F] [--capacity-factor F]`. SIGINT or SIGTERM during the run ends it after the current
+// step, its outputs written with status interrupted (exit 130).
 #include <unistd.h>
 
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "network/scenario_loader.h"
 
 namespace bagflow::apps {
+
 void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
   struct Args {
@@ -34,6 +36,17 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
                   "nominal, I … VII, perturbed (as the scenario has)");
   cmd->add_option("--horizon", args->horizon, "prediction horizon N_p in steps (MPCs)");
   cmd->add_option("--ilp-iterations", args->iterations, "LP solves per step (ILP-MPC)");
+  cmd->add_option("--demand-factor", args->request.overrides.demand_factor,
+                  "every demand rate and initial bag count x this (docs/stress.md)");
+  cmd->add_option("--fleet-factor", args->request.overrides.fleet_factor,
+                  "the fleet x this, shared over the stations' initial carts");
+  cmd->add_option("--capacity-factor", args->request.overrides.capacity_factor,
+                  "every track's capacity and u_max x this");
+  cmd->add_option(
+         "--sumo-output", args->request.sumo_outputs,
+         "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, detectors "
+         "(comma-separated)")
+      ->delimiter(',');
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;
