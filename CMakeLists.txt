@@ -16,6 +16,12 @@ endif()
 
 option(BAGFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BAGFLOW_BUILD_BENCH "Build bagflow-bench" ON)
+# The libFuzzer target (fuzz/): clang, every target instrumented for coverage, ASan and UBSan.
+option(BAGFLOW_FUZZ "Build the scenario fuzz target (clang)" OFF)
+if(BAGFLOW_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -27,7 +33,7 @@ endfunction()
 
 # One library target per layer (docs/architecture.md). A layer folder without a CMakeLists.txt has no
 # code yet and is skipped.
-foreach(layer core network solvers model positive sumo_bridge sumo_plant mpc co_sim studies apps)
+foreach(layer core network solvers model positive sumo_bridge sumo_plant mpc co_sim studies apps fuzz)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

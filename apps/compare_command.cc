@@ -7,7 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
+#include "apps/interrupt.h"
 #include "network/scenario_loader.h"
 #include "studies/compare.h"
 
@@ -25,32 +27,33 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file")->required();
   cmd->add_option("--plant", args->request.plant, "flow or sumo (default: flow)");
-  cmd->add_option("--controllers", args->request.controllers,
-                  "comma-separated controllers, e.g. soa,lp,ilp,nlp (vertical view: vlp; link view: "
-                  "mpc,tb-mpc,tb-mpc-opt)")
-      ->delimiter(',')
+  AddNameListOption(cmd, "--controllers", &args->request.controllers,
+                    "comma-separated controllers, e.g. soa,lp,ilp,nlp (vertical view: vlp; link view: "
+                    "mpc,tb-mpc,tb-mpc-opt)")
       ->required();
-  cmd->add_option("--horizons", args->request.horizons,
-                  "comma-separated N_p of the MPCs (default: scenario's)")
-      ->delimiter(',');
-  cmd->add_option("--ilp-iterations", args->request.ilp_iterations,
-                  "comma-separated LP solves per step of ILP-MPC (default: scenario's)")
-      ->delimiter(',');
-  cmd->add_option("--disturbance", args->request.disturbances,
-                  "comma-separated disturbances (default: nominal)")
-      ->delimiter(',');
-  cmd->add_option("--seed", args->request.seed, "seed of every run")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", args->request.out_dir, "output directory: compare.csv and one run per row")
+  AddIntListOption(cmd, "--horizons", &args->request.horizons, IntRangeOf("controller.horizon_steps"),
+                   "comma-separated N_p of the MPCs (default: scenario's)");
+  AddIntListOption(cmd, "--ilp-iterations", &args->request.ilp_iterations, IntRangeOf("controller.ilp_iterations"),
+                   "comma-separated LP solves per step of ILP-MPC (default: scenario's)");
+  AddNameListOption(cmd, "--disturbance", &args->request.disturbances,
+                    "comma-separated disturbances (default: nominal)");
+  AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of every run");
+  AddTextOption(cmd, "--out", &args->request.out_dir, "output directory: compare.csv and one run per row")
       ->required();
   cmd->add_flag("--plots", args->request.plots, "draw each run's plots");
   cmd->callback([args, &result] {
     const network::Scenario scenario = network::LoadScenario(args->scenario);
-    const std::vector<studies::CompareRow> rows = studies::RunCompare(scenario, args->request);
-    const bool robust = studies::UsesRobustnessTable(scenario, args->request);
-    fmt::print("{}\ncompare.csv: {}/compare.csv\n",
-               robust ? studies::RobustnessTable(rows) : studies::CompareTable(rows), args->request.out_dir);
+    studies::CompareRequest request = args->request;
+    const InterruptGuard guard;
+    request.interrupted = &InterruptGuard::Interrupted;
+    const std::vector<studies::CompareRow> rows = studies::RunCompare(scenario, request);
+    const bool robust = studies::UsesRobustnessTable(scenario, request);
+    const bool interrupted = studies::Interrupted(rows);
+    fmt::print("{}\n{}compare.csv: {}/compare.csv\n",
+               robust ? studies::RobustnessTable(rows) : studies::CompareTable(rows),
+               interrupted ? "interrupted: the rows run so far\n" : "", request.out_dir);
     std::fflush(stdout);
-    result.exit_code = 0;
+    result.exit_code = interrupted ? kInterruptedExitCode : 0;
   });
 }
 

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "core/error.h"
 #include "core/steps.h"
@@ -211,10 +212,10 @@ void RegisterExportSumoCommand(CLI::App& app, CommandResult& result) {
   cmd->add_option("DIR", a->dir, "output directory (created when missing); or --out");
   cmd->add_option("--out", a->out, "output directory (created when missing)");
   cmd->add_option("--name", a->options.name, "base name of the files (default: the scenario's name)");
-  cmd->add_option("--spur-length-m", a->options.spur_length_m, "node view: length of a station's spur edges")
-      ->capture_default_str();
-  cmd->add_option("--lane-width-m", a->options.lane_width_m, "lane width (junction size grows with it)")
-      ->capture_default_str();
+  AddNumberOption(cmd, "--spur-length-m", &a->options.spur_length_m, {0.1, 1000},
+                  "node view: length of a station's spur edges, m");
+  AddNumberOption(cmd, "--lane-width-m", &a->options.lane_width_m, {0.1, 100},
+                  "lane width, m (junction size grows with it)");
   cmd->add_flag("--no-internal-links", a->no_internal,
                 "carts jump across junctions (netconvert --no-internal-links)");
   cmd->add_flag("--no-physics", a->no_physics,

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "core/error.h"
 #include "positive/matrix_csv.h"
@@ -58,25 +59,21 @@ void RegisterReachCommand(CLI::App& app, CommandResult& result) {
       "reach", "reachable sets of x(t+1) = A x(t) + b u(t), u >= 0, from the origin (thesis ch. 5)");
   cmd->add_option("--A", args->a_path, "CSV of the n x n system matrix A >= 0")->required();
   cmd->add_option("--b", args->b_path, "CSV of the input vector b >= 0 (one column or one row)")->required();
-  cmd->add_option(
-         "--steps", o.max_steps,
-         "bound N of the vertex-number and positive-recursion searches; target horizon when k_vert is "
-         "not found")
-      ->capture_default_str();
+  AddIntOption(cmd, "--steps", &o.max_steps, {1, 200},
+               "bound N of the vertex-number and positive-recursion searches; target horizon when k_vert is "
+               "not found");
   CLI::Option* targets =
       cmd->add_option("--targets", args->targets_path, "CSV of target vectors p_i >= 0, one per row");
   cmd->add_option("--kind", args->kind, "the targets generate a cone or are the vertices of a polytope")
       ->check(CLI::IsMember({"cone", "polytope"}))
       ->needs(targets)
       ->capture_default_str();
-  cmd->add_option("--tol", o.spectral.modulus_tol,
-                  "spectral tolerance: relative modulus tolerance (also used as the angle tolerance in rad)")
-      ->capture_default_str();
-  cmd->add_option("--max-order", o.spectral.max_root_of_unity_order,
-                  "largest order q of a root of unity when deciding that an angle is 2*pi*p/q")
-      ->capture_default_str();
-  cmd->add_option("--lp-tol", o.cone.membership_tol, "LP cone-membership tolerance (scaled 1-norm residual)")
-      ->capture_default_str();
+  AddNumberOption(cmd, "--tol", &o.spectral.modulus_tol, {1e-15, 0.099},
+                  "spectral tolerance: relative modulus tolerance (also used as the angle tolerance in rad)");
+  AddIntOption(cmd, "--max-order", &o.spectral.max_root_of_unity_order, {1, 1000},
+               "largest order q of a root of unity when deciding that an angle is 2*pi*p/q");
+  AddNumberOption(cmd, "--lp-tol", &o.cone.membership_tol, {1e-15, 0.0099},
+                  "LP cone-membership tolerance (scaled 1-norm residual)");
   cmd->add_flag("--json", args->json, "print the report as JSON");
   cmd->callback([args, &result] {
     ReachArgs run = *args;

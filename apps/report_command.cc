@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
@@ -43,9 +44,8 @@ void RegisterReportCommand(CLI::App& app, CommandResult& result) {
       ->required();
   cmd->add_option("--gnuplot", args->plots.gnuplot, "the gnuplot program (a path or a name in PATH)")
       ->capture_default_str();
-  cmd->add_option("--width-px", args->plots.width_px, "width of every PNG in pixels")->capture_default_str();
-  cmd->add_option("--height-px", args->plots.height_px, "height of every PNG in pixels")
-      ->capture_default_str();
+  AddIntOption(cmd, "--width-px", &args->plots.width_px, {100, 20000}, "width of every PNG in pixels");
+  AddIntOption(cmd, "--height-px", &args->plots.height_px, {100, 20000}, "height of every PNG in pixels");
   cmd->callback([args, &result] {
     if (const std::string error = args->plots.Validate(); !error.empty()) {
       throw core::InputError("bagflow report", error);

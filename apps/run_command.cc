@@ -2,73 +2,43 @@
 // during the run ends it after the current step, its outputs written with status interrupted (exit 130).
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
+#include "apps/interrupt.h"
 #include "co_sim/run.h"
 #include "network/scenario_loader.h"
 
 namespace bagflow::apps {
-namespace {
-
-// Set by the signal handler; a signal is process-wide, so is the flag.
-volatile std::sig_atomic_t interrupt_signal = 0;
-
-extern "C" void OnInterruptSignal(int signal) { interrupt_signal = signal; }
-
-// Catches SIGINT and SIGTERM while it lives, restoring the previous handlers after.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    interrupt_signal = 0;
-    previous_int_ = std::signal(SIGINT, OnInterruptSignal);
-    previous_term_ = std::signal(SIGTERM, OnInterruptSignal);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-  static bool Interrupted() { return interrupt_signal != 0; }
-
- private:
-  void (*previous_int_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
-
-}  // namespace
 
 void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
   struct Args {
     std::string scenario = "scenarios/ch2-integrated.yaml";
     co_sim::RunRequest request;
-    int horizon = 0, iterations = 0;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (default: the reference ch2-integrated)");
   cmd->add_option("--plant", args->request.plant, "sumo or flow (default: the scenario's plant)");
   cmd->add_option("--controller", args->request.controller, "controller name (default: the scenario's)");
-  cmd->add_option("--out", args->request.out_dir,
-                  "run directory (default: runs/<scenario>-<plant>-<controller>)");
-  cmd->add_option("--seed", args->request.seed, "seed of every random draw of the run")
-      ->check(CLI::NonNegativeNumber);
+  AddTextOption(cmd, "--out", &args->request.out_dir,
+                "run directory (default: runs/<scenario>-<plant>-<controller>)");
+  AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of every random draw of the run");
   cmd->add_option("--disturbance", args->request.disturbance,
                   "nominal, I … VII, perturbed (as the scenario has)");
-  cmd->add_option("--horizon", args->horizon, "prediction horizon N_p in steps (MPCs)");
-  cmd->add_option("--ilp-iterations", args->iterations, "LP solves per step (ILP-MPC)");
+  AddIntOption(cmd, "--horizon", &args->request.horizon_steps, IntRangeOf("controller.horizon_steps"),
+               "prediction horizon N_p in steps (MPCs; default: the scenario's)");
+  AddIntOption(cmd, "--ilp-iterations", &args->request.ilp_iterations, IntRangeOf("controller.ilp_iterations"),
+               "LP solves per step (ILP-MPC; default: the scenario's)");
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;
-    if (args->horizon != 0) request.horizon_steps = args->horizon;
-    if (args->iterations != 0) request.ilp_iterations = args->iterations;
     request.plots = !args->no_plots;
     request.progress = isatty(fileno(stderr)) != 0;
     const network::Scenario scenario = network::LoadScenario(args->scenario);
@@ -79,7 +49,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
     const bool interrupted = run.status == co_sim::RunStatus::kInterrupted;
     fmt::print("{}{}run directory: {}\n", co_sim::KpiTable(run), interrupted ? "interrupted\n" : "", dir);
     std::fflush(stdout);
-    result.exit_code = interrupted ? 130 : 0;
+    result.exit_code = interrupted ? kInterruptedExitCode : 0;
   });
 }
 

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "network/scenario_loader.h"
 #include "studies/synth_feedback.h"
@@ -24,9 +25,8 @@ void RegisterSynthFeedbackCommand(CLI::App& app, CommandResult& result) {
                                      "L-infinity-optimal constrained feedback and invariant box (Thm 4.2), "
                                      "terminal set (Prop 4.6), link view");
   cmd->add_option("SCENARIO", args->scenario, "scenario file (link view)")->required();
-  cmd->add_option("--control-budget", r.control_budget_per_min, "U: |K x| bound per input, carts/min")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  AddNumberOption(cmd, "--control-budget", &r.control_budget_per_min, {1e-6, 1e6},
+                  "U: |K x| bound per input, carts/min");
   cmd->add_flag("--y2-zero", r.y2_zero, "Y2 = 0 (K >= 0)");
   cmd->add_option("--form", r.form, "control constraint: rowsum (4.6e reduced), column, soft-column, vertex")
       ->check(CLI::IsMember({"rowsum", "column", "soft-column", "vertex", "soft-vertex"}))
@@ -36,10 +36,10 @@ void RegisterSynthFeedbackCommand(CLI::App& app, CommandResult& result) {
       ->check(CLI::IsMember({"loaded", "all"}))
       ->capture_default_str();
   cmd->add_flag("--terminal", r.terminal, "also compute the terminal box p_f and cost r (Prop 4.6)");
-  cmd->add_option("--lambda", r.lambda, "terminal contraction factor")->capture_default_str();
-  cmd->add_option("--qz-max", r.qz_max, "terminal: |q_z|_Linf (per carts/m)")->capture_default_str();
-  cmd->add_option("--qu-max", r.qu_max, "terminal: |q_u|_Linf (per carts/min)")->capture_default_str();
-  cmd->add_option("--terminal-scale", r.terminal_scale,
+  AddNumberOption(cmd, "--lambda", &r.lambda, {0.0, 0.999999}, "terminal contraction factor");
+  AddNumberOption(cmd, "--qz-max", &r.qz_max, {0.0, 1e6}, "terminal: |q_z|_Linf (per carts/m)");
+  AddNumberOption(cmd, "--qu-max", &r.qu_max, {0.0, 1e6}, "terminal: |q_u|_Linf (per carts/min)");
+  AddNumberOption(cmd, "--terminal-scale", &r.terminal_scale, {0.0, 1e6},
                   "terminal: hold p_f >= S*1 and minimise r (default: the largest S, then the least r)");
   cmd->add_flag("--json", args->json, "print the result as JSON");
   cmd->callback([args, &result] {

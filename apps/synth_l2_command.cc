@@ -8,14 +8,17 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/process.h"
 #include "mpc/l2_synthesis.h"
 #include "positive/matrix_csv.h"
@@ -80,18 +83,15 @@ mpc::L2SynthesisOptions ReadOptions(const SynthL2Args& args, int n) {
 std::pair<double, double> ParseRange(const std::string& text) {
   const auto colon = text.find(':');
   double lo = NAN, hi = NAN;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    std::size_t used = 0;
-    lo = std::stod(text.substr(0, colon), &used);
-    if (used != colon) throw std::invalid_argument("trailing");
-    hi = std::stod(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw core::InputError("--sweep-c-gamma", fmt::format("'{}' must be LO:HI, two numbers", text));
+  if (colon == std::string::npos) {
+    throw core::InputError("bagflow synth-l2",
+                           fmt::format("--sweep-c-gamma '{}' must be LO:HI, two numbers", core::Shortened(text)));
   }
-  if (!(lo > 0.0 && hi > lo)) {
-    throw core::InputError("--sweep-c-gamma", fmt::format("'{}': need 0 < LO < HI", text));
+  lo = ParseNumberOption(text.substr(0, colon), "synth-l2", "--sweep-c-gamma LO", {1e-6, 1e6});
+  hi = ParseNumberOption(text.substr(colon + 1), "synth-l2", "--sweep-c-gamma HI", {1e-6, 1e6});
+  if (!(hi > lo)) {
+    throw core::InputError("bagflow synth-l2",
+                           fmt::format("--sweep-c-gamma '{}': need LO < HI", core::Shortened(text)));
   }
   return {lo, hi};
 }
@@ -169,18 +169,17 @@ void WritePlot(const std::string& png, const std::vector<mpc::L2SynthesisResult>
   const std::filesystem::path dat = std::filesystem::path(png).replace_extension(".dat");
   const std::filesystem::path gp = std::filesystem::path(png).replace_extension(".gp");
   {
-    std::ofstream d(dat);
-    d << "# c_gamma gamma semi_major_axis_bound semi_major_axis\n";
+    std::string d = "# c_gamma gamma semi_major_axis_bound semi_major_axis\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (rows[i].feasible()) {
-        d << fmt::format("{} {} {} {}\n", cs[i], rows[i].gamma, rows[i].semi_major_axis_bound,
+        d += fmt::format("{} {} {} {}\n", cs[i], rows[i].gamma, rows[i].semi_major_axis_bound,
                          rows[i].semi_major_axis);
       }
     }
-    if (!d) throw core::RuntimeError(fmt::format("cannot write '{}'", dat.string()));
+    core::WriteFileAtomically(dat.string(), d);
   }
   {
-    std::ofstream g(gp);
+    std::ostringstream g;
     g << "set terminal pngcairo size 800,560 noenhanced\n"
       << "set output '" << out.string() << "'\n"
       << "set title 'L2 gain against the semi-major axis of eps_gamma (thesis Fig. 3.3)'\n"
@@ -188,7 +187,7 @@ void WritePlot(const std::string& png, const std::vector<mpc::L2SynthesisResult>
       << "set ylabel 'gamma'\nset grid\nset key top right\n"
       << "plot '" << dat.string() << "' using 3:2 with linespoints pt 7 title 'bound sqrt(lambda) (3.33)', '"
       << dat.string() << "' using 4:2 with linespoints pt 6 title 'actual sqrt(lambda_max(gamma Q))'\n";
-    if (!g) throw core::RuntimeError(fmt::format("cannot write '{}'", gp.string()));
+    core::WriteFileAtomically(gp.string(), g.str());
   }
   core::ProcessOptions p;
   p.argv = {"gnuplot", gp.string()};
@@ -275,14 +274,12 @@ void RegisterSynthL2Command(CLI::App& app, CommandResult& result) {
   cmd->add_option("--form", args->form, "none: min gamma; hard: (3.29)/(3.30); soft: (3.33)/(3.34)")
       ->check(CLI::IsMember({"none", "hard", "soft"}))
       ->capture_default_str();
-  cmd->add_option("--c-gamma", args->c_gamma, "weight of gamma in (3.33)")->capture_default_str();
-  cmd->add_option("--alpha", args->alpha, "alpha of (3.30)/(3.34); 0 = (3.29)/(3.33)")->capture_default_str();
+  AddNumberOption(cmd, "--c-gamma", &args->c_gamma, {1e-6, 1e6}, "weight of gamma in (3.33)");
+  AddNumberOption(cmd, "--alpha", &args->alpha, {0.0, 1e6}, "alpha of (3.30)/(3.34); 0 = (3.29)/(3.33)");
   cmd->add_option("--constraints", args->constraints, "rows a_i of (3.23), r x n CSV (for --form hard)");
   cmd->add_flag("--diagonal", args->diagonal, "Q and Y diagonal (decentralised K; needs m = n)");
   cmd->add_option("--sweep-c-gamma", args->sweep, "LO:HI: the trade-off table of Fig. 3.3 over c_gamma");
-  cmd->add_option("--sweep-points", args->sweep_points, "c_gamma values in the sweep (log-spaced)")
-      ->check(CLI::Range(2, 1000))
-      ->capture_default_str();
+  AddIntOption(cmd, "--sweep-points", &args->sweep_points, {2, 1000}, "c_gamma values in the sweep (log-spaced)");
   cmd->add_option("--plot", args->plot, "with --sweep-c-gamma: draw gamma vs semi-major axis to this PNG");
   cmd->add_flag("--json", args->json, "print the result as JSON");
   cmd->callback([args, &result] { result.exit_code = RunSynthL2(*args); });

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "core/error.h"
 #include "network/scenario_loader.h"
@@ -32,18 +33,16 @@ void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
   cmd->add_option("--out", args->request.out_dir,
                   "output directory: travel_time.csv, plots, and the SUMO run in DIR/run "
                   "(default: runs/<scenario>-travel-time)");
-  cmd->add_option("--seed", args->request.seed, "seed of the SUMO run")->capture_default_str();
-  cmd->add_option("--bins", args->request.bins, "occupancy bins on [0, 1]")->capture_default_str();
+  AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of the SUMO run");
+  AddIntOption(cmd, "--bins", &args->request.bins, {1, 1000}, "occupancy bins on [0, 1]");
   cmd->add_option("--controller", args->request.controller, "controller on the SUMO plant")
       ->capture_default_str();
-  cmd->add_option("--ramp-s", args->request.ramp.ramp_s,
-                  "length of the demand ramp in s (0: the scenario's duration)")
-      ->capture_default_str();
-  cmd->add_option("--hold-s", args->request.ramp.hold_s, "time at the peak demand after the ramp, in s")
-      ->capture_default_str();
-  cmd->add_option("--peak-factor", args->request.ramp.peak_factor,
-                  "peak demand per pair as a multiple of its highest rate in the scenario")
-      ->capture_default_str();
+  AddNumberOption(cmd, "--ramp-s", &args->request.ramp.ramp_s, {0, 1e6},
+                  "length of the demand ramp in s (0: the scenario's duration)");
+  AddNumberOption(cmd, "--hold-s", &args->request.ramp.hold_s, {0, 1e6},
+                  "time at the peak demand after the ramp, in s");
+  AddNumberOption(cmd, "--peak-factor", &args->request.ramp.peak_factor, {0, 1000},
+                  "peak demand per pair as a multiple of its highest rate in the scenario");
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     studies::TravelTimeRequest request = args->request;

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "network/scenario_loader.h"
 #include "studies/two_level_study.h"
@@ -24,9 +25,8 @@ void RegisterTwoLevelStudyCommand(CLI::App& app, CommandResult& result) {
   cmd->add_option("--out", args->request.out_dir,
                   "output directory (default runs/<scenario>-two-level-study)");
   cmd->add_flag("!--no-plots", args->request.plots, "skip the plots");
-  cmd->add_option("--mpc-every", args->request.mpc_every_steps,
-                  "also the variant of thesis 3.5 with the MPC updated every M steps (1: skip)")
-      ->check(CLI::Range(1, 1000))
+  AddIntOption(cmd, "--mpc-every", &args->request.mpc_every_steps, {1, 1000},
+               "also the variant of thesis 3.5 with the MPC updated every M steps (1: skip)")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print the result as JSON");
   cmd->callback([args, &result] {

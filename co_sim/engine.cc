@@ -303,20 +303,32 @@ class Engine {
     last_step_ = k + 1;
   }
 
-  // docs/engine.md, "Gridlock": carts on tracks that do not move for gridlock_s stop the run. On a flow plant
-  // an LP's plan may leave a few 1e-8 of a cart behind for good (cheaper than moving them, e.g. at an
-  // unloading station after its window): below kDustCarts neither counts as carts to move nor as movement.
+  // docs/engine.md, "Gridlock": carts on tracks that do not move for gridlock_s stop the run when the network
+  // is blocked — some bag still waits to be delivered. A standstill with every bag delivered is an idle
+  // network (e.g. empties queued in front of a full loading station): it is said once and the run goes on.
+  // On a flow plant an LP's plan may leave a few 1e-8 of a cart behind for good (cheaper than moving them,
+  // e.g. at an unloading station after its window): below kDustCarts neither counts as carts to move nor as
+  // movement, and below kDustBags a bag does not count as waiting.
   void Gridlock(int k, const model::PlantStep& s, const model::PlantSnapshot& after) {
-    constexpr double kDustCarts = 1e-6;
-    const bool stuck = s.moved_carts < kDustCarts && after.carts_to_move > kDustCarts;
-    still_steps_ = stuck ? still_steps_ + 1 : 0;
+    constexpr double kDustCarts = 1e-6, kDustBags = 1e-6;
+    const bool still = s.moved_carts < kDustCarts && after.carts_to_move > kDustCarts;
+    const double waiting_bags = p_.plant->bags_arrived() - p_.plant->bags_delivered();
+    const bool idle = waiting_bags <= kDustBags * std::max(1.0, p_.plant->bags_arrived());
+    still_steps_ = still && !idle ? still_steps_ + 1 : 0;
+    idle_steps_ = still && idle ? idle_steps_ + 1 : 0;
+    if (idle_steps_ * dt_ >= p_.scenario->plant.gridlock_s && !idle_said_) {
+      idle_said_ = true;
+      core::Log(core::LogLevel::kWarning,
+                "idle, not gridlock, at t = {} s: every bag is delivered; {} carts stand (most on track '{}')",
+                core::FormatNumber((k + 1) * dt_), core::FormatNumber(after.carts_to_move), after.max_track);
+    }
     if (still_steps_ * dt_ < p_.scenario->plant.gridlock_s) return;
     Kpi& kpi = kpis_.kpi;
     kpi.gridlock = true;
     kpi.gridlock_t_s = (k + 1) * dt_;
-    kpi.gridlock_where =
-        fmt::format("track '{}' ({} carts), nothing moved for {} s", after.max_track,
-                    core::FormatNumber(after.max_track_carts), core::FormatNumber(still_steps_ * dt_));
+    kpi.gridlock_where = fmt::format("track '{}' ({} carts), nothing moved for {} s; blocked: {} bags wait",
+                                     after.max_track, core::FormatNumber(after.max_track_carts),
+                                     core::FormatNumber(still_steps_ * dt_), core::FormatNumber(waiting_bags));
     core::Log(core::LogLevel::kWarning, "gridlock at t = {} s: {}", *kpi.gridlock_t_s, *kpi.gridlock_where);
     Stop(k, RunStatus::kGridlock);
     Record(k);
@@ -373,7 +385,9 @@ class Engine {
   double cost_ = 0.0;
   int fallbacks_ = 0;
   std::vector<double> pending_row_;
-  int still_steps_ = 0;
+  int still_steps_ = 0;  ///< steps the network has stood still while blocked
+  int idle_steps_ = 0;   ///< steps it has stood still with nothing to deliver
+  bool idle_said_ = false;
   bool stopped_ = false;
   bool finishing_ = false;
   int last_step_ = 0;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -29,10 +30,7 @@ constexpr char kControllerHeader[] = "step,t_s,solve_ms,status,objective,iterati
 // ---- files ----------------------------------------------------------------------------------------------
 
 void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw core::RuntimeError(fmt::format("cannot write '{}'", path.string()));
+  core::WriteFileAtomically(path.string(), text);
 }
 
 std::string ReadTextFile(const std::filesystem::path& path) {

@@ -13,6 +13,7 @@
 #include "co_sim/outputs.h"
 #include "co_sim/run_result.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/process.h"
 
 namespace bagflow::co_sim {
@@ -357,12 +358,7 @@ void MakeUnloadingFlowFigure(const std::string& png_path, const std::vector<Flow
   for (const FlowPanel& panel : panels) script += FlowPanelCommands(panel, ReadRunDirectory(panel.run_dir));
   script += "unset multiplot\nset output\n";
   std::filesystem::remove(png);
-  {
-    std::ofstream out(script_path, std::ios::binary | std::ios::trunc);
-    out << script;
-    out.close();
-    if (!out) throw core::RuntimeError(fmt::format("cannot write '{}'", script_path.string()));
-  }
+  core::WriteFileAtomically(script_path.string(), script);
   core::ProcessOptions process;
   process.argv = {options.gnuplot, script_path.string()};
   process.output_path = log_path.string();
@@ -401,12 +397,7 @@ std::vector<std::string> MakePlots(const std::string& run_dir, const PlotOptions
     std::filesystem::remove(dir / f.png);  // a stale file must not pass for a new one
     pngs.push_back((std::filesystem::path(run_dir) / f.png).string());
   }
-  {
-    std::ofstream script(dir / kScriptFile, std::ios::binary | std::ios::trunc);
-    script << Script(ctx, figures, options);
-    script.close();
-    if (!script) throw core::RuntimeError(fmt::format("cannot write '{}'", (dir / kScriptFile).string()));
-  }
+  core::WriteFileAtomically((dir / kScriptFile).string(), Script(ctx, figures, options));
   if (figures.empty()) return pngs;
   RunGnuplot(dir, options);
   for (const Figure& f : figures) {

@@ -23,6 +23,7 @@
 #include "model/vertical_model.h"
 #include "model/vertical_plant.h"
 #include "mpc/sumo_reroute.h"
+#include "network/scenario_bounds.h"
 #include "sumo_plant/sumo_link_plant.h"
 #include "sumo_plant/sumo_node_plant.h"
 
@@ -83,15 +84,37 @@ void AssembleVertical(const network::Scenario& s, const network::NetworkGraph& g
   a->control = AssembleVerticalControllers(s, *a->vertical_model, controller, request);
 }
 
-// After an internal error: the run so far, with status failed, so that nothing recorded is lost.
-void WriteFailedRun(const RunResult& partial, model::Plant& plant, const std::string& dir) {
+// The run directory: the plant's own files first, then timeseries.csv, controller.csv and, last,
+// summary.json (docs/outputs.md), each written atomically.
+void WriteRun(const RunResult& result, const model::Plant& plant, const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw core::RuntimeError(fmt::format("cannot create directory '{}': {}", dir, error.message()));
+  plant.WriteOutputs(dir);
+  WriteRunDirectory(result, dir);
+}
+
+// After a failure: the run so far, with status failed, so that nothing recorded is lost. The plant's files
+// may be what failed (a SUMO error mid-run); the engine's are written even then.
+void WriteFailedRun(const RunResult& partial, const model::Plant& plant, const std::string& dir) {
   try {
-    WriteRunDirectory(partial, dir);
-    plant.WriteOutputs(dir);
+    WriteRun(partial, plant, dir);
     core::Log(core::LogLevel::kWarning, "the run failed; its outputs so far are in {}", dir);
   } catch (const std::exception& e) {
-    core::Log(core::LogLevel::kWarning, "the failed run's outputs are incomplete: {}", e.what());
+    core::Log(core::LogLevel::kWarning, "the failed run's plant outputs are incomplete: {}", e.what());
+    try {
+      WriteRunDirectory(partial, dir);
+    } catch (const std::exception& again) {
+      core::Log(core::LogLevel::kWarning, "the failed run's outputs could not be written: {}", again.what());
+    }
   }
+}
+
+// A summary.json left by an earlier run in the same directory would mark the new, unfinished run as
+// complete; it goes before the run starts.
+void RemoveStaleSummary(const std::string& dir) {
+  std::error_code ignored;
+  std::filesystem::remove(std::filesystem::path(dir) / kSummaryFile, ignored);
 }
 
 std::string DefaultRunDir(const network::Scenario& s, const std::string& plant, const std::string& controller,
@@ -107,9 +130,15 @@ std::string RunRequest::Validate() const {
   if (!plant.empty() && plant != "flow" && plant != "sumo") {
     return fmt::format("--plant '{}' must be flow or sumo", plant);
   }
-  if (horizon_steps && *horizon_steps < 1) return fmt::format("--horizon {} must be >= 1", *horizon_steps);
-  if (ilp_iterations && *ilp_iterations < 1)
-    return fmt::format("--ilp-iterations {} must be >= 1", *ilp_iterations);
+  const network::Bound& horizon = network::BoundOf("controller.horizon_steps");
+  if (horizon_steps && (*horizon_steps < horizon.min || *horizon_steps > horizon.max)) {
+    return fmt::format("--horizon {} must be in [{}, {}]", *horizon_steps, int(horizon.min), int(horizon.max));
+  }
+  const network::Bound& iterations = network::BoundOf("controller.ilp_iterations");
+  if (ilp_iterations && (*ilp_iterations < iterations.min || *ilp_iterations > iterations.max)) {
+    return fmt::format("--ilp-iterations {} must be in [{}, {}]", *ilp_iterations, int(iterations.min),
+                       int(iterations.max));
+  }
   if (seed < 0) return fmt::format("--seed {} must be >= 0", seed);
   return "";
 }
@@ -180,6 +209,8 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   if (scenario.view == View::kLink) AssembleLink(scenario, graph, assembled, request, sumo_dir, reroute, &a);
   if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, controller, request, &a);
   BAGFLOW_ASSERT(a.plant && a.control.controller, "controller '{}' was listed but not assembled", controller);
+  if (request.wrap_plant) a.plant = request.wrap_plant(std::move(a.plant));
+  if (request.wrap_controller) a.control.controller = request.wrap_controller(std::move(a.control.controller));
 
   EngineOptions options;
   options.seed = request.seed;
@@ -209,6 +240,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
     r->options.control_every_steps = scenario.controller.control_every_steps;
     r->provenance = MakeProvenance(scenario, sumo_plant::SumoVersion());
   };
+  RemoveStaleSummary(dir);
   RunResult result, partial;
   try {
     result = RunEngine(parts, options, &partial);
@@ -220,8 +252,7 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
     throw;
   }
   describe(&result);
-  WriteRunDirectory(result, dir);
-  a.plant->WriteOutputs(dir);
+  WriteRun(result, *a.plant, dir);
   if (request.plots) {
     try {
       MakePlots(dir);

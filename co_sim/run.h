@@ -4,10 +4,13 @@
 /// and writes the run directory (docs/outputs.md). `bagflow run` is a thin layer over RunScenario.
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "co_sim/run_result.h"
+#include "model/controller.h"
+#include "model/plant.h"
 #include "network/scenario.h"
 
 namespace bagflow::co_sim {
@@ -24,6 +27,10 @@ struct RunRequest {
   bool progress = false;
   /// Asked after every step; true ends the run there, its outputs written with status interrupted.
   std::function<bool()> interrupted;
+  /// Wrap the assembled plant and controller before the run (empty: none): how tests inject faults — a
+  /// plant whose SUMO refuses a command, a controller whose solver fails — into a whole run.
+  std::function<std::unique_ptr<model::Plant>(std::unique_ptr<model::Plant>)> wrap_plant;
+  std::function<std::unique_ptr<model::Controller>(std::unique_ptr<model::Controller>)> wrap_controller;
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
 };

@@ -8,7 +8,7 @@ add_custom_target(bagflow_git_commit
   COMMENT "git commit of the build"
   VERBATIM)
 
-add_library(bagflow_core build_info.cc csv.cc error.cc log.cc process.cc sha256.cc steps.cc)
+add_library(bagflow_core build_info.cc csv.cc error.cc files.cc log.cc process.cc sha256.cc steps.cc)
 bagflow_target_defaults(bagflow_core)
 add_dependencies(bagflow_core bagflow_git_commit)
 target_include_directories(bagflow_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

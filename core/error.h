@@ -11,6 +11,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -31,6 +32,13 @@ class InputError : public std::runtime_error {
   std::string where_;
   std::string detail_;
 };
+
+/// Longest value a message quotes whole (characters).
+inline constexpr std::size_t kMaxQuotedChars = 80;
+
+/// `text` as a message quotes it: whole when at most kMaxQuotedChars long, else its first and last characters
+/// around "…" and the full length, so that a one-line message stays one line ("abcdef…xyz (100000 chars)").
+std::string Shortened(std::string_view text);
 
 /// A failure at run time that is not the input's fault.
 class RuntimeError : public std::runtime_error {

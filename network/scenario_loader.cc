@@ -12,10 +12,20 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/sha256.h"
+#include "network/scenario_bounds.h"
 
 namespace bagflow::network {
 namespace {
+
+// A value as messages quote it: in quotes, shortened when long.
+std::string Echo(const std::string& text) { return "'" + core::Shortened(text) + "'"; }
+
+// Integers are read as numbers and must fit an int.
+constexpr double kMaxIntegerValue = 2147483647.0;
+// Largest bag manifest read (tens of millions of bags).
+constexpr std::size_t kMaxManifestBytes = std::size_t{1} << 30;
 
 // A YAML map with the path that leads to it, for messages such as
 // "x.yaml: line 12: tracks[3] ('T3').length_m: 'abc' is not a number".
@@ -49,7 +59,7 @@ class Section {
         ok = ok || key == a;
         list += list.empty() ? a : std::string(", ") + a;
       }
-      if (!ok) Fail(Path(key), fmt::format("unknown key; expected one of: {}", list));
+      if (!ok) Fail(Path(core::Shortened(key)), fmt::format("unknown key; expected one of: {}", list));
     }
   }
 
@@ -66,6 +76,32 @@ class Section {
   std::optional<T> Optional(const std::string& key) const {
     if (!Has(key)) return std::nullopt;
     return Convert<T>(Lookup(key), key);
+  }
+
+  /// A map of names to values (`initial: {L1: 20}`), each value converted and checked as a single one.
+  template <typename T>
+  std::map<std::string, T> GetMap(const std::string& key) const {
+    std::map<std::string, T> result;
+    if (!Has(key)) return result;
+    const YAML::Node map = Lookup(key);
+    if (!map.IsMap()) Fail(Path(key), "must be a map of names to values");
+    for (const auto& kv : map) {
+      const std::string name = kv.first.Scalar();
+      result[name] = Child(key).template Convert<T>(kv.second, name);
+    }
+    return result;
+  }
+  /// A list of values (`window_s: [30, 45]`, `successors: [a, b]`), each converted as a single one.
+  template <typename T>
+  std::vector<T> GetList(const std::string& key) const {
+    std::vector<T> result;
+    if (!Has(key)) return result;
+    const YAML::Node list = Lookup(key);
+    if (!list.IsSequence()) Fail(Path(key), "must be a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      result.push_back(Convert<T>(list[i], fmt::format("{}[{}]", key, i)));
+    }
+    return result;
   }
 
   Section Child(const std::string& key) const { return Section(Raw(key), Path(key), file_); }
@@ -89,14 +125,34 @@ class Section {
   }
 
  private:
+  // Numbers are finite (YAML's .inf and .nan are refused here, with the line), and integers are read as
+  // numbers first, so that a value beyond the integer range is refused before any conversion.
   template <typename T>
   T Convert(const YAML::Node& value, const std::string& key) const {
-    try {
-      return value.as<T>();
-    } catch (const YAML::Exception&) {
-      const std::string text =
-          value.IsScalar() ? value.Scalar() : std::string("(a ") + (value.IsMap() ? "map" : "list") + ")";
-      Fail(Path(key), fmt::format("'{}' is not {}", text, TypeName<T>()));
+    if constexpr (std::is_same_v<T, int>) {
+      const double number = Convert<double>(value, key);
+      if (number != std::floor(number)) Fail(Path(key), fmt::format("{} is not an integer", Echo(value.Scalar())));
+      if (std::abs(number) > kMaxIntegerValue) {
+        Fail(Path(key), fmt::format("{} is outside the integer range [-2147483647, 2147483647]",
+                                    Echo(value.Scalar())));
+      }
+      return static_cast<int>(number);
+    } else {
+      T converted{};
+      try {
+        converted = value.as<T>();
+      } catch (const YAML::Exception&) {
+        const std::string text =
+            value.IsScalar() ? Echo(value.Scalar())
+                             : std::string("(a ") + (value.IsMap() ? "map" : value.IsSequence() ? "list" : "null") +
+                                   ")";
+        Fail(Path(key), fmt::format("{} is not {}", text, TypeName<T>()));
+      }
+      if constexpr (std::is_same_v<T, double>) {
+        if (!std::isfinite(converted))
+          Fail(Path(key), fmt::format("{} is not a finite number", Echo(value.Scalar())));
+      }
+      return converted;
     }
   }
   template <typename T>
@@ -138,7 +194,7 @@ View ParseView(const Section& root) {
   if (v == "node") return View::kNode;
   if (v == "vertical") return View::kVertical;
   if (v == "link") return View::kLink;
-  root.Fail("view", fmt::format("'{}' is not a view; expected node, vertical or link", v));
+  root.Fail("view", fmt::format("{} is not a view; expected node, vertical or link", Echo(v)));
 }
 
 void ParseLayout(const Section& root, Scenario* s) {
@@ -159,7 +215,7 @@ void ParseLayout(const Section& root, Scenario* s) {
       track.capacity_carts = t.Require<int>("capacity_carts");
       track.capacity_given = true;
     }
-    track.successors = t.Get<std::vector<std::string>>("successors", {});
+    track.successors = t.GetList<std::string>("successors");
     s->tracks.push_back(track);
   });
 }
@@ -171,7 +227,7 @@ StationKind ParseStationKind(const Section& st) {
   if (k == "storage") return StationKind::kStorage;
   if (k == "depot") return StationKind::kDepot;
   st.Fail(st.Path("kind"),
-          fmt::format("'{}' is not a station kind; expected loading, unloading, storage or depot", k));
+          fmt::format("{} is not a station kind; expected loading, unloading, storage or depot", Echo(k)));
 }
 
 void ParseStations(const Section& root, Scenario* s) {
@@ -199,7 +255,7 @@ void ParseStations(const Section& root, Scenario* s) {
     station.out_time_s = st.Get<double>(out_key, 0.0);
     station.servers = st.Get<int>("servers", 1);
     if (st.Has("window_s")) {
-      const auto w = st.Require<std::vector<double>>("window_s");
+      const auto w = st.GetList<double>("window_s");
       if (w.size() != 2) st.Fail(st.Path("window_s"), "must be [open, close] in seconds");
       station.window = TimeWindow{w[0], w[1]};
     }
@@ -213,7 +269,7 @@ void ParseCartsTimeSumo(const Section& root, Scenario* s) {
                "emergency_decel_mps2"});
   Carts& carts = s->carts;
   carts.fleet = c.Get<int>("fleet", 0);
-  carts.initial_by_station = c.Get<std::map<std::string, int>>("initial", {});
+  carts.initial_by_station = c.GetMap<int>("initial");
   carts.length_m = c.Get<double>("length_m", carts.length_m);
   carts.gap_m = c.Get<double>("gap_m", carts.gap_m);
   carts.max_speed_mps = c.Get<double>("max_speed_mps", carts.max_speed_mps);
@@ -253,7 +309,7 @@ void ParseDisturbance(const Section& d, DisturbanceSpec* dist) {
     dist->bound_bags_per_s[{b.Require<std::string>("from"), b.Require<std::string>("to")}] =
         b.EitherUnit("bags_per_s", "bags_per_min", kPerMinute, true);
   });
-  dist->normalised_demand = d.Get<std::map<std::string, double>>("normalised_demand", {});
+  dist->normalised_demand = d.GetMap<double>("normalised_demand");
   const Section p = d.Child("perturbation");
   p.AllowOnly({"energy", "first_step", "end_step", "seed"});
   dist->perturbation_energy = p.Optional<double>("energy");
@@ -291,9 +347,9 @@ void ParseDemand(const Section& root, Scenario* s) {
     s->demand.manifest_path = (manifest.is_absolute() ? manifest : base / manifest).string();
     if (!std::filesystem::is_regular_file(s->demand.manifest_path)) {
       throw core::InputError(
-          s->source_path, fmt::format("demand: manifest: '{}' is not a readable file (resolved against the "
-                                      "scenario's folder: '{}')",
-                                      manifest.string(), s->demand.manifest_path));
+          s->source_path, fmt::format("demand: manifest: {} is not a readable file (resolved against the "
+                                      "scenario's folder: {})",
+                                      Echo(manifest.string()), Echo(s->demand.manifest_path)));
     }
     s->demand.manifest = LoadManifest(s->demand.manifest_path);
     s->source_files.push_back({s->demand.manifest_path, core::Sha256OfFile(s->demand.manifest_path)});
@@ -307,7 +363,12 @@ void ParseController(const Section& root, Scenario* s) {
                "control_every_steps", "mpc_every_steps", "u_max_carts_per_s", "u_max_carts_per_min",
                "weights"});
   ControllerSpec& spec = s->controller;
-  spec.name = c.Get<std::string>("name", spec.name);
+  // The default is the view's own MPC (the node view's ILP-MPC is the default of docs/design.md), so that a
+  // scenario that names no controller runs in every view.
+  const std::string view_default = s->view == View::kLink       ? "mpc"
+                                   : s->view == View::kVertical ? "vlp"
+                                                                : spec.name;
+  spec.name = c.Get<std::string>("name", view_default);
   spec.horizon_steps = c.Get<int>("horizon_steps", spec.horizon_steps);
   spec.ilp_iterations = c.Get<int>("ilp_iterations", spec.ilp_iterations);
   spec.time_limit_s = c.Get<double>("time_limit_s", spec.time_limit_s);
@@ -340,21 +401,93 @@ FaultKind ParseFaultKind(const Section& f) {
                          FaultKind::kDemandSurge, FaultKind::kControllerBudget}) {
     if (k == ToString(kind)) return kind;
   }
-  f.Fail(f.Path("kind"), fmt::format("'{}' is not a fault kind; expected track_closure, capacity_drop, "
+  f.Fail(f.Path("kind"), fmt::format("{} is not a fault kind; expected track_closure, capacity_drop, "
                                      "station_outage, demand_surge or controller_budget",
-                                     k));
+                                     Echo(k)));
 }
 
 void ParsePlantAndFaults(const Section& root, Scenario* s) {
   const Section p = root.Child("plant");
   p.AllowOnly({"kind", "gridlock_s"});
-  s->plant.kind = p.Get<std::string>("kind", s->plant.kind);
+  // The vertical view has no track layout for SUMO: its plant is the flow model unless the file says more.
+  s->plant.kind = p.Get<std::string>("kind", s->view == View::kVertical ? "flow" : s->plant.kind);
   s->plant.gridlock_s = p.Get<double>("gridlock_s", s->plant.gridlock_s);
   ForEachItem(root, "faults", [&](const Section& f) {
     f.AllowOnly({"kind", "target", "start_s", "end_s", "factor"});
     s->faults.push_back({ParseFaultKind(f), f.Get<std::string>("target", ""), f.Require<double>("start_s"),
                          f.Require<double>("end_s"), f.Get<double>("factor", 1.0)});
   });
+}
+
+// The file as one YAML document: a second document ('---') is refused, not ignored.
+YAML::Node LoadSingleDocument(const std::string& yaml_text, const std::string& source) {
+  if (yaml_text.size() > kMaxScenarioBytes) {
+    throw core::InputError(source, fmt::format("the scenario holds {} bytes, more than the {} bagflow reads",
+                                               yaml_text.size(), kMaxScenarioBytes));
+  }
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw core::InputError(source,
+                           fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, core::Shortened(e.msg)));
+  }
+  if (docs.size() > 1) {
+    const int line = docs[1].Mark().line;
+    throw core::InputError(source, fmt::format("{}a second YAML document (after '---'): a scenario file holds "
+                                               "exactly one",
+                                               line >= 0 ? fmt::format("line {}: ", line + 1) : ""));
+  }
+  return docs.empty() ? YAML::Node() : docs.front();
+}
+
+// What no entry may hold, checked over the whole document before it is read: keys that are not plain names,
+// a key given twice in one map (yaml-cpp would keep the first silently), text longer than kMaxTextChars.
+// Aliases are followed; the walk stops after kMaxYamlNodes nodes, so a document of nested aliases cannot
+// make it run long.
+void CheckDocument(const YAML::Node& doc, const std::string& source) {
+  struct Item {
+    YAML::Node node;
+    std::string path;
+  };
+  std::vector<Item> stack = {{doc, ""}};
+  std::size_t visited = 0;
+  auto fail = [&](const YAML::Node& at, const std::string& path, const std::string& rule) {
+    const int line = at.Mark().line;
+    throw core::InputError(source, fmt::format("{}{}{}", line >= 0 ? fmt::format("line {}: ", line + 1) : "",
+                                               path.empty() ? "" : path + ": ", rule));
+  };
+  while (!stack.empty()) {
+    const Item item = std::move(stack.back());
+    stack.pop_back();
+    if (++visited > kMaxYamlNodes) {
+      fail(item.node, item.path,
+           fmt::format("the document has more than {} YAML nodes (aliases counted at each use)", kMaxYamlNodes));
+    }
+    if (item.node.IsScalar() && item.node.Scalar().size() > kMaxTextChars) {
+      fail(item.node, item.path,
+           fmt::format("{} is {} characters long; a value holds at most {}", Echo(item.node.Scalar()),
+                       item.node.Scalar().size(), kMaxTextChars));
+    }
+    if (item.node.IsSequence()) {
+      for (std::size_t i = 0; i < item.node.size(); ++i)
+        stack.push_back({item.node[i], fmt::format("{}[{}]", item.path, i)});
+    }
+    if (!item.node.IsMap()) continue;
+    std::map<std::string, int> first_line;
+    for (const auto& kv : item.node) {
+      if (!kv.first.IsScalar()) fail(kv.first, item.path, "a key must be a plain name, not a list or a map");
+      const std::string& key = kv.first.Scalar();
+      const std::string path = item.path.empty() ? key : item.path + "." + key;
+      if (key.size() > kMaxTextChars) fail(kv.first, item.path, fmt::format("key {} is too long", Echo(key)));
+      const auto [seen, inserted] = first_line.emplace(key, kv.first.Mark().line + 1);
+      if (!inserted) {
+        fail(kv.first, path,
+             fmt::format("the key is given twice in one map (first on line {}); give it once", seen->second));
+      }
+      stack.push_back({kv.second, path});
+    }
+  }
 }
 
 Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
@@ -364,7 +497,8 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
                   "demand", "controller", "plant", "faults"});
   Scenario s;
   s.source_path = source;
-  s.name = root.Get<std::string>("name", std::filesystem::path(source).stem().string());
+  const std::string stem = std::filesystem::path(source).stem().string();
+  s.name = root.Get<std::string>("name", stem.empty() ? "scenario" : stem);
   s.description = root.Get<std::string>("description", "");
   s.view = ParseView(root);
   ParseLayout(root, &s);
@@ -374,8 +508,10 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   ParseController(root, &s);
   ParsePlantAndFaults(root, &s);
   // Default capacity: the carts a track holds queued, ⌊length / (cart length + gap)⌋ (snapped like steps).
+  // Only where the ratio fits an int: validation refuses the lengths that do not (docs/scenario-format.md,
+  // "Bounds"), with the entry's own message.
   for (Track& t : s.tracks) {
-    if (!t.capacity_given && s.carts.SpaceM() > 0.0) {
+    if (!t.capacity_given && s.carts.SpaceM() > 0.0 && t.length_m / s.carts.SpaceM() < kMaxIntegerValue) {
       const double exact = t.length_m / s.carts.SpaceM();
       const double nearest = std::round(exact);
       t.capacity_carts = static_cast<int>(
@@ -388,12 +524,8 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
 }  // namespace
 
 Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(source_name, fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, e.msg));
-  }
+  const YAML::Node doc = LoadSingleDocument(yaml_text, source_name);
+  CheckDocument(doc, source_name);
   Scenario scenario = ParseScenario(doc, source_name);
   scenario.source_files.insert(scenario.source_files.begin(), {source_name, core::Sha256Hex(yaml_text)});
   ValidateScenario(scenario);
@@ -401,16 +533,11 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, "cannot open the scenario file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadScenarioFromString(text.str(), path);
+  return LoadScenarioFromString(core::ReadRegularFile(path, "scenario file", kMaxScenarioBytes), path);
 }
 
 std::vector<ManifestBag> LoadManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, "cannot open the bag manifest");
+  std::istringstream in(core::ReadRegularFile(path, "bag manifest", kMaxManifestBytes));
   std::vector<ManifestBag> bags;
   std::string line;
   int line_no = 0;
@@ -436,10 +563,17 @@ std::vector<ManifestBag> LoadManifest(const std::string& path) {
       if (used != fields[1].size()) throw std::invalid_argument("trailing");
     } catch (const std::exception&) {
       throw core::InputError(path,
-                             fmt::format("line {}: arrival_s '{}' is not a number", line_no, fields[1]));
+                             fmt::format("line {}: arrival_s {} is not a number", line_no, Echo(fields[1])));
     }
-    if (bag.arrival_s < 0) {
-      throw core::InputError(path, fmt::format("line {}: arrival_s {} must be >= 0", line_no, fields[1]));
+    const Bound& time = BoundOf("demand.time_s");
+    if (const std::string rule = CheckBound(bag.arrival_s, time); !rule.empty()) {
+      throw core::InputError(path, fmt::format("line {}: arrival_s {} {}", line_no, Echo(fields[1]), rule));
+    }
+    for (const std::string* text : {&bag.id, &bag.origin, &bag.destination}) {
+      if (text->size() > kMaxIdChars) {
+        throw core::InputError(path, fmt::format("line {}: {} is {} characters long; an id holds at most {}",
+                                                 line_no, Echo(*text), text->size(), kMaxIdChars));
+      }
     }
     if (!ids.insert(bag.id).second) {
       throw core::InputError(path, fmt::format("line {}: bag id '{}' appears twice", line_no, bag.id));

@@ -10,9 +10,16 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace bagflow::positive {
 namespace {
+
+// Entries and sizes the analyses take: products of a few entries stay far from overflow, and the dense
+// analyses (eigenvalues, SDPs, LPs over the Krylov sequence) stay tractable.
+constexpr double kMaxEntry = 1e12;
+constexpr int kMaxRowsOrCols = 1000;
+constexpr std::size_t kMaxCsvBytes = 64u << 20;
 
 std::string_view Trim(std::string_view text) {
   const auto first = text.find_first_not_of(" \t\r");
@@ -32,11 +39,16 @@ double ParseEntry(std::string_view field, std::string_view source, int row, int 
   const double value = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size()) {
     throw core::InputError(std::string(source),
-                           fmt::format("row {}, column {}: '{}' is not a number", row, col, text));
+                           fmt::format("row {}, column {}: '{}' is not a number", row, col, core::Shortened(text)));
   }
   if (!std::isfinite(value) || errno == ERANGE) {
+    throw core::InputError(std::string(source), fmt::format("row {}, column {}: '{}' is not a finite number",
+                                                            row, col, core::Shortened(text)));
+  }
+  if (std::abs(value) > kMaxEntry) {
     throw core::InputError(std::string(source),
-                           fmt::format("row {}, column {}: '{}' is not a finite number", row, col, text));
+                           fmt::format("row {}, column {}: {} must be in [-1e12, 1e12]", row, col,
+                                       core::Shortened(text)));
   }
   return value;
 }
@@ -84,7 +96,14 @@ Eigen::MatrixXd ParseMatrixCsv(std::string_view text, std::string_view source) {
     if (!trimmed.empty() && trimmed.front() != '#') {
       // Errors name the matrix row (data lines counted), which is what a reader of the file looks for.
       const int row = static_cast<int>(rows.size()) + 1;
+      if (row > kMaxRowsOrCols) {
+        throw core::InputError(std::string(source), fmt::format("more than {} rows", kMaxRowsOrCols));
+      }
       rows.push_back(ParseLine(trimmed, source, row));
+      if (static_cast<int>(rows.back().size()) > kMaxRowsOrCols) {
+        throw core::InputError(std::string(source), fmt::format("row {} has {} entries, more than {}", row,
+                                                                rows.back().size(), kMaxRowsOrCols));
+      }
       if (rows.back().size() != rows.front().size()) {
         throw core::InputError(
             std::string(source),
@@ -105,11 +124,7 @@ Eigen::MatrixXd ParseMatrixCsv(std::string_view text, std::string_view source) {
 }
 
 Eigen::MatrixXd ReadMatrixCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, "cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseMatrixCsv(text.str(), path);
+  return ParseMatrixCsv(core::ReadRegularFile(path, "matrix CSV", kMaxCsvBytes), path);
 }
 
 void CheckSystemMatrix(const Eigen::MatrixXd& a, std::string_view source) {

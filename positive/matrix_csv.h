@@ -13,12 +13,12 @@ namespace bagflow::positive {
 
 /// Parses CSV text into a dense matrix: one matrix row per line, entries separated by commas (spaces around
 /// them are ignored); blank lines and lines starting with '#' are skipped. `source` names the text in errors
-/// (usually the file path). Throws core::InputError on a non-numeric or non-finite entry, on rows of unequal
-/// length, and on empty input.
+/// (usually the file path). Throws core::InputError on a non-numeric or non-finite entry, an entry beyond
+/// ±1e12, more than 1000 rows or columns, rows of unequal length, and on empty input.
 Eigen::MatrixXd ParseMatrixCsv(std::string_view text, std::string_view source);
 
 /// Reads and parses the CSV file at `path` (see ParseMatrixCsv). Throws core::InputError when the file cannot
-/// be read.
+/// be read or is not a regular file (a directory, say).
 Eigen::MatrixXd ReadMatrixCsv(const std::string& path);
 
 /// Checks that `a` is a square matrix with entries ≥ 0 (A ∈ R₊^{n×n}). Throws core::InputError naming

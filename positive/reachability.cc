@@ -36,7 +36,9 @@ int KrylovRank(const KrylovSequence& krylov, int n, double rank_tol, Eigen::Matr
 std::vector<Complex> AnnihilatorRoots(const Eigen::MatrixXd& a, const Eigen::MatrixXd& basis) {
   const Eigen::MatrixXd restricted = basis.transpose() * a * basis;
   Eigen::EigenSolver<Eigen::MatrixXd> solver(restricted, /*computeEigenvectors=*/false);
-  BAGFLOW_ASSERT(solver.info() == Eigen::Success, "EigenSolver failed on the Krylov restriction");
+  if (solver.info() != Eigen::Success) {  // a numerical outcome, not a bug
+    throw core::RuntimeError("the eigenvalue iteration did not converge on A restricted to the Krylov space");
+  }
   std::vector<Complex> roots(solver.eigenvalues().data(), solver.eigenvalues().data() + restricted.rows());
   return roots;
 }

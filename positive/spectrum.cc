@@ -186,7 +186,10 @@ SpectralPartition PartitionSpectrum(const Eigen::MatrixXd& a, const CyclicStruct
                                     const SpectralOptions& options) {
   SpectralPartition part;
   Eigen::EigenSolver<Eigen::MatrixXd> solver(a, /*computeEigenvectors=*/false);
-  BAGFLOW_ASSERT(solver.info() == Eigen::Success, "EigenSolver failed on a {}x{} matrix", a.rows(), a.cols());
+  if (solver.info() != Eigen::Success) {  // a numerical outcome, not a bug
+    throw core::RuntimeError(
+        fmt::format("the eigenvalue iteration did not converge on the {}x{} matrix A", a.rows(), a.cols()));
+  }
   for (int i = 0; i < a.rows(); ++i) part.spectrum.push_back(solver.eigenvalues()[i]);
   SortSpectrum(part.spectrum);
   part.spectral_radius = part.spectrum.empty() ? 0.0 : std::abs(part.spectrum.front());
@@ -215,7 +218,9 @@ FrobeniusData ComputeFrobeniusData(const Eigen::MatrixXd& a, const CyclicStructu
   BAGFLOW_ASSERT(cyclic.irreducible, "Frobenius data need an irreducible matrix");
   const auto perron_vector = [](const Eigen::MatrixXd& m, double& rho) {
     Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/true);
-    BAGFLOW_ASSERT(solver.info() == Eigen::Success, "EigenSolver failed");
+    if (solver.info() != Eigen::Success) {  // a numerical outcome, not a bug
+      throw core::RuntimeError("the eigenvalue iteration did not converge on a block of A");
+    }
     Eigen::Index best = 0;
     solver.eigenvalues().real().maxCoeff(&best);  // ρ has the largest real part of all eigenvalues
     rho = solver.eigenvalues()[best].real();

@@ -29,6 +29,9 @@
 ///  - For a maximisation Clp reports duals and reduced costs in the maximisation's own sense; they are
 ///  negated to
 ///    give the minimisation convention that LpBackend promises.
+///  - Clp asserts (and so aborts the process) on a cost of 1e25 or a finite bound of 1e100 in
+///    ClpSimplex::createRim and ClpNonLinearCost; Solve checks every number against kMaxLpMagnitude first
+///    and reports a backend error instead of running Clp.
 ///  - Clp's setters CoinAssert lower ≤ upper, and a column with upper bound −inf crashes its dual simplex;
 ///  both
 ///    are rejected by validation before they reach Clp.
@@ -297,6 +300,7 @@ class ClpLpBackend final : public LpBackend {
   SolveResult SolveWithClp(const LpSolveOptions& options, Clock::time_point start);
   void PrepareSolve(const LpSolveOptions& options, bool warm);
   std::string FindInfeasibleEmptyRow(double tolerance) const;
+  std::string FindOutOfRange() const;
   ClpRun Run(LpAlgorithm algorithm, bool warm, int iteration_limit);
   void FillPoint(SolveResult& result) const;
 
@@ -484,6 +488,36 @@ std::string ClpLpBackend::FindInfeasibleEmptyRow(double tolerance) const {
   return {};
 }
 
+// The first number Clp must not see (kMaxLpMagnitude), or "" when there is none.
+std::string ClpLpBackend::FindOutOfRange() const {
+  auto too_large = [](double value) { return std::isfinite(value) && std::abs(value) >= kMaxLpMagnitude; };
+  auto describe = [](std::string_view what, int index, std::string_view part, double value) {
+    return fmt::format("LP {} {}: {} {} is beyond the solver's range (|value| < {}); Clp was not run", what,
+                       index, part, value, kMaxLpMagnitude);
+  };
+  for (int col = 0; col < num_cols(); ++col) {
+    if (too_large(cost_[col])) return describe("column", col, "cost", cost_[col]);
+    const double lower = FromClp(model_.getColLower()[col]), upper = FromClp(model_.getColUpper()[col]);
+    if (too_large(lower)) return describe("column", col, "lower bound", lower);
+    if (too_large(upper)) return describe("column", col, "upper bound", upper);
+  }
+  for (int row = 0; row < num_rows(); ++row) {
+    const double lower = FromClp(model_.getRowLower()[row]), upper = FromClp(model_.getRowUpper()[row]);
+    if (too_large(lower)) return describe("row", row, "lower bound", lower);
+    if (too_large(upper)) return describe("row", row, "upper bound", upper);
+  }
+  for (int col = 0; col < matrix_.outerSize(); ++col) {
+    for (SparseMatrix::InnerIterator it(matrix_, col); it; ++it) {
+      if (too_large(it.value())) {
+        return fmt::format("LP entry (row {}, column {}): coefficient {} is beyond the solver's range (|value| "
+                           "< {}); Clp was not run",
+                           it.row(), col, it.value(), kMaxLpMagnitude);
+      }
+    }
+  }
+  return {};
+}
+
 ClpRun ClpLpBackend::Run(LpAlgorithm algorithm, bool warm, int iteration_limit) {
   model_.setMaximumIterations(iteration_limit);
   model_.setNumberIterations(0);
@@ -513,6 +547,13 @@ SolveResult ClpLpBackend::SolveWithClp(const LpSolveOptions& options, Clock::tim
   SolveResult result;
   result.warm_started = options.warm_start && has_basis_;
   PrepareSolve(options, result.warm_started);
+  if (std::string reason = FindOutOfRange(); !reason.empty()) {
+    result.call_status = CallStatus::kBackendError;
+    result.warm_started = false;
+    result.raw_status = -1;  // Clp's "unknown": it did not run
+    result.raw_message = reason;
+    return result;
+  }
   if (std::string reason = FindInfeasibleEmptyRow(options.primal_tolerance); !reason.empty()) {
     result.model_status = ModelStatus::kInfeasible;
     result.warm_started = false;

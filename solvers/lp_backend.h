@@ -21,6 +21,11 @@ namespace bagflow::solvers {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+/// The largest magnitude of a finite bound, cost or coefficient a backend is given: Clp aborts the process
+/// on a cost of 1e25 or a bound of 1e100 (its own assertions), and its tolerances mean nothing far below
+/// that. Solve reports an LP holding a larger number as CallStatus::kBackendError without running Clp.
+inline constexpr double kMaxLpMagnitude = 1e15;
+
 /// Did the call itself work? (Kept apart from what the answer is, as HiGHS does.)
 enum class CallStatus {
   kOk,           ///< the backend ran; see ModelStatus for the answer
@@ -135,8 +140,8 @@ class LpBackend {
   virtual void SetCoefficient(int row, int col, double value) = 0;
 
   /// Solves from the previous basis when `options.warm_start` and one exists, else from scratch. Throws
-  /// core::InputError when `options.Validate()` fails; a failure inside the backend is reported as
-  /// CallStatus::kBackendError, never thrown.
+  /// core::InputError when `options.Validate()` fails; a failure inside the backend, or a number beyond
+  /// kMaxLpMagnitude, is reported as CallStatus::kBackendError, never thrown.
   virtual SolveResult Solve(const LpSolveOptions& options = {}) = 0;
   /// Forgets the basis: the next solve is cold.
   virtual void ResetBasis() = 0;

@@ -11,10 +11,12 @@
 #include "co_sim/outputs.h"
 #include "co_sim/plots.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/log.h"
 #include "core/steps.h"
 #include "model/demand.h"
 #include "network/network_graph.h"
+#include "network/scenario_bounds.h"
 
 namespace bagflow::studies {
 
@@ -209,13 +211,25 @@ std::string RobustnessTable(const std::vector<CompareRow>& rows) {
 std::string CompareRequest::Validate() const {
   if (plant != "flow" && plant != "sumo") return fmt::format("--plant '{}' must be flow or sumo", plant);
   if (controllers.empty()) return "--controllers must name at least one controller";
+  for (const std::string& c : controllers) {
+    if (c.empty()) return "--controllers: a controller's name is empty";
+  }
+  const network::Bound& horizon = network::BoundOf("controller.horizon_steps");
   for (int h : horizons) {
-    if (h < 1) return fmt::format("--horizons: {} must be >= 1", h);
+    if (h < horizon.min || h > horizon.max)
+      return fmt::format("--horizons: {} must be in [{}, {}]", h, int(horizon.min), int(horizon.max));
   }
+  const network::Bound& iterations = network::BoundOf("controller.ilp_iterations");
   for (int i : ilp_iterations) {
-    if (i < 1) return fmt::format("--ilp-iterations: {} must be >= 1", i);
+    if (i < iterations.min || i > iterations.max)
+      return fmt::format("--ilp-iterations: {} must be in [{}, {}]", i, int(iterations.min),
+                         int(iterations.max));
   }
+  if (seed < 0) return fmt::format("--seed {} must be >= 0", seed);
   if (disturbances.empty()) return "--disturbance must name at least one disturbance";
+  for (const std::string& d : disturbances) {
+    if (d.empty()) return "--disturbance: a disturbance's name is empty";
+  }
   if (out_dir.empty()) return "--out DIR is required";
   return "";
 }
@@ -255,8 +269,23 @@ std::vector<CompareRow> CompareRows(const network::Scenario& scenario, const Com
 std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const CompareRequest& request) {
   if (const std::string error = request.Validate(); !error.empty())
     throw core::InputError("bagflow compare", error);
+  const std::vector<std::string> available = co_sim::ControllersForView(scenario.view);
+  for (const std::string& c : request.controllers) {
+    if (std::find(available.begin(), available.end(), c) == available.end()) {
+      throw core::InputError("bagflow compare",
+                             fmt::format("--controllers: '{}' is not a controller of the {} view of scenario "
+                                         "'{}' (it has: {})",
+                                         core::Shortened(c), network::ToString(scenario.view), scenario.name,
+                                         fmt::join(available, ", ")));
+    }
+  }
   std::vector<CompareRow> rows = CompareRows(scenario, request);
-  for (CompareRow& row : rows) {
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    CompareRow& row = rows[r];
+    if (request.interrupted && request.interrupted()) {  // between runs: the rest is not run
+      rows.resize(r);
+      break;
+    }
     co_sim::RunRequest run;
     run.plant = request.plant;
     run.controller = row.controller;
@@ -266,16 +295,23 @@ std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const Comp
     run.horizon_steps = row.horizon;
     run.ilp_iterations = row.iterations;
     run.plots = request.plots;
+    run.interrupted = request.interrupted;
     row.result = co_sim::RunScenario(scenario, run, nullptr);
+    if (row.result.status == co_sim::RunStatus::kInterrupted) {
+      rows.resize(r + 1);
+      break;
+    }
   }
   FillNormalisedColumns(scenario, &rows);
-  if (scenario.view == network::View::kLink) DrawUnloadingFlows(rows, request.out_dir);
+  if (scenario.view == network::View::kLink && !Interrupted(rows)) DrawUnloadingFlows(rows, request.out_dir);
   const std::string path = (std::filesystem::path(request.out_dir) / "compare.csv").string();
   std::filesystem::create_directories(request.out_dir);
-  std::ofstream out(path, std::ios::binary);
-  out << CompareCsv(rows);
-  if (!out) throw core::RuntimeError(fmt::format("{}: cannot write compare.csv", path));
+  core::WriteFileAtomically(path, CompareCsv(rows));
   return rows;
+}
+
+bool Interrupted(const std::vector<CompareRow>& rows) {
+  return rows.empty() || rows.back().result.status == co_sim::RunStatus::kInterrupted;
 }
 
 std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destinations) {

@@ -5,6 +5,7 @@
 /// RunScenario, and tabulates them as the thesis' Table 2.2 (or, for the link view with several
 /// disturbances, Table 4.61) and as compare.csv; for the link view it draws Fig. 4.65's unloading flows.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ struct CompareRequest {
   int seed = 1;
   std::string out_dir;  ///< DIR: compare.csv and one run directory per row
   bool plots = false;   ///< draw each run's plots
+  /// Asked after every step of every run and between runs; true ends the comparison there: the run in
+  /// progress is written with status interrupted, the rows not run are left out of compare.csv.
+  std::function<bool()> interrupted;
   /// "" when valid, else the first rule broken, with the value.
   std::string Validate() const;
 };
@@ -47,9 +51,13 @@ struct CompareRow {
 /// running them. `lp` is one LP solve per step; a controller without a horizon gives one row.
 std::vector<CompareRow> CompareRows(const network::Scenario& scenario, const CompareRequest& request);
 
-/// Runs every row (throws as RunScenario does; core::InputError when the request is invalid) and writes
-/// DIR/compare.csv.
+/// Runs every row (throws as RunScenario does; core::InputError when the request is invalid or names a
+/// controller the scenario's view does not have, before any row runs) and writes DIR/compare.csv. When
+/// `request.interrupted` answers true, returns the rows run so far (the last one interrupted).
 std::vector<CompareRow> RunCompare(const network::Scenario& scenario, const CompareRequest& request);
+
+/// Whether RunCompare stopped on request.interrupted.
+bool Interrupted(const std::vector<CompareRow>& rows);
 
 /// The controller the costs are normalised by: `mpc` when it is among the rows, else the first row's.
 std::string ReferenceController(const std::vector<CompareRow>& rows);

@@ -12,6 +12,7 @@
 #include "co_sim/outputs.h"
 #include "co_sim/run.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/process.h"
 #include "core/steps.h"
 
@@ -220,11 +221,7 @@ std::vector<std::string> DrawPlots(const TravelTimeAnalysis& a, const std::strin
                                    const std::string& dir, const std::string& gnuplot) {
   if (a.points.empty()) return {};
   const std::filesystem::path d(dir);
-  {
-    std::ofstream script(d / kScriptFile, std::ios::binary | std::ios::trunc);
-    script << PlotScript(a, title);
-    if (!script) throw core::RuntimeError(fmt::format("cannot write '{}'", (d / kScriptFile).string()));
-  }
+  core::WriteFileAtomically((d / kScriptFile).string(), PlotScript(a, title));
   core::ProcessOptions process;
   process.argv = {gnuplot, "-e", "cd " + GpString(d.string()), (d / kScriptFile).string()};
   process.output_path = (d / kPlotLogFile).string();
@@ -244,12 +241,7 @@ std::vector<std::string> DrawPlots(const TravelTimeAnalysis& a, const std::strin
   return pngs;
 }
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw core::RuntimeError(fmt::format("{}: cannot be written", path));
-}
+void WriteText(const std::string& path, const std::string& text) { core::WriteFileAtomically(path, text); }
 
 }  // namespace
 

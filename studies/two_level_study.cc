@@ -8,12 +8,15 @@
 #include <string>
 #include <vector>
 
+#include <sstream>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/process.h"
 #include "model/demand.h"
 #include "model/disturbance.h"
@@ -95,19 +98,19 @@ void PlotOrigin(const TwoLevelStudyRequest& args, const Deviation& nominal, cons
   const std::filesystem::path dir(args.out_dir);
   auto at = [](const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : NAN; };
   {
-    std::ofstream d(dir / "origin_queue.dat");
-    d << "# step nominal vlp two-level [nominal_m vlp_m two-level_m]\n";
+    std::string d = "# step nominal vlp two-level [nominal_m vlp_m two-level_m]\n";
     for (std::size_t k = 0; k < nominal.origin.size(); ++k) {
-      d << fmt::format("{} {} {} {}", k, nominal.origin[k], at(vlp.origin, k), at(two.origin, k));
+      d += fmt::format("{} {} {} {}", k, nominal.origin[k], at(vlp.origin, k), at(two.origin, k));
       if (slow) {
-        d << fmt::format(" {} {} {}", at(slow->nominal_origin, k), at(slow->rows[0].origin, k),
+        d += fmt::format(" {} {} {}", at(slow->nominal_origin, k), at(slow->rows[0].origin, k),
                          at(slow->rows[1].origin, k));
       }
-      d << "\n";
+      d += "\n";
     }
+    core::WriteFileAtomically((dir / "origin_queue.dat").string(), d);
   }
   {
-    std::ofstream g(dir / "origin_queue.gp");
+    std::ostringstream g;
     g << fmt::format("set terminal pngcairo size 900,{} noenhanced\nset output 'origin_queue.png'\n",
                      slow ? 900 : 500)
       << (slow ? "set multiplot layout 2,1\n" : "") << "set xlabel 'step k'\nset ylabel 'carts'\nset grid\n"
@@ -121,6 +124,7 @@ void PlotOrigin(const TwoLevelStudyRequest& args, const Deviation& nominal, cons
         << "'' u 1:6 w l t 'vlp, perturbed', '' u 1:7 w l dt 2 lw 2 t 'two-level, perturbed'\n"
         << "unset multiplot\n";
     }
+    core::WriteFileAtomically((dir / "origin_queue.gp").string(), g.str());
   }
   core::ProcessOptions p;
   p.argv = {"gnuplot", "-e", "cd '" + dir.string() + "'", (dir / "origin_queue.gp").string()};
@@ -337,7 +341,7 @@ TwoLevelStudyResult RunTwoLevelStudy(const network::Scenario& s, const TwoLevelS
   result.out_dir = args.out_dir;
   result.json = j.dump(2);
   result.table = StudyTable(j, args);
-  std::ofstream(std::filesystem::path(args.out_dir) / "study.json") << result.json << "\n";
+  core::WriteFileAtomically((std::filesystem::path(args.out_dir) / "study.json").string(), result.json + "\n");
   if (args.plots) PlotOrigin(args, dn, dv, dt, slow ? &*slow : nullptr);
   return result;
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/process.h"
 #include "core/steps.h"
 #include "sumo_bridge/sumo_files.h"
@@ -147,18 +149,28 @@ NodeXy StationNode(const Scenario& scenario, const NodeXy& junction, const std::
     if (std::hypot(tx, ty) > 1e-6) dx = ty, dy = -tx;  // right of the through direction
   }
   const double base = std::hypot(dx, dy) < kSamePositionM ? -std::numbers::pi / 2 : std::atan2(dy, dx);
-  for (int turn = 0; turn < 8; ++turn) {
-    const double angle = base + turn * std::numbers::pi / 4;
-    const NodeXy candidate{id, junction.x_m + options.spur_length_m * std::cos(angle),
-                           junction.y_m + options.spur_length_m * std::sin(angle)};
-    const bool clash = std::any_of(taken.begin(), taken.end(), [&](const NodeXy& other) {
-      return std::hypot(other.x_m - candidate.x_m, other.y_m - candidate.y_m) < options.spur_length_m / 4;
-    });
-    if (!clash) return candidate;
+  auto nearest_m = [&](const NodeXy& candidate) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const NodeXy& other : taken)
+      nearest = std::min(nearest, std::hypot(other.x_m - candidate.x_m, other.y_m - candidate.y_m));
+    return nearest;
+  };
+  // Every direction clashes (many stations at one junction, or nodes close by): the candidate farthest from
+  // the others, on a wider circle each round until it is at least kSamePositionM clear, so that the export
+  // never refuses a layout validation accepted.
+  NodeXy best{id, 0.0, 0.0};
+  double best_clear_m = -1.0;
+  for (double radius_m = options.spur_length_m; best_clear_m < kSamePositionM; radius_m *= 2.0) {
+    for (int turn = 0; turn < 8; ++turn) {
+      const double angle = base + turn * std::numbers::pi / 4;
+      const NodeXy candidate{id, junction.x_m + radius_m * std::cos(angle),
+                             junction.y_m + radius_m * std::sin(angle)};
+      const double clear_m = nearest_m(candidate);
+      if (radius_m == options.spur_length_m && clear_m >= options.spur_length_m / 4) return candidate;
+      if (clear_m > best_clear_m) best = candidate, best_clear_m = clear_m;
+    }
   }
-  throw core::InputError(Where(scenario), fmt::format("station '{}': no free position for its node around "
-                                                      "junction '{}'",
-                                                      id, junction.id));
+  return best;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -386,10 +398,7 @@ Plan MakePlan(const Scenario& scenario, const network::NetworkGraph& graph, cons
 // Files
 
 void WriteFile(const std::string& path, const std::string& content, ExportResult& result) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << content;
-  out.close();
-  if (!out) throw core::RuntimeError(fmt::format("cannot write '{}'", path));
+  core::WriteFileAtomically(path, content);
   result.files_written.push_back(path);
 }
 
@@ -570,6 +579,26 @@ NetFileSummary ReadNetFile(const std::string& net_path) {
   }
   summary.connections.assign(connections.begin(), connections.end());
   return summary;
+}
+
+ExportResult PlanSumoExport(const Scenario& scenario, const network::NetworkGraph& graph,
+                            const ExportOptions& options) {
+  ExportOptions checked = options;
+  if (checked.output_dir.empty()) checked.output_dir = ".";  // nothing is written
+  if (const std::string problem = checked.Validate(); !problem.empty()) {
+    throw core::InputError("export options", problem);
+  }
+  if (scenario.view == View::kVertical) {
+    throw core::InputError(Where(scenario), "the SUMO export needs the node or link view");
+  }
+  const Plan plan = MakePlan(scenario, graph, checked);
+  ExportResult result;
+  result.vtype_id = kVTypeId;
+  result.edges = plan.edges;
+  result.connections = plan.connections;
+  result.parking_areas = plan.parking_areas;
+  result.capacities = plan.capacities;
+  return result;
 }
 
 ExportResult ExportSumo(const Scenario& scenario, const network::NetworkGraph& graph,

@@ -120,11 +120,17 @@ struct ExportResult {
 
 /// Exports `scenario` (node or link view) with its derived `graph` and builds the SUMO network. Throws
 /// core::InputError for invalid options, the vertical view, or a layout SUMO cannot represent (e.g. two
-/// junctions at one position, a transition between tracks that do not meet), and core::RuntimeError when a
-/// file cannot be written, netconvert fails (with the tail of its output) or its network differs from the
-/// export.
+/// junctions at one position, a transition between tracks that do not meet; scenario validation refuses
+/// these first), and core::RuntimeError when a file cannot be written, netconvert fails (with the tail of
+/// its output) or its network differs from the export.
 ExportResult ExportSumo(const network::Scenario& scenario, const network::NetworkGraph& graph,
                         const ExportOptions& options);
+
+/// What ExportSumo would build — edges, connections, parking areas and capacities, in `ExportResult` — without
+/// writing a file or running netconvert (`options.output_dir` may be empty). Throws as ExportSumo does for
+/// the scenario; a validated scenario is never refused (tests/fuzz check it).
+ExportResult PlanSumoExport(const network::Scenario& scenario, const network::NetworkGraph& graph,
+                            const ExportOptions& options = {});
 
 /// Carts standing on a lane of `length_m`: ⌊length / (cart length + min gap)⌋ (a quotient within 1e-6 of an
 /// integer counts as that integer).

@@ -12,6 +12,7 @@
 #include <libsumo/libsumo.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/process.h"
 #include "sumo_bridge/libsumo_call.h"
 #include "sumo_bridge/sumo_files.h"
@@ -84,12 +85,7 @@ Experiment Plan(const network::Scenario& s, const PhysicsOptions& o) {
   return e;
 }
 
-void Write(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw core::RuntimeError(fmt::format("physics: cannot write '{}'", path));
-}
+void Write(const std::string& path, const std::string& text) { core::WriteFileAtomically(path, text); }
 
 std::string NodesXml(const Experiment& e) {
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<nodes>\n";

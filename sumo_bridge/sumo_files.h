@@ -16,8 +16,14 @@ struct NetconvertJob {
 };
 
 /// Runs netconvert as a child process (an argument vector, no shell) with small junctions and the
-/// scenario's coordinates kept. Throws core::RuntimeError naming `what`, the exit code and the log's tail.
+/// scenario's coordinates kept, then makes the network relocatable (WriteNetRelocatable). Throws
+/// core::RuntimeError naming `what`, the exit code and the log's tail.
 void RunNetconvert(const NetconvertJob& job, const std::string& what);
+
+/// Rewrites netconvert's header comment of `net_path` so that the file is the same wherever and whenever it
+/// was made: the date of "generated on …" goes, and the folder of its inputs (the network's own folder) is
+/// cut from their paths. Only the comment changes: SUMO reads the same network.
+void WriteNetRelocatable(const std::string& net_path);
 
 /// A .sumocfg: <name>.net.xml, `route_files` (comma-separated), <name>.add.xml, the step length, no
 /// teleports, collisions only warned.

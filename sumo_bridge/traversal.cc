@@ -7,6 +7,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/files.h"
 
 namespace bagflow::sumo_bridge {
 namespace {
@@ -92,11 +93,7 @@ std::string TraversalsCsv(const std::vector<Traversal>& traversals) {
 }
 
 void WriteTraversalsCsv(const std::vector<Traversal>& traversals, const std::string& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw core::RuntimeError(fmt::format("{}: cannot open for writing", path));
-  out << TraversalsCsv(traversals);
-  out.close();
-  if (!out) throw core::RuntimeError(fmt::format("{}: write failed", path));
+  core::WriteFileAtomically(path, TraversalsCsv(traversals));
 }
 
 }  // namespace bagflow::sumo_bridge

@@ -7,6 +7,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/files.h"
 
 namespace bagflow::sumo_plant {
 
@@ -82,9 +83,7 @@ std::string BagsCsv(const std::vector<BagRecord>& bags, const network::Scenario&
 
 void WriteBagsCsv(const std::vector<BagRecord>& bags, const network::Scenario& scenario,
                   const model::DemandIndex& demand, const std::string& path) {
-  std::ofstream file(path, std::ios::binary);
-  file << BagsCsv(bags, scenario, demand);
-  if (!file) throw core::RuntimeError(fmt::format("cannot write '{}'", path));
+  core::WriteFileAtomically(path, BagsCsv(bags, scenario, demand));
 }
 
 }  // namespace bagflow::sumo_plant

@@ -16,7 +16,7 @@ function(bagflow_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir core network solvers model positive sumo_bridge sumo_plant mpc co_sim studies apps layering)
+foreach(dir core network solvers model positive sumo_bridge sumo_plant mpc co_sim studies apps fuzz layering)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -60,7 +60,7 @@ TEST(Cli, ValidateRejectsABadScenarioWithExitCode2) {
   const std::string path = WriteFile("bad.yaml", "view: node\ntime: {dt_s: -1, duration_s: 1}\n");
   const CliRun r = Cli({"validate", path});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("bad.yaml: time: dt_s -1 s must be > 0"));
+  EXPECT_THAT(r.output, HasSubstr("bad.yaml: time: dt_s -1 s must be in [0.001, 3600] s"));
 }
 
 TEST(Cli, MissingScenarioIsBadInput) {
@@ -126,6 +126,62 @@ TEST(Cli, ReportNeedsARunDirectory) {
   const CliRun r = Cli({"report", TestDir()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("summary.json"));
+}
+
+// Bad command-line numbers and names: exit 2 and a message naming the command, the option, the value and
+// the rule.
+struct BadArgs {
+  std::vector<std::string> args;
+  std::string message;
+};
+
+TEST(Cli, BadNumbersAndNamesAreRefusedWithTheirRule) {
+  const std::string ch2 = test::ScenarioPath("ch2-integrated");
+  const std::vector<BadArgs> cases = {
+      {{"run", ch2, "--plant", "flow", "--seed", "-1"},
+       "bagflow run: --seed '-1' must be in [0, 2147483647]"},
+      {{"run", ch2, "--plant", "flow", "--seed", "abc"}, "bagflow run: --seed 'abc' is not an integer"},
+      {{"run", ch2, "--plant", "flow", "--horizon", "0"}, "bagflow run: --horizon '0' must be in [1, 1000]"},
+      {{"run", ch2, "--plant", "flow", "--horizon", "100000"},
+       "bagflow run: --horizon '100000' must be in [1, 1000]"},
+      {{"run", ch2, "--plant", "flow", "--ilp-iterations", "0"},
+       "bagflow run: --ilp-iterations '0' must be in [1, 100]"},
+      {{"run", ch2, "--plant", "flow", "--out", ""}, "bagflow run: --out '' is empty"},
+      {{"compare", ch2, "--controllers", "", "--out", TestDir() + "/c"},
+       "bagflow compare: --controllers: an empty name in the list"},
+      {{"compare", ch2, "--controllers", "soa,,lp", "--out", TestDir() + "/c"},
+       "bagflow compare: --controllers: an empty name in the list"},
+      {{"compare", ch2, "--controllers", "soa", "--horizons", "0", "--out", TestDir() + "/c"},
+       "bagflow compare: --horizons '0' must be in [1, 1000]"},
+  };
+  for (const BadArgs& c : cases) {
+    const CliRun r = Cli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.message << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message));
+    EXPECT_LT(r.output.size(), 600u) << r.output;
+  }
+}
+
+TEST(Cli, SynthL2RefusesAnEntryBeyondItsRange) {
+  const std::string data = std::string(BAGFLOW_SOURCE_DIR) + "/tests/data/l2-4x4/";
+  const std::string a = WriteFile("A.csv", "1e308,0.4,0.7,0.2\n0.4,0.4,0.7,0.9\n0.9,0.7,0.8,0.6\n0.7,0.8,0.4,0.6\n");
+  const CliRun r = Cli({"synth-l2", "--A", a, "--B1", data + "B1.csv", "--B2", data + "B2.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("A.csv: row 1, column 1: 1e308 must be in [-1e12, 1e12]"));
+}
+
+TEST(Cli, ADirectoryIsNotACsv) {
+  const std::string data = std::string(BAGFLOW_SOURCE_DIR) + "/tests/data/l2-4x4/";
+  const CliRun r = Cli({"reach", "--A", TestDir(), "--b", data + "B2.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(TestDir() + ": is a directory, not a matrix CSV"));
+}
+
+TEST(Cli, ValidateRefusesADuplicateKeyWithExitCode2) {
+  const std::string path = WriteFile("twice.yaml", "view: node\ntime: {dt_s: 0.5, dt_s: -1, duration_s: 1}\n");
+  const CliRun r = Cli({"validate", path});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("twice.yaml: line 2: time.dt_s: the key is given twice in one map"));
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ std::vector<fs::path> ProjectSources() {
   std::vector<fs::path> files;
   const fs::path root(BAGFLOW_SOURCE_DIR);
   for (const char* dir : {"core", "network", "solvers", "model", "positive", "sumo_bridge", "sumo_plant",
-                          "mpc", "co_sim", "studies", "apps", "bench", "tests"}) {
+                          "mpc", "co_sim", "studies", "apps", "fuzz", "bench", "tests"}) {
     if (!fs::exists(root / dir)) continue;
     for (const auto& entry : fs::recursive_directory_iterator(root / dir)) {
       const std::string ext = entry.path().extension().string();

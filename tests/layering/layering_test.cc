@@ -83,7 +83,7 @@ TEST(Layering, VendorHeadersStopAtTheirLayersSourceFiles) {
                                    {std::regex("^(coin/|Clp|Ipopt|Ip[A-Z]|sdpa|dsdp)"), "solvers"},
                                    {std::regex("^boost/graph"), "network"},
                                    {std::regex("^yaml-cpp/"), "network"}};
-  std::vector<std::string> layers = {"apps", "bench", "tests"};
+  std::vector<std::string> layers = {"apps", "fuzz", "bench", "tests"};
   for (const auto& [layer, allowed] : kAllowed) layers.push_back(layer);
   for (const std::string& layer : layers) {
     for (const fs::path& file : SourcesOf(layer)) {

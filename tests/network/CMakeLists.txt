@@ -1,2 +1,2 @@
-bagflow_add_test(network_test SOURCES scenario_loader_test.cc network_graph_test.cc validation_test.cc
+bagflow_add_test(network_test SOURCES scenario_loader_test.cc network_graph_test.cc validation_test.cc reliability_test.cc
                  LIBS bagflow_network)

@@ -1,0 +1,1 @@
+bagflow_add_test(fuzz_corpus_test SOURCES corpus_test.cc LIBS bagflow_fuzz_check bagflow_co_sim bagflow_network)
