@@ -33,6 +33,22 @@ bool ParseWhole(std::string_view text, double* value) {
 
 std::string Quoted(std::string_view text) { return "'" + core::Shortened(text) + "'"; }
 
+// The comma-separated items of every value given, empty ones kept: CLI11's own delimiter drops them, and
+// "a,,b" or "" names an empty item the user should hear about.
+std::vector<std::string> SplitItems(const std::vector<std::string>& values) {
+  std::vector<std::string> items;
+  for (const std::string& value : values) {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = value.find(',', start);
+      items.push_back(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  return items;
+}
+
 }  // namespace
 
 IntRange IntRangeOf(std::string_view scenario_entry) {
@@ -108,10 +124,11 @@ CLI::Option* AddIntListOption(CLI::App* cmd, const std::string& name, std::vecto
           name,
           [=](const std::vector<std::string>& items) {
             values->clear();
-            for (const std::string& item : items) values->push_back(ParseIntOption(item, command, name, range));
+            for (const std::string& item : SplitItems(items)) {
+              values->push_back(ParseIntOption(item, command, name, range));
+            }
           },
           fmt::format("{} (integers in [{}, {}])", help, Limit(range.min), Limit(range.max)))
-      ->delimiter(',')
       ->type_name("INT,…");
 }
 
@@ -121,7 +138,8 @@ CLI::Option* AddNameListOption(CLI::App* cmd, const std::string& name, std::vect
   return cmd
       ->add_option_function<std::vector<std::string>>(
           name,
-          [=](const std::vector<std::string>& items) {
+          [=](const std::vector<std::string>& given) {
+            const std::vector<std::string> items = SplitItems(given);
             for (const std::string& item : items) {
               if (item.empty()) {
                 throw core::InputError(Where(command),
@@ -133,7 +151,6 @@ CLI::Option* AddNameListOption(CLI::App* cmd, const std::string& name, std::vect
             *values = items;
           },
           help)
-      ->delimiter(',')
       ->type_name("NAME,…");
 }
 

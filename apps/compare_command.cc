@@ -33,7 +33,8 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
       ->required();
   AddIntListOption(cmd, "--horizons", &args->request.horizons, IntRangeOf("controller.horizon_steps"),
                    "comma-separated N_p of the MPCs (default: scenario's)");
-  AddIntListOption(cmd, "--ilp-iterations", &args->request.ilp_iterations, IntRangeOf("controller.ilp_iterations"),
+  AddIntListOption(cmd, "--ilp-iterations", &args->request.ilp_iterations,
+                   IntRangeOf("controller.ilp_iterations"),
                    "comma-separated LP solves per step of ILP-MPC (default: scenario's)");
   AddNameListOption(cmd, "--disturbance", &args->request.disturbances,
                     "comma-separated disturbances (default: nominal)");

@@ -34,7 +34,8 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
                   "nominal, I … VII, perturbed (as the scenario has)");
   AddIntOption(cmd, "--horizon", &args->request.horizon_steps, IntRangeOf("controller.horizon_steps"),
                "prediction horizon N_p in steps (MPCs; default: the scenario's)");
-  AddIntOption(cmd, "--ilp-iterations", &args->request.ilp_iterations, IntRangeOf("controller.ilp_iterations"),
+  AddIntOption(cmd, "--ilp-iterations", &args->request.ilp_iterations,
+               IntRangeOf("controller.ilp_iterations"),
                "LP solves per step (ILP-MPC; default: the scenario's)");
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {

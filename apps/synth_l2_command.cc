@@ -84,8 +84,8 @@ std::pair<double, double> ParseRange(const std::string& text) {
   const auto colon = text.find(':');
   double lo = NAN, hi = NAN;
   if (colon == std::string::npos) {
-    throw core::InputError("bagflow synth-l2",
-                           fmt::format("--sweep-c-gamma '{}' must be LO:HI, two numbers", core::Shortened(text)));
+    throw core::InputError("bagflow synth-l2", fmt::format("--sweep-c-gamma '{}' must be LO:HI, two numbers",
+                                                           core::Shortened(text)));
   }
   lo = ParseNumberOption(text.substr(0, colon), "synth-l2", "--sweep-c-gamma LO", {1e-6, 1e6});
   hi = ParseNumberOption(text.substr(colon + 1), "synth-l2", "--sweep-c-gamma HI", {1e-6, 1e6});
@@ -279,7 +279,8 @@ void RegisterSynthL2Command(CLI::App& app, CommandResult& result) {
   cmd->add_option("--constraints", args->constraints, "rows a_i of (3.23), r x n CSV (for --form hard)");
   cmd->add_flag("--diagonal", args->diagonal, "Q and Y diagonal (decentralised K; needs m = n)");
   cmd->add_option("--sweep-c-gamma", args->sweep, "LO:HI: the trade-off table of Fig. 3.3 over c_gamma");
-  AddIntOption(cmd, "--sweep-points", &args->sweep_points, {2, 1000}, "c_gamma values in the sweep (log-spaced)");
+  AddIntOption(cmd, "--sweep-points", &args->sweep_points, {2, 1000},
+               "c_gamma values in the sweep (log-spaced)");
   cmd->add_option("--plot", args->plot, "with --sweep-c-gamma: draw gamma vs semi-major axis to this PNG");
   cmd->add_flag("--json", args->json, "print the result as JSON");
   cmd->callback([args, &result] { result.exit_code = RunSynthL2(*args); });

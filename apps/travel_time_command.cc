@@ -34,14 +34,14 @@ void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
                   "output directory: travel_time.csv, plots, and the SUMO run in DIR/run "
                   "(default: runs/<scenario>-travel-time)");
   AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of the SUMO run");
-  AddIntOption(cmd, "--bins", &args->request.bins, {1, 1000}, "occupancy bins on [0, 1]");
+  AddIntOption(cmd, "--bins", &args->request.bins, {1, 100}, "occupancy bins on [0, 1]");
   cmd->add_option("--controller", args->request.controller, "controller on the SUMO plant")
       ->capture_default_str();
   AddNumberOption(cmd, "--ramp-s", &args->request.ramp.ramp_s, {0, 1e6},
                   "length of the demand ramp in s (0: the scenario's duration)");
   AddNumberOption(cmd, "--hold-s", &args->request.ramp.hold_s, {0, 1e6},
                   "time at the peak demand after the ramp, in s");
-  AddNumberOption(cmd, "--peak-factor", &args->request.ramp.peak_factor, {0, 1000},
+  AddNumberOption(cmd, "--peak-factor", &args->request.ramp.peak_factor, {1e-6, 1000},
                   "peak demand per pair as a multiple of its highest rate in the scenario");
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {

@@ -318,17 +318,19 @@ class Engine {
     idle_steps_ = still && idle ? idle_steps_ + 1 : 0;
     if (idle_steps_ * dt_ >= p_.scenario->plant.gridlock_s && !idle_said_) {
       idle_said_ = true;
-      core::Log(core::LogLevel::kWarning,
-                "idle, not gridlock, at t = {} s: every bag is delivered; {} carts stand (most on track '{}')",
-                core::FormatNumber((k + 1) * dt_), core::FormatNumber(after.carts_to_move), after.max_track);
+      core::Log(
+          core::LogLevel::kWarning,
+          "idle, not gridlock, at t = {} s: every bag is delivered; {} carts stand (most on track '{}')",
+          core::FormatNumber((k + 1) * dt_), core::FormatNumber(after.carts_to_move), after.max_track);
     }
     if (still_steps_ * dt_ < p_.scenario->plant.gridlock_s) return;
     Kpi& kpi = kpis_.kpi;
     kpi.gridlock = true;
     kpi.gridlock_t_s = (k + 1) * dt_;
-    kpi.gridlock_where = fmt::format("track '{}' ({} carts), nothing moved for {} s; blocked: {} bags wait",
-                                     after.max_track, core::FormatNumber(after.max_track_carts),
-                                     core::FormatNumber(still_steps_ * dt_), core::FormatNumber(waiting_bags));
+    kpi.gridlock_where =
+        fmt::format("track '{}' ({} carts), nothing moved for {} s; blocked: {} bags wait", after.max_track,
+                    core::FormatNumber(after.max_track_carts), core::FormatNumber(still_steps_ * dt_),
+                    core::FormatNumber(waiting_bags));
     core::Log(core::LogLevel::kWarning, "gridlock at t = {} s: {}", *kpi.gridlock_t_s, *kpi.gridlock_where);
     Stop(k, RunStatus::kGridlock);
     Record(k);

@@ -132,7 +132,8 @@ std::string RunRequest::Validate() const {
   }
   const network::Bound& horizon = network::BoundOf("controller.horizon_steps");
   if (horizon_steps && (*horizon_steps < horizon.min || *horizon_steps > horizon.max)) {
-    return fmt::format("--horizon {} must be in [{}, {}]", *horizon_steps, int(horizon.min), int(horizon.max));
+    return fmt::format("--horizon {} must be in [{}, {}]", *horizon_steps, int(horizon.min),
+                       int(horizon.max));
   }
   const network::Bound& iterations = network::BoundOf("controller.ilp_iterations");
   if (ilp_iterations && (*ilp_iterations < iterations.min || *ilp_iterations > iterations.max)) {
@@ -210,7 +211,8 @@ RunResult RunScenario(const network::Scenario& scenario, const RunRequest& reque
   if (scenario.view == View::kVertical) AssembleVertical(scenario, graph, controller, request, &a);
   BAGFLOW_ASSERT(a.plant && a.control.controller, "controller '{}' was listed but not assembled", controller);
   if (request.wrap_plant) a.plant = request.wrap_plant(std::move(a.plant));
-  if (request.wrap_controller) a.control.controller = request.wrap_controller(std::move(a.control.controller));
+  if (request.wrap_controller)
+    a.control.controller = request.wrap_controller(std::move(a.control.controller));
 
   EngineOptions options;
   options.seed = request.seed;

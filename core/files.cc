@@ -31,7 +31,8 @@ void WriteFileAtomically(const std::string& path, std::string_view content) {
     const std::string reason = std::strerror(errno);
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw RuntimeError(fmt::format("cannot write '{}': renaming its temporary file failed: {}", path, reason));
+    throw RuntimeError(
+        fmt::format("cannot write '{}': renaming its temporary file failed: {}", path, reason));
   }
 }
 

@@ -131,10 +131,11 @@ class Section {
   T Convert(const YAML::Node& value, const std::string& key) const {
     if constexpr (std::is_same_v<T, int>) {
       const double number = Convert<double>(value, key);
-      if (number != std::floor(number)) Fail(Path(key), fmt::format("{} is not an integer", Echo(value.Scalar())));
+      if (number != std::floor(number))
+        Fail(Path(key), fmt::format("{} is not an integer", Echo(value.Scalar())));
       if (std::abs(number) > kMaxIntegerValue) {
-        Fail(Path(key), fmt::format("{} is outside the integer range [-2147483647, 2147483647]",
-                                    Echo(value.Scalar())));
+        Fail(Path(key),
+             fmt::format("{} is outside the integer range [-2147483647, 2147483647]", Echo(value.Scalar())));
       }
       return static_cast<int>(number);
     } else {
@@ -142,10 +143,12 @@ class Section {
       try {
         converted = value.as<T>();
       } catch (const YAML::Exception&) {
-        const std::string text =
-            value.IsScalar() ? Echo(value.Scalar())
-                             : std::string("(a ") + (value.IsMap() ? "map" : value.IsSequence() ? "list" : "null") +
-                                   ")";
+        const std::string text = value.IsScalar() ? Echo(value.Scalar())
+                                                  : std::string("(a ") +
+                                                        (value.IsMap()        ? "map"
+                                                         : value.IsSequence() ? "list"
+                                                                              : "null") +
+                                                        ")";
         Fail(Path(key), fmt::format("{} is not {}", text, TypeName<T>()));
       }
       if constexpr (std::is_same_v<T, double>) {
@@ -346,10 +349,10 @@ void ParseDemand(const Section& root, Scenario* s) {
     const std::filesystem::path base = std::filesystem::path(s->source_path).parent_path();
     s->demand.manifest_path = (manifest.is_absolute() ? manifest : base / manifest).string();
     if (!std::filesystem::is_regular_file(s->demand.manifest_path)) {
-      throw core::InputError(
-          s->source_path, fmt::format("demand: manifest: {} is not a readable file (resolved against the "
-                                      "scenario's folder: {})",
-                                      Echo(manifest.string()), Echo(s->demand.manifest_path)));
+      throw core::InputError(s->source_path,
+                             fmt::format("demand: manifest: {} is not a readable file (resolved against the "
+                                         "scenario's folder: {})",
+                                         Echo(manifest.string()), Echo(s->demand.manifest_path)));
     }
     s->demand.manifest = LoadManifest(s->demand.manifest_path);
     s->source_files.push_back({s->demand.manifest_path, core::Sha256OfFile(s->demand.manifest_path)});
@@ -429,14 +432,15 @@ YAML::Node LoadSingleDocument(const std::string& yaml_text, const std::string& s
   try {
     docs = YAML::LoadAll(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw core::InputError(source,
-                           fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, core::Shortened(e.msg)));
+    throw core::InputError(
+        source, fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, core::Shortened(e.msg)));
   }
   if (docs.size() > 1) {
     const int line = docs[1].Mark().line;
-    throw core::InputError(source, fmt::format("{}a second YAML document (after '---'): a scenario file holds "
-                                               "exactly one",
-                                               line >= 0 ? fmt::format("line {}: ", line + 1) : ""));
+    throw core::InputError(source,
+                           fmt::format("{}a second YAML document (after '---'): a scenario file holds "
+                                       "exactly one",
+                                       line >= 0 ? fmt::format("line {}: ", line + 1) : ""));
   }
   return docs.empty() ? YAML::Node() : docs.front();
 }
@@ -462,7 +466,8 @@ void CheckDocument(const YAML::Node& doc, const std::string& source) {
     stack.pop_back();
     if (++visited > kMaxYamlNodes) {
       fail(item.node, item.path,
-           fmt::format("the document has more than {} YAML nodes (aliases counted at each use)", kMaxYamlNodes));
+           fmt::format("the document has more than {} YAML nodes (aliases counted at each use)",
+                       kMaxYamlNodes));
     }
     if (item.node.IsScalar() && item.node.Scalar().size() > kMaxTextChars) {
       fail(item.node, item.path,

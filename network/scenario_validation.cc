@@ -28,8 +28,8 @@ using core::FormatNumber;
 constexpr std::string_view kSumoForbiddenChars = " \t\n\r|\\'\";,<>&";
 // The car-following models SUMO 1.15 loads from a vType's attributes alone (CC needs more attributes).
 const std::set<std::string> kCarFollowingModels = {
-    "Krauss", "KraussOrig1", "KraussPS", "KraussX",   "PWagner2009", "BKerner", "IDM",     "IDMM",
-    "EIDM",   "Wiedemann",   "W99",      "ACC",       "CACC",        "Rail",    "SmartSK", "Daniel1"};
+    "Krauss", "KraussOrig1", "KraussPS", "KraussX", "PWagner2009", "BKerner", "IDM",     "IDMM",
+    "EIDM",   "Wiedemann",   "W99",      "ACC",     "CACC",        "Rail",    "SmartSK", "Daniel1"};
 // netconvert merges nodes closer than this (sumo_bridge/export.cc keeps the same distance).
 constexpr double kSamePositionM = 1e-3;
 
@@ -54,6 +54,7 @@ class Checker {
   void Run() {
     Basics();
     Ids();
+    CartPhysics();  // before the layout: a track's default capacity divides by the cart's length + gap
     Layout();
     Stations();
     Carts();
@@ -92,9 +93,10 @@ class Checker {
     const std::string& name = s_.name;
     if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
         HasControlChar(name) || name.size() > kMaxIdChars) {
-      Fail(fmt::format("name '{}': a scenario's name must be 1 to {} characters without '/' or control "
-                       "characters, and not '.' or '..' (it names files and directories)",
-                       core::Shortened(name), kMaxIdChars));
+      Fail(
+          fmt::format("name '{}': a scenario's name must be 1 to {} characters without '/' or control "
+                      "characters, and not '.' or '..' (it names files and directories)",
+                      core::Shortened(name), kMaxIdChars));
     }
     Unique(s_.junctions, "junction");
     Unique(s_.tracks, "track");
@@ -112,9 +114,10 @@ class Checker {
       }
       if (item.id.find_first_of(kSumoForbiddenChars) != std::string::npos || HasControlChar(item.id) ||
           item.id.front() == ':') {
-        Fail(fmt::format("{} id '{}' is not a valid SUMO id: no blanks, control characters or any of "
-                         "|\\'\";,<>&, and no leading ':'",
-                         what, item.id));
+        Fail(
+            fmt::format("{} id '{}' is not a valid SUMO id: no blanks, control characters or any of "
+                        "|\\'\";,<>&, and no leading ':'",
+                        what, item.id));
       }
       if (!seen.insert(item.id).second) Fail(fmt::format("{} id '{}' is defined twice", what, item.id));
     }
@@ -136,7 +139,8 @@ class Checker {
       if (t.from == t.to)
         Fail(fmt::format("{}: from and to are both '{}'; a track joins two junctions", entry, t.to));
       Bounded(t.length_m, "tracks.length_m", entry + ": length_m");
-      if (t.speed_limit_mps) Bounded(*t.speed_limit_mps, "tracks.speed_limit_mps", entry + ": speed_limit_mps");
+      if (t.speed_limit_mps)
+        Bounded(*t.speed_limit_mps, "tracks.speed_limit_mps", entry + ": speed_limit_mps");
       if (t.capacity_given) {
         Bounded(t.capacity_carts, "tracks.capacity_carts", entry + ": capacity_carts");
       } else {
@@ -152,9 +156,10 @@ class Checker {
         // SUMO connects edges only where they meet, and the flow plant must run what SUMO runs.
         const Track& next = s_.tracks[s_.TrackIndex(p)];
         if (next.from != t.to) {
-          Fail(fmt::format("{}: ends at junction '{}' but its successor '{}' starts at '{}'; a successor "
-                           "starts where its track ends",
-                           entry, t.to, p, next.from));
+          Fail(
+              fmt::format("{}: ends at junction '{}' but its successor '{}' starts at '{}'; a successor "
+                          "starts where its track ends",
+                          entry, t.to, p, next.from));
         }
       }
     }
@@ -171,10 +176,11 @@ class Checker {
                        FormatNumber(t.length_m), FormatNumber(space)));
     }
     if (exact > b.max + 1) {
-      Fail(fmt::format("{}: length {} m holds {} carts of {} m (length + gap); give capacity_carts (at most "
-                       "{})",
-                       entry, FormatNumber(t.length_m), FormatNumber(std::floor(exact)), FormatNumber(space),
-                       FormatNumber(b.max)));
+      Fail(
+          fmt::format("{}: length {} m holds {} carts of {} m (length + gap); give capacity_carts (at most "
+                      "{})",
+                      entry, FormatNumber(t.length_m), FormatNumber(std::floor(exact)), FormatNumber(space),
+                      FormatNumber(b.max)));
     }
   }
 
@@ -184,14 +190,17 @@ class Checker {
     for (const Junction& j : s_.junctions) {
       if (j.x_m && j.y_m) placed.push_back(&j);
     }
-    std::sort(placed.begin(), placed.end(), [](const Junction* a, const Junction* b) { return *a->x_m < *b->x_m; });
+    std::sort(placed.begin(), placed.end(),
+              [](const Junction* a, const Junction* b) { return *a->x_m < *b->x_m; });
     for (std::size_t a = 0; a < placed.size(); ++a) {
-      for (std::size_t b = a + 1; b < placed.size() && *placed[b]->x_m - *placed[a]->x_m < kSamePositionM; ++b) {
-        if (std::hypot(*placed[a]->x_m - *placed[b]->x_m, *placed[a]->y_m - *placed[b]->y_m) < kSamePositionM) {
-          Fail(fmt::format("junctions '{}' and '{}' are both at ({}, {}): SUMO needs distinct node positions, "
-                           "at least 1 mm apart (netconvert would merge them)",
-                           placed[a]->id, placed[b]->id, FormatNumber(*placed[a]->x_m),
-                           FormatNumber(*placed[a]->y_m)));
+      for (std::size_t b = a + 1; b < placed.size() && *placed[b]->x_m - *placed[a]->x_m < kSamePositionM;
+           ++b) {
+        if (std::hypot(*placed[a]->x_m - *placed[b]->x_m, *placed[a]->y_m - *placed[b]->y_m) <
+            kSamePositionM) {
+          Fail(fmt::format(
+              "junctions '{}' and '{}' are both at ({}, {}): SUMO needs distinct node positions, "
+              "at least 1 mm apart (netconvert would merge them)",
+              placed[a]->id, placed[b]->id, FormatNumber(*placed[a]->x_m), FormatNumber(*placed[a]->y_m)));
         }
       }
     }
@@ -213,8 +222,9 @@ class Checker {
           const std::string what = fmt::format("{} of station '{}'", key, st.id);
           const auto [it, inserted] = role_of_track.emplace(id, what);
           if (!inserted) {
-            Fail(fmt::format("{}: track '{}' is both the {} and the {}; every station link is a link of its own",
-                             entry, id, it->second, what));
+            Fail(fmt::format(
+                "{}: track '{}' is both the {} and the {}; every station link is a link of its own", entry,
+                id, it->second, what));
           }
         };
         if (st.kind == StationKind::kLoading) {
@@ -265,7 +275,7 @@ class Checker {
       Fail("stations: at least one unloading station is required");
   }
 
-  void Carts() const {
+  void CartPhysics() const {
     const network::Carts& c = s_.carts;
     Bounded(c.length_m, "carts.length_m", "carts: length_m");
     Bounded(c.gap_m, "carts.gap_m", "carts: gap_m");
@@ -277,6 +287,10 @@ class Checker {
       Fail(fmt::format("carts: emergency_decel_mps2 {} must be >= decel_mps2 {}",
                        FormatNumber(c.emergency_decel_mps2), FormatNumber(c.decel_mps2)));
     }
+  }
+
+  void Carts() const {
+    const network::Carts& c = s_.carts;
     Bounded(c.fleet, "carts.fleet", "carts: fleet");
     double total = 0;
     for (const auto& [id, n] : c.initial_by_station) {
@@ -326,8 +340,8 @@ class Checker {
              bag.origin, bag.destination);
     }
     for (const InitialBags& b : s_.demand.initial_bags) {
-      const std::string entry =
-          fmt::format("demand: initial_bags {}→{}", core::Shortened(b.origin), core::Shortened(b.destination));
+      const std::string entry = fmt::format("demand: initial_bags {}→{}", core::Shortened(b.origin),
+                                            core::Shortened(b.destination));
       OdPair(entry, b.origin, b.destination);
       Bounded(b.bags, "demand.initial_bags", entry + ": bags");
     }
@@ -375,8 +389,9 @@ class Checker {
       Fail(fmt::format("plant: kind '{}' must be sumo or flow", core::Shortened(s_.plant.kind)));
     }
     if (s_.plant.kind == "sumo" && s_.view == View::kVertical) {
-      Fail("plant: kind 'sumo' needs the node or link view (the vertical view is a model of queues without "
-           "a track layout); use kind: flow");
+      Fail(
+          "plant: kind 'sumo' needs the node or link view (the vertical view is a model of queues without "
+          "a track layout); use kind: flow");
     }
     if (c.name == "sumo-reroute" && s_.plant.kind != "sumo") {
       Fail("controller: name 'sumo-reroute' is SUMO's own rerouting and needs plant: kind: sumo");
@@ -388,9 +403,12 @@ class Checker {
   // The scenario's own controller must exist in its view, as a run without --controller uses it.
   void ControllerForView(const std::string& name) const {
     static const std::set<std::string> kNode = {"soa", "static", "lp", "ilp", "nlp", "sumo-reroute"};
-    static const std::set<std::string> kLink = {"soa", "static", "mpc", "tb-mpc", "tb-mpc-opt", "sumo-reroute"};
+    static const std::set<std::string> kLink = {"soa",    "static",     "mpc",
+                                                "tb-mpc", "tb-mpc-opt", "sumo-reroute"};
     static const std::set<std::string> kVertical = {"vlp", "two-level"};
-    const std::set<std::string>& names = s_.view == View::kNode ? kNode : s_.view == View::kLink ? kLink : kVertical;
+    const std::set<std::string>& names = s_.view == View::kNode   ? kNode
+                                         : s_.view == View::kLink ? kLink
+                                                                  : kVertical;
     if (!names.count(name)) {
       Fail(fmt::format("controller: name '{}' is not a controller of the {} view (it has: {})", name,
                        ToString(s_.view), fmt::join(names, ", ")));
@@ -408,11 +426,24 @@ class Checker {
     const NodeCostWeights& n = s_.controller.node;
     const VerticalCostWeights& v = s_.controller.vertical;
     if (s_.view == View::kVertical) {
-      check({{"alpha1", v.alpha1}, {"alpha2", v.alpha2}, {"alpha3", v.alpha3}, {"c1_flow", v.c1_flow},
-             {"c2_flow", v.c2_flow}, {"c_tw", v.c_tw}, {"c_gamma", v.c_gamma}});
+      check({{"alpha1", v.alpha1},
+             {"alpha2", v.alpha2},
+             {"alpha3", v.alpha3},
+             {"c1_flow", v.c1_flow},
+             {"c2_flow", v.c2_flow},
+             {"c_tw", v.c_tw},
+             {"c_gamma", v.c_gamma}});
     } else {
-      check({{"alpha1", n.alpha1}, {"alpha2", n.alpha2}, {"s0", n.s0}, {"s1", n.s1}, {"n1", n.n1},
-             {"n2", n.n2}, {"r0", n.r0}, {"m1", n.m1}, {"m2", n.m2}, {"t1", n.t1}});
+      check({{"alpha1", n.alpha1},
+             {"alpha2", n.alpha2},
+             {"s0", n.s0},
+             {"s1", n.s1},
+             {"n1", n.n1},
+             {"n2", n.n2},
+             {"r0", n.r0},
+             {"m1", n.m1},
+             {"m2", n.m2},
+             {"t1", n.t1}});
     }
   }
 
@@ -420,16 +451,18 @@ class Checker {
     const std::string entry = fmt::format("faults: {} on '{}'", ToString(f.kind), core::Shortened(f.target));
     const bool on_track = f.kind == FaultKind::kTrackClosure || f.kind == FaultKind::kCapacityDrop;
     if (s_.view == View::kVertical && (on_track || f.kind == FaultKind::kStationOutage)) {
-      Fail(fmt::format("{}: the vertical view has no tracks or stations to fault (only demand_surge and "
-                       "controller_budget apply)",
-                       entry));
+      Fail(
+          fmt::format("{}: the vertical view has no tracks or stations to fault (only demand_surge and "
+                      "controller_budget apply)",
+                      entry));
     }
     if (on_track && s_.TrackIndex(f.target) < 0) Fail(fmt::format("{}: target is not a track", entry));
     if (f.kind == FaultKind::kStationOutage && s_.StationIndex(f.target) < 0) {
       Fail(fmt::format("{}: target is not a station", entry));
     }
     if (f.kind == FaultKind::kDemandSurge && !f.target.empty() &&
-        (s_.StationIndex(f.target) < 0 || s_.stations[s_.StationIndex(f.target)].kind != StationKind::kLoading)) {
+        (s_.StationIndex(f.target) < 0 ||
+         s_.stations[s_.StationIndex(f.target)].kind != StationKind::kLoading)) {
       Fail(fmt::format("{}: target must be a loading station, or empty for all demand", entry));
     }
     Bounded(f.start_s, "faults.time_s", entry + ": start_s");
@@ -518,10 +551,11 @@ class Checker {
     }
     const double slots = (longest + 1.0) * std::max(pairs, double(num_links));
     if (slots > kMaxDelaySlots) {
-      Fail(fmt::format("the flow model would hold {} delay slots (longest delay {} steps, on '{}', + 1) × {} "
-                       "(link, destination) pairs; at most {}: a longer dt_s or shorter tracks hold fewer",
-                       FormatNumber(slots), longest, longest_link, FormatNumber(std::max(pairs, double(num_links))),
-                       FormatNumber(kMaxDelaySlots)));
+      Fail(
+          fmt::format("the flow model would hold {} delay slots (longest delay {} steps, on '{}', + 1) × {} "
+                      "(link, destination) pairs; at most {}: a longer dt_s or shorter tracks hold fewer",
+                      FormatNumber(slots), longest, longest_link,
+                      FormatNumber(std::max(pairs, double(num_links))), FormatNumber(kMaxDelaySlots)));
     }
   }
 
@@ -533,8 +567,8 @@ class Checker {
     for (int l = 0; l < static_cast<int>(g.links().size()); ++l) {
       if (g.links()[l].role != LinkRole::kDepot) continue;
       if (cds >= 0) {
-        Fail(fmt::format("link view: two CDS links, '{}' and '{}' (one station of kind 'depot')", g.links()[cds].id,
-                         g.links()[l].id));
+        Fail(fmt::format("link view: two CDS links, '{}' and '{}' (one station of kind 'depot')",
+                         g.links()[cds].id, g.links()[l].id));
       }
       cds = l;
     }
@@ -547,7 +581,8 @@ class Checker {
         Fail(fmt::format("link view: destination link '{}': its successors must include the CDS link '{}'",
                          link.id, g.links()[cds].id));
       }
-      if (link.role == LinkRole::kSource && std::find(cds_next.begin(), cds_next.end(), l) == cds_next.end()) {
+      if (link.role == LinkRole::kSource &&
+          std::find(cds_next.begin(), cds_next.end(), l) == cds_next.end()) {
         Fail(fmt::format("link view: source link '{}' must be a successor of the CDS link '{}'", link.id,
                          g.links()[cds].id));
       }
@@ -559,10 +594,11 @@ class Checker {
       for (const std::string& id : origin.successors) {
         const Track& next = s_.tracks[s_.TrackIndex(id)];
         if (next.from != source.to) {
-          Fail(fmt::format("station '{}': source link '{}' ends at junction '{}' but the origin link's "
-                           "successor '{}' starts at '{}'; empty carts take their bags where the source "
-                           "link ends and continue on the origin link's successors",
-                           st.id, source.id, source.to, id, next.from));
+          Fail(
+              fmt::format("station '{}': source link '{}' ends at junction '{}' but the origin link's "
+                          "successor '{}' starts at '{}'; empty carts take their bags where the source "
+                          "link ends and continue on the origin link's successors",
+                          st.id, source.id, source.to, id, next.from));
         }
       }
     }

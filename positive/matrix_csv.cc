@@ -38,17 +38,16 @@ double ParseEntry(std::string_view field, std::string_view source, int row, int 
   errno = 0;
   const double value = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size()) {
-    throw core::InputError(std::string(source),
-                           fmt::format("row {}, column {}: '{}' is not a number", row, col, core::Shortened(text)));
+    throw core::InputError(std::string(source), fmt::format("row {}, column {}: '{}' is not a number", row,
+                                                            col, core::Shortened(text)));
   }
   if (!std::isfinite(value) || errno == ERANGE) {
     throw core::InputError(std::string(source), fmt::format("row {}, column {}: '{}' is not a finite number",
                                                             row, col, core::Shortened(text)));
   }
   if (std::abs(value) > kMaxEntry) {
-    throw core::InputError(std::string(source),
-                           fmt::format("row {}, column {}: {} must be in [-1e12, 1e12]", row, col,
-                                       core::Shortened(text)));
+    throw core::InputError(std::string(source), fmt::format("row {}, column {}: {} must be in [-1e12, 1e12]",
+                                                            row, col, core::Shortened(text)));
   }
   return value;
 }

@@ -509,9 +509,10 @@ std::string ClpLpBackend::FindOutOfRange() const {
   for (int col = 0; col < matrix_.outerSize(); ++col) {
     for (SparseMatrix::InnerIterator it(matrix_, col); it; ++it) {
       if (too_large(it.value())) {
-        return fmt::format("LP entry (row {}, column {}): coefficient {} is beyond the solver's range (|value| "
-                           "< {}); Clp was not run",
-                           it.row(), col, it.value(), kMaxLpMagnitude);
+        return fmt::format(
+            "LP entry (row {}, column {}): coefficient {} is beyond the solver's range (|value| "
+            "< {}); Clp was not run",
+            it.row(), col, it.value(), kMaxLpMagnitude);
       }
     }
   }

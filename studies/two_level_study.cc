@@ -341,7 +341,8 @@ TwoLevelStudyResult RunTwoLevelStudy(const network::Scenario& s, const TwoLevelS
   result.out_dir = args.out_dir;
   result.json = j.dump(2);
   result.table = StudyTable(j, args);
-  core::WriteFileAtomically((std::filesystem::path(args.out_dir) / "study.json").string(), result.json + "\n");
+  core::WriteFileAtomically((std::filesystem::path(args.out_dir) / "study.json").string(),
+                            result.json + "\n");
   if (args.plots) PlotOrigin(args, dn, dv, dt, slow ? &*slow : nullptr);
   return result;
 }

@@ -126,9 +126,9 @@ struct ExportResult {
 ExportResult ExportSumo(const network::Scenario& scenario, const network::NetworkGraph& graph,
                         const ExportOptions& options);
 
-/// What ExportSumo would build — edges, connections, parking areas and capacities, in `ExportResult` — without
-/// writing a file or running netconvert (`options.output_dir` may be empty). Throws as ExportSumo does for
-/// the scenario; a validated scenario is never refused (tests/fuzz check it).
+/// What ExportSumo would build — edges, connections, parking areas and capacities, in `ExportResult` —
+/// without writing a file or running netconvert (`options.output_dir` may be empty). Throws as ExportSumo
+/// does for the scenario; a validated scenario is never refused (tests/fuzz check it).
 ExportResult PlanSumoExport(const network::Scenario& scenario, const network::NetworkGraph& graph,
                             const ExportOptions& options = {});
 

@@ -164,7 +164,8 @@ TEST(Cli, BadNumbersAndNamesAreRefusedWithTheirRule) {
 
 TEST(Cli, SynthL2RefusesAnEntryBeyondItsRange) {
   const std::string data = std::string(BAGFLOW_SOURCE_DIR) + "/tests/data/l2-4x4/";
-  const std::string a = WriteFile("A.csv", "1e308,0.4,0.7,0.2\n0.4,0.4,0.7,0.9\n0.9,0.7,0.8,0.6\n0.7,0.8,0.4,0.6\n");
+  const std::string a =
+      WriteFile("A.csv", "1e308,0.4,0.7,0.2\n0.4,0.4,0.7,0.9\n0.9,0.7,0.8,0.6\n0.7,0.8,0.4,0.6\n");
   const CliRun r = Cli({"synth-l2", "--A", a, "--B1", data + "B1.csv", "--B2", data + "B2.csv"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("A.csv: row 1, column 1: 1e308 must be in [-1e12, 1e12]"));
@@ -178,7 +179,8 @@ TEST(Cli, ADirectoryIsNotACsv) {
 }
 
 TEST(Cli, ValidateRefusesADuplicateKeyWithExitCode2) {
-  const std::string path = WriteFile("twice.yaml", "view: node\ntime: {dt_s: 0.5, dt_s: -1, duration_s: 1}\n");
+  const std::string path =
+      WriteFile("twice.yaml", "view: node\ntime: {dt_s: 0.5, dt_s: -1, duration_s: 1}\n");
   const CliRun r = Cli({"validate", path});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("twice.yaml: line 2: time.dt_s: the key is given twice in one map"));

@@ -39,10 +39,10 @@ TEST(TravelTimeCli, BadNumbersAreBadInput) {
   const std::string ch2 = test::ScenarioPath("ch2-integrated");
   TravelTimeCliRun r = TravelTimeCli({ch2, "--bins", "0"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("--bins 0 must be in [1, 100]"));
+  EXPECT_THAT(r.output, HasSubstr("bagflow travel-time: --bins '0' must be in [1, 100]"));
   r = TravelTimeCli({ch2, "--peak-factor", "-1"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("peak_factor -1 must be > 0"));
+  EXPECT_THAT(r.output, HasSubstr("bagflow travel-time: --peak-factor '-1' must be in [1e-06, 1000]"));
   r = TravelTimeCli({ch2, "--bins", "many"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }

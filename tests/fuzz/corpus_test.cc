@@ -48,8 +48,9 @@ TEST(FuzzCorpus, HoldsTheReferenceScenarios) {
   const std::vector<fs::path> files = CorpusFiles();
   ASSERT_GE(files.size(), 6u);
   for (const char* name : {"ch2-integrated.yaml", "ch3-single-od.yaml", "ch4-robust.yaml"}) {
-    EXPECT_TRUE(std::any_of(files.begin(), files.end(), [&](const fs::path& f) { return f.filename() == name; }))
-        << name;
+    EXPECT_TRUE(std::any_of(files.begin(), files.end(), [&](const fs::path& f) {
+      return f.filename() == name;
+    })) << name;
   }
 }
 
@@ -57,10 +58,12 @@ TEST(FuzzCorpus, EveryInputPassesTheTargetsChecks) {
   for (const fs::path& file : CorpusFiles()) {
     const std::string text = test::ReadFile(file.string());
     fuzz::CheckOutcome outcome;
-    EXPECT_NO_THROW(outcome = fuzz::CheckScenarioText(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                                      text.size()))
+    EXPECT_NO_THROW(
+        outcome = fuzz::CheckScenarioText(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()))
         << file;
-    if (!outcome.accepted) EXPECT_EQ(outcome.message.rfind(fuzz::kFuzzSource, 0), 0u) << file;
+    if (!outcome.accepted) {
+      EXPECT_EQ(outcome.message.rfind(fuzz::kFuzzSource, 0), 0u) << file;
+    }
   }
 }
 

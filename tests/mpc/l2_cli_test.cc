@@ -106,7 +106,7 @@ TEST_F(L2Cli, NonConformingDimensionsExitTwoNamingTheFile) {
 TEST_F(L2Cli, BadSweepRangeAndHardFormWithoutConstraintsExitTwo) {
   const CliRun r = Cli({"synth-l2", "--A", a_, "--B1", b1_, "--B2", b2_, "--sweep-c-gamma", "100:0.1"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("--sweep-c-gamma: '100:0.1': need 0 < LO < HI"));
+  EXPECT_THAT(r.output, HasSubstr("bagflow synth-l2: --sweep-c-gamma '100:0.1': need LO < HI"));
   const CliRun h = Cli({"synth-l2", "--A", a_, "--B1", b1_, "--B2", b2_, "--form", "hard"});
   EXPECT_EQ(h.exit_code, 2) << h.output;
   EXPECT_THAT(h.output, HasSubstr("--constraints"));

@@ -15,9 +15,9 @@
 namespace bagflow::network {
 namespace {
 
+using test::Replace;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using test::Replace;
 
 // A small valid node-view scenario: a two-track loop A⇄B with L at A and U at B.
 const char* kNode = R"(
@@ -102,29 +102,33 @@ INSTANTIATE_TEST_SUITE_P(
         Example{"alpha1_1e300", kNode, "name: tiny", "name: tiny\ncontroller: {weights: {alpha1: 1e300}}",
                 "controller: weights: alpha1 1e+300 must be in [0, 1000000]"},
         Example{"junction_inf", kNode, "{id: A, x_m: 0,", "{id: A, x_m: .inf,",
-                "junctions[0] ('A').x_m: '.inf' is not a finite number"},
+                "line 7: junctions[0] ('A').x_m: '.inf' is not a finite number"},
         Example{"junction_nan", kNode, "{id: B, x_m: 16, y_m: 0}", "{id: B, x_m: 16, y_m: .nan}",
-                "junctions[1] ('B').y_m: '.nan' is not a finite number"},
+                "line 8: junctions[1] ('B').y_m: '.nan' is not a finite number"},
         // Values that hung or blew up the memory.
         Example{"track_1e9", kNode, "to: B, length_m: 16", "to: B, length_m: 1e9",
                 "track 'AB': length_m 1e+09 m must be in [0.1, 100000] m"},
-        Example{"rate_1e100", kNode, "bags_per_s: 1,", "bags_per_s: 1e100,", "rate 1e+100 bags/s must be in"},
+        Example{"rate_1e100", kNode, "bags_per_s: 1,", "bags_per_s: 1e100,",
+                "demand: rates L→U: rate 1e+100 bags/s must be in [0, 1000] bags/s"},
         // Values that overflowed an integer.
         Example{"station_time_1e10", kNode, "load_time_s: 0.5", "load_time_s: 1e10",
-                "station 'L': in time 1e+10 s must be in [0, 86400] s"},
-        Example{"dt_1e-10", kNode, "dt_s: 0.5", "dt_s: 1e-10", "time: dt_s 1e-10 s must be in [0.001, 3600] s"},
+                "station 'L': out time 1e+10 s must be in [0, 86400] s"},
+        Example{"dt_1e-10", kNode, "dt_s: 0.5", "dt_s: 1e-10",
+                "time: dt_s 1e-10 s must be in [0.001, 3600] s"},
         Example{"track_5e9", kNode, "to: B, length_m: 16", "to: B, length_m: 5e9",
                 "track 'AB': length_m 5e+09 m must be in [0.1, 100000] m"},
         // Silent acceptance.
         Example{"duplicate_key", kNode, "dt_s: 0.5,", "dt_s: 0.5, dt_s: -1,",
-                "time.dt_s: the key is given twice in one map"},
-        Example{"second_document", kNode, "      window_s: [2, 8]}", "      window_s: [2, 8]}\n---\nview: [",
-                "a second YAML document"},
-        Example{"second_valid_document", kNode, "      window_s: [2, 8]}", "      window_s: [2, 8]}\n---\nname: x\n",
-                "line 18: a second YAML document (after '---'): a scenario file holds exactly one"},
+                "line 4: time.dt_s: the key is given twice in one map (first on line 4); give it once"},
+        Example{"second_document", kNode, "     window_s: [2, 8]}", "     window_s: [2, 8]}\n---\nview: [",
+                "line 19: not valid YAML: end of sequence flow not found"},
+        Example{"second_valid_document", kNode, "     window_s: [2, 8]}",
+                "     window_s: [2, 8]}\n---\nname: x\n",
+                "line 17: a second YAML document (after '---'): a scenario file holds exactly one"},
         Example{"negative_node_weight", kNode, "name: tiny", "name: tiny\ncontroller: {weights: {s0: -1000}}",
                 "controller: weights: s0 -1000 must be in [0, 1000000]"},
-        Example{"gap_1.8e19", kNode, "gap_m: 0.1", "gap_m: 1.8e19", "carts: gap_m 1.8e+19 m must be in [0, 100] m"},
+        Example{"gap_1.8e19", kNode, "gap_m: 0.1", "gap_m: 1.8e19",
+                "carts: gap_m 1.8e+19 m must be in [0, 100] m"},
         Example{"accel_1e308", kNode, "max_speed_mps: 10}", "max_speed_mps: 10, accel_mps2: 1e308}",
                 "carts: accel_mps2 1e+308 m/s² must be in [0.01, 100] m/s²"},
         Example{"dt_1e38", kNode, "dt_s: 0.5", "dt_s: 1e38", "time: dt_s 1e+38 s must be in [0.001, 3600] s"},
@@ -135,16 +139,18 @@ INSTANTIATE_TEST_SUITE_P(
                 "name: tiny-vertical\nfaults: [{kind: track_closure, target: AB, start_s: 1, end_s: 2}]",
                 "faults: track_closure on 'AB': the vertical view has no tracks or stations to fault"},
         Example{"vertical_weight_inf", kVertical, "name: tiny-vertical",
-                "name: tiny-vertical\ncontroller: {weights: {c_tw: .inf}}", "'.inf' is not a finite number"},
+                "name: tiny-vertical\ncontroller: {weights: {c_tw: .inf}}",
+                "line 3: controller.weights.c_tw: '.inf' is not a finite number"},
         Example{"successor_contradicts_to", test::kTinyLink, "successors: [d]}", "successors: [c]}",
                 "track 'n': ends at junction 'C' but its successor 'c' starts at 'D'"},
         Example{"tiny_u_max", test::kTinyLink, "controller: {u_max_carts_per_s: 4}",
                 "controller: {u_max_carts_per_s: 1e-12}",
                 "controller: u_max 1e-12 carts/s must be in [0.001, 1000] carts/s"},
         // Messages.
-        Example{"dt_inf_rule", kNode, "dt_s: 0.5", "dt_s: .inf", "time.dt_s: '.inf' is not a finite number"},
+        Example{"dt_inf_rule", kNode, "dt_s: 0.5", "dt_s: .inf",
+                "line 4: time.dt_s: '.inf' is not a finite number"},
         Example{"huge_integer", kNode, "fleet: 3", "fleet: 1e30",
-                "carts.fleet: '1e30' is outside the integer range"}));
+                "line 5: carts.fleet: '1e30' is outside the integer range [-2147483647, 2147483647]"}));
 
 TEST(Reliability, LongValuesAreEchoedShortened) {
   const std::string long_name(100000, 'x');
@@ -159,12 +165,14 @@ TEST(Reliability, LongValuesAreEchoedShortened) {
 
 TEST(Reliability, DuplicateKeyNamesBothLines) {
   const std::string message = ErrorOf(Replace(kNode, "view: node", "view: node\nview: link"));
-  EXPECT_THAT(message, HasSubstr("bad.yaml: line 4: view: the key is given twice in one map (first on line 3)"));
+  EXPECT_THAT(message,
+              HasSubstr("bad.yaml: line 4: view: the key is given twice in one map (first on line 3)"));
 }
 
 // The example scale of a large airport: 35 km of track, 4 000 carts, a run of hours.
 TEST(Reliability, BoundsHoldALargeAirport) {
-  std::string yaml = Replace(kNode, "fleet: 3, initial: {L: 2, U: 1}", "fleet: 4000, initial: {L: 3000, U: 1000}");
+  std::string yaml =
+      Replace(kNode, "fleet: 3, initial: {L: 2, U: 1}", "fleet: 4000, initial: {L: 3000, U: 1000}");
   yaml = Replace(yaml, "capacity_carts: 5, load", "capacity_carts: 3000, load");
   yaml = Replace(yaml, "capacity_carts: 5, unload", "capacity_carts: 1000, unload");
   yaml = Replace(yaml, "length_m: 16}\n  - {id: BA, from: B, to: A, length_m: 16}",
