@@ -13,6 +13,7 @@ packages=(
   python3 python3-jsonschema
   gnuplot-nox
   clang-format
+  clang
 )
 
 missing=()

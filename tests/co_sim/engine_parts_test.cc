@@ -111,9 +111,32 @@ TEST(EngineGridlock, NothingMovingForGridlockSecondsStopsTheRunAndSaysWhere) {
   ASSERT_TRUE(r.kpi.gridlock_t_s.has_value());
   EXPECT_NEAR(*r.kpi.gridlock_t_s, 30.0, 1e-9);
   EXPECT_THAT(r.kpi.gridlock_where.value_or(""), ::testing::HasSubstr("nothing moved for 10 s"));
+  EXPECT_GT(plant.bags_arrived() - plant.bags_delivered(), 1.0);  // bags wait: the network is blocked
+  EXPECT_THAT(r.kpi.gridlock_where.value_or(""), ::testing::HasSubstr("; blocked: "));
   EXPECT_EQ(r.status, RunStatus::kGridlock);
   EXPECT_EQ(r.timeseries.rows.size(),
             61u);  // the run stops there: the rows of steps 0 … 59 and its end state
+}
+
+// StillPlant with every bag that arrived delivered: carts stand (empties queued in front of a full loading
+// station) but nothing waits to be delivered.
+class IdlePlant : public StillPlant {
+ public:
+  using StillPlant::StillPlant;
+  double bags_delivered() const override { return bags_arrived(); }
+};
+
+TEST(EngineGridlock, AStandstillWithEveryBagDeliveredIsIdleNotGridlock) {
+  Ch2 c;
+  c.scenario.plant.gridlock_s = 10.0;
+  IdlePlant plant(c.model, 40, 2.0);
+  mpc::NodeSoaController soa(c.model);
+  NodeStageCost cost(c.model);
+  const RunResult r = RunEngine({&c.scenario, &c.graph, &c.demand, &plant, &soa, &soa, &cost}, {});
+  EXPECT_FALSE(r.kpi.gridlock);
+  EXPECT_EQ(r.status, RunStatus::kCompleted);
+  EXPECT_EQ(r.timeseries.rows.size(),
+            static_cast<std::size_t>(std::lround(c.scenario.time.duration_s / c.scenario.time.dt_s)) + 1);
 }
 
 TEST(EngineGridlock, ALeftoverDustOfACartIsNoGridlock) {

@@ -18,6 +18,7 @@ using testing::ExportToTemp;
 using testing::FreshTempDir;
 using ::testing::HasSubstr;
 using testing::Load;
+using ::testing::Not;
 using testing::ReadFile;
 
 std::set<std::pair<std::string, std::string>> Pairs(const std::vector<ExportedConnection>& connections) {
@@ -128,6 +129,28 @@ TEST(ExportSumo, Ch2IntegratedWritesTheFilesSumoNeeds) {
   // Edge lengths in the built network are the scenario's, whatever the drawing.
   EXPECT_THAT(ReadFile(r.net_path),
               HasSubstr(R"(<edge id="3-11" from="3" to="11" priority="-1" length="10.00">)"));
+}
+
+// Two exports into different folders, made at different times, are byte-identical: the network names no
+// absolute path and no date (docs/sumo-export.md, "Relocatable files").
+TEST(ExportSumo, TwoExportsInDifferentFoldersAreIdentical) {
+  const testing::Loaded loaded = Load("ch2-integrated");
+  const std::string dir = FreshTempDir();
+  ExportOptions options;
+  options.output_dir = dir + "/first";
+  const ExportResult first = ExportSumo(loaded.scenario, loaded.graph, options);
+  options.output_dir = dir + "/second/deeper";
+  const ExportResult second = ExportSumo(loaded.scenario, loaded.graph, options);
+  const std::string net = ReadFile(first.net_path);
+  EXPECT_EQ(net, ReadFile(second.net_path));
+  EXPECT_THAT(net, Not(HasSubstr("generated on")));
+  EXPECT_THAT(net, Not(HasSubstr(std::filesystem::path(first.net_path).parent_path().string())));
+  EXPECT_THAT(net, HasSubstr(R"(<edge-files value="ch2-integrated.edg.xml"/>)"));
+  for (const auto& [a, b] :
+       {std::pair{first.config_path, second.config_path}, std::pair{first.routes_path, second.routes_path},
+        std::pair{first.additional_path, second.additional_path}}) {
+    EXPECT_EQ(ReadFile(a), ReadFile(b)) << a;
+  }
 }
 
 TEST(ExportSumo, Ch4RobustHasEveryLinkButTheOriginLinks) {
