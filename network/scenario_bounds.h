@@ -39,7 +39,7 @@ inline constexpr double kMaxDelaySteps = 1e6;
 /// Most delay slots of a model: (longest delay + 1) × max((link, destination) pairs, links). The node
 /// plant's pipeline holds this many numbers (8 bytes each), the vertical and link models' delay states
 /// are at most this many, and no path's length in steps can exceed it.
-inline constexpr double kMaxDelaySlots = 5e7;
+inline constexpr double kMaxDelaySlots = 2e7;
 /// Longest id of a junction, track or station: ids name SUMO objects and file names.
 inline constexpr std::size_t kMaxIdChars = 100;
 /// Longest text value (a name, a description, a path).
