@@ -390,14 +390,13 @@ TEST(LinkModel, RefusesOtherViewsAndMissingCds) {
   yaml = Replace(yaml, "  - {id: CDS, kind: depot, link: c, capacity_carts: 50}\n", "");
   yaml = Replace(yaml, "{id: s, from: E,", "{id: s, from: D,");
   yaml = Replace(yaml, ", {id: E}", "");
-  const network::Scenario no_cds = network::LoadScenarioFromString(yaml, "no-cds.yaml");
-  const network::NetworkGraph g2 = network::NetworkGraph::Build(no_cds);
+  // Validation refuses it first, so that no run reaches the model with it (docs/scenario-format.md).
   try {
-    LinkModel::Build(no_cds, g2);
+    network::LoadScenarioFromString(yaml, "no-cds.yaml");
     FAIL() << "missing CDS accepted";
   } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "no-cds.yaml: link-density model: no CDS link (a station of kind 'depot' with a link)");
+              "no-cds.yaml: link view: no CDS link (a station of kind 'depot' with a link)");
   }
 }
 

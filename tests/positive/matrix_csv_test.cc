@@ -59,7 +59,7 @@ TEST(ReadMatrixCsv, ReadsAFileAndNamesAMissingOne) {
   EXPECT_EQ(ReadMatrixCsv(path.string()), (Eigen::MatrixXd(2, 2) << 0, 1, 1, 0).finished());
   std::filesystem::remove(path);
   EXPECT_EQ(InputErrorOf([&] { ReadMatrixCsv(path.string()); }),
-            path.string() + ": cannot open the file for reading");
+            path.string() + ": cannot open the matrix CSV: no such file");
 }
 
 TEST(CheckSystemMatrix, RejectsNonSquareAndNegativeEntries) {

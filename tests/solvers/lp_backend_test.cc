@@ -172,6 +172,28 @@ TEST_P(ByAlgorithm, HandSolvedLpsReachTheirOptimum) {
   }
 }
 
+// Clp aborts the process (its own assertions) on a cost of 1e25 or a finite bound of 1e100; the backend
+// refuses such numbers with a backend error instead, and the next solve of a sane LP works.
+TEST(ClpRange, NumbersBeyondTheSolversRangeAreABackendErrorNotAnAbort) {
+  auto lp = MakeClpBackend();
+  LpProblem problem = InfeasibleLp();
+  problem.row_lower << 0.0;
+  problem.cost << 1e30, 1.0;
+  lp->Build(problem);
+  SolveResult r = lp->Solve();
+  EXPECT_EQ(r.call_status, CallStatus::kBackendError);
+  EXPECT_THAT(r.raw_message, HasSubstr("LP column 0: cost 1e+30 is beyond the solver's range"));
+  lp->SetCost(0, 1.0);
+  lp->SetColumnBounds(1, -1e20, 1.0);
+  r = lp->Solve();
+  EXPECT_EQ(r.call_status, CallStatus::kBackendError);
+  EXPECT_THAT(r.raw_message, HasSubstr("LP column 1: lower bound -1e+20"));
+  lp->SetColumnBounds(1, 0.0, 1.0);
+  r = lp->Solve();
+  EXPECT_EQ(r.call_status, CallStatus::kOk);
+  EXPECT_EQ(r.model_status, ModelStatus::kOptimal);
+}
+
 TEST_P(ByAlgorithm, InfeasibleLpIsReportedInfeasibleWithoutAPoint) {
   const SolveResult result = SolveLp(InfeasibleLp(), Options());
   EXPECT_TRUE(result.ok());
