@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "apps/interrupt.h"
 #include "co_sim/run.h"
@@ -21,37 +22,34 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   struct Args {
     std::string scenario = "scenarios/ch2-integrated.yaml";
     co_sim::RunRequest request;
-    int horizon = 0, iterations = 0;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (default: the reference ch2-integrated)");
   cmd->add_option("--plant", args->request.plant, "sumo or flow (default: the scenario's plant)");
   cmd->add_option("--controller", args->request.controller, "controller name (default: the scenario's)");
-  cmd->add_option("--out", args->request.out_dir,
-                  "run directory (default: runs/<scenario>-<plant>-<controller>)");
-  cmd->add_option("--seed", args->request.seed, "seed of every random draw of the run")
-      ->check(CLI::NonNegativeNumber);
+  AddTextOption(cmd, "--out", &args->request.out_dir,
+                "run directory (default: runs/<scenario>-<plant>-<controller>)");
+  AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of every random draw of the run");
   cmd->add_option("--disturbance", args->request.disturbance,
                   "nominal, I … VII, perturbed (as the scenario has)");
-  cmd->add_option("--horizon", args->horizon, "prediction horizon N_p in steps (MPCs)");
-  cmd->add_option("--ilp-iterations", args->iterations, "LP solves per step (ILP-MPC)");
-  cmd->add_option("--demand-factor", args->request.overrides.demand_factor,
+  AddIntOption(cmd, "--horizon", &args->request.horizon_steps, IntRangeOf("controller.horizon_steps"),
+               "prediction horizon N_p in steps (MPCs; default: the scenario's)");
+  AddIntOption(cmd, "--ilp-iterations", &args->request.ilp_iterations,
+               IntRangeOf("controller.ilp_iterations"),
+               "LP solves per step (ILP-MPC; default: the scenario's)");
+  AddNumberOption(cmd, "--demand-factor", &args->request.overrides.demand_factor, {1e-3, 1e3},
                   "every demand rate and initial bag count x this (docs/stress.md)");
-  cmd->add_option("--fleet-factor", args->request.overrides.fleet_factor,
+  AddNumberOption(cmd, "--fleet-factor", &args->request.overrides.fleet_factor, {1e-3, 1e3},
                   "the fleet x this, shared over the stations' initial carts");
-  cmd->add_option("--capacity-factor", args->request.overrides.capacity_factor,
+  AddNumberOption(cmd, "--capacity-factor", &args->request.overrides.capacity_factor, {1e-3, 1e3},
                   "every track's capacity and u_max x this");
-  cmd->add_option(
-         "--sumo-output", args->request.sumo_outputs,
-         "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, detectors "
-         "(comma-separated)")
-      ->delimiter(',');
+  AddNameListOption(cmd, "--sumo-output", &args->request.sumo_outputs,
+                    "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, "
+                    "detectors (comma-separated)");
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;
-    if (args->horizon != 0) request.horizon_steps = args->horizon;
-    if (args->iterations != 0) request.ilp_iterations = args->iterations;
     request.plots = !args->no_plots;
     request.progress = isatty(fileno(stderr)) != 0;
     const network::Scenario scenario = network::LoadScenario(args->scenario);
