@@ -1,11 +1,13 @@
-// `bagflow travel-time SCENARIO [--out DIR] [--seed N] [--bins N] [--controller C]` (
-// docs/travel-time.md): runs the scenario on the SUMO plant under a stress ramp and compares the measured
-// track traversal times with free flow and the thesis' queue-dependent travel time. The study lives in
+// `bagflow travel-time SCENARIO [--experiment jam|ramp] [--out DIR] [--seed N] [--bins N] [--controller C]`
+// (docs/travel-time.md): runs the scenario on the SUMO plant from free flow to jam and compares the
+// measured track traversal times with free flow, the thesis' queue-dependent travel time and fitted
+// density models. The study lives in
 // studies/travel_time.h; this file maps the command line onto it.
 #include <unistd.h>
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -21,33 +23,45 @@ void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
   struct Args {
     std::string scenario;
     studies::TravelTimeRequest request;
+    std::optional<double> ramp_s, hold_s, peak_factor;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "travel-time",
-      "validate travel-time models against SUMO: run a stress ramp on the SUMO plant and compare measured "
-      "track traversal times with free flow and the thesis' k_l by occupancy; prints the error table");
+      "validate travel-time models against SUMO: drive the network from free flow to jam on the SUMO plant "
+      "and compare measured track traversal times with free flow, the thesis' k_l and fitted density models "
+      "by occupancy; prints the error table");
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (a view the SUMO plant has)")->required();
   cmd->add_option("--out", args->request.out_dir,
                   "output directory: travel_time.csv, plots, and the SUMO run in DIR/run "
                   "(default: runs/<scenario>-travel-time)");
+  cmd->add_option("--experiment", args->request.experiment,
+                  "jam: the ramp held at its peak behind slowed bottleneck tracks, fits on half the tracks "
+                  "evaluated on the other half; ramp: the plain demand ramp, fits in sample")
+      ->capture_default_str();
+  cmd->add_option("--bottleneck-speed", args->request.jam.bottleneck_speed_mps,
+                  "jam: speed of the tracks into the unloading stations, in m/s")
+      ->capture_default_str();
   cmd->add_option("--seed", args->request.seed, "seed of the SUMO run")->capture_default_str();
   cmd->add_option("--bins", args->request.bins, "occupancy bins on [0, 1]")->capture_default_str();
   cmd->add_option("--controller", args->request.controller, "controller on the SUMO plant")
       ->capture_default_str();
-  cmd->add_option("--ramp-s", args->request.ramp.ramp_s,
-                  "length of the demand ramp in s (0: the scenario's duration)")
-      ->capture_default_str();
-  cmd->add_option("--hold-s", args->request.ramp.hold_s, "time at the peak demand after the ramp, in s")
-      ->capture_default_str();
-  cmd->add_option("--peak-factor", args->request.ramp.peak_factor,
-                  "peak demand per pair as a multiple of its highest rate in the scenario")
-      ->capture_default_str();
+  cmd->add_option("--ramp-s", args->ramp_s,
+                  "length of the demand ramp in s (default 0: the scenario's duration)");
+  cmd->add_option("--hold-s", args->hold_s,
+                  "time at the peak demand after the ramp, in s (default: jam 3600, ramp 0)");
+  cmd->add_option("--peak-factor", args->peak_factor,
+                  "peak demand per pair as a multiple of its highest rate in the scenario (default: jam 3, "
+                  "ramp 2)");
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     studies::TravelTimeRequest request = args->request;
     request.plots = !args->no_plots;
+    studies::StressRamp& ramp = request.experiment == "jam" ? request.jam.ramp : request.ramp;
+    if (args->ramp_s) ramp.ramp_s = *args->ramp_s;
+    if (args->hold_s) ramp.hold_s = *args->hold_s;
+    if (args->peak_factor) ramp.peak_factor = *args->peak_factor;
     request.progress = isatty(fileno(stderr)) != 0;
     if (const std::string error = request.Validate(); !error.empty()) {
       throw core::InputError("bagflow travel-time", error);
@@ -56,7 +70,7 @@ void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result) {
     const studies::TravelTimeResult study = studies::RunTravelTimeStudy(scenario, request);
     fmt::print("{}\n", study.table);
     for (const std::string& file : study.files) fmt::print("{}\n", file);
-    fmt::print("run directory: {}\n", study.run_dir);
+    for (const std::string& dir : study.run_dirs) fmt::print("run directory: {}\n", dir);
     std::fflush(stdout);
     result.exit_code = 0;
   });

@@ -153,8 +153,19 @@ TEST(TravelTimeAnalysis, BinsAndErrorsByHand) {
   EXPECT_EQ(a.censored, 1);
   EXPECT_EQ(a.off_tracks, 1);
   EXPECT_EQ(a.points.size(), 4u);
-  // network: bins 0 and 2, all, tracks 2-3 and 4-6; parking: bin 0, all, track 3-4; four models each.
-  EXPECT_EQ(a.rows.size(), (5u + 3u) * 4u);
+  // network: bins 0 and 2, all, tracks 2-3 and 4-6; parking: bin 0, all, track 3-4; seven models each;
+  // then the track classes by bin, which hold every used traversal once.
+  const auto not_class = std::count_if(a.rows.begin(), a.rows.end(),
+                                       [](const TravelTimeRow& r) { return r.track_class.empty(); });
+  EXPECT_EQ(not_class, (5 + 3) * kTravelTimeModelCount);
+  int in_classes[2] = {0, 0};
+  for (const TravelTimeRow& r : a.rows) {
+    if (!r.track_class.empty() && r.model == TravelTimeModel::kFreeFlow) {
+      in_classes[r.group == "parking" ? 1 : 0] += r.errors.count;
+    }
+  }
+  EXPECT_EQ(in_classes[0], a.network);
+  EXPECT_EQ(in_classes[1], a.parking);
   // One cart met a queue: 4 halting, 5.0 s measured, k_l·Δt = 1.0 s → 4 s for 4 carts, μ̂ = 1 cart/s.
   EXPECT_DOUBLE_EQ(a.fitted_discharge_carts_per_s, 1.0);
   EXPECT_DOUBLE_EQ(a.u_max_carts_per_s, 6.0);
@@ -193,9 +204,9 @@ TEST(TravelTimeAnalysis, BinsAndErrorsByHand) {
   const std::string csv = TravelTimeCsv(a);
   EXPECT_THAT(csv, ::testing::StartsWith("group,track,bin,occupancy_lo,occupancy_hi,density_lo_per_m,"
                                          "density_hi_per_m,traversals,held,model,measured_mean_s,"
-                                         "predicted_mean_s,mae_s,rmse_s,bias_s\n"));
-  EXPECT_THAT(csv, HasSubstr("\nnetwork,,2,0.4,0.6,0.25,0.375,1,1,thesis,5,1,4,4,-4\n"));
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32);
+                                         "predicted_mean_s,mae_s,rmse_s,bias_s,track_class\n"));
+  EXPECT_THAT(csv, HasSubstr("\nnetwork,,2,0.4,0.6,0.25,0.375,1,1,thesis,5,1,4,4,-4,\n"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + static_cast<long>(a.rows.size()));
   const std::string table = TravelTimeTable(a, "hand-made");
   EXPECT_THAT(table, HasSubstr("7 traversals: 4 on network tracks, 1 from/to parking"));
   EXPECT_THAT(table, HasSubstr("[0.40, 0.60)"));
@@ -308,24 +319,101 @@ TEST(TravelTimeRequest, DefaultsValidateAndBadValuesAreNamed) {
 TEST(TravelTimeStudy, Ch2ShortRampEndToEnd) {
   TravelTimeRequest request;
   request.out_dir = test::FreshTempDir();
+  request.experiment = "ramp";
   request.ramp.ramp_s = 20.0;
   request.plots = false;
   const TravelTimeResult r = RunTravelTimeStudy(Ch2(), request);
   EXPECT_EQ(r.run_dir, request.out_dir + "/run");
   EXPECT_FALSE(test::ReadFile(r.run_dir + "/traversals.csv").empty());
-  ASSERT_EQ(r.files.size(), 1u);
+  ASSERT_EQ(r.files.size(), 2u);  // travel_time.csv, travel_time_fit.yaml
   EXPECT_EQ(test::ReadFile(r.files.front()), TravelTimeCsv(r.analysis));
   const TravelTimeAnalysis& a = r.analysis;
   EXPECT_GT(a.network, 10);
   EXPECT_EQ(a.network + a.parking + a.censored + a.off_tracks, a.traversals);
   int in_bins = 0;
   for (const TravelTimeRow& row : a.rows) {
-    if (row.group == "network" && row.track.empty() && row.bin >= 0 &&
+    if (row.group == "network" && row.track.empty() && row.track_class.empty() && row.bin >= 0 &&
         row.model == TravelTimeModel::kFreeFlow)
       in_bins += row.errors.count;
   }
   EXPECT_EQ(in_bins, a.network);
   EXPECT_THAT(r.table, HasSubstr("ch2-integrated on SUMO, static controller"));
+}
+
+network::Scenario Ch4() { return network::LoadScenario(test::ScenarioPath("ch4-robust")); }
+
+// ch4-robust: tracks 6 and 17 end where the unloading stations' tracks 18 and 23 begin.
+TEST(TravelTimeJam, SlowsTheBottlenecksHoldsTheJamAndAsksForDetectors) {
+  const network::Scenario base = Ch4();
+  const std::vector<int> bottlenecks = BottleneckTracks(base);
+  ASSERT_EQ(bottlenecks.size(), 2u);
+  EXPECT_EQ(base.tracks[bottlenecks[0]].id, "6");
+  EXPECT_EQ(base.tracks[bottlenecks[1]].id, "17");
+  JamExperiment jam;
+  EXPECT_EQ(jam.Validate(), "");
+  jam.bottleneck_speed_mps = 0.5;
+  const network::Scenario s = JamScenario(base, jam);
+  EXPECT_EQ(s.name, "ch4-robust-jam");
+  EXPECT_DOUBLE_EQ(s.TrackSpeedMps(s.tracks[s.TrackIndex("6")]), 0.5);
+  EXPECT_DOUBLE_EQ(s.TrackSpeedMps(s.tracks[s.TrackIndex("5")]), 8.0);
+  EXPECT_EQ(s.plant.gridlock_s, 0.0);
+  EXPECT_THAT(s.sumo.outputs, ::testing::Contains("detectors"));
+  EXPECT_DOUBLE_EQ(s.time.duration_s, 1200.0 + 3600.0);
+  jam.bottleneck_speed_mps = 0.0;
+  EXPECT_THAT(jam.Validate(), HasSubstr("bottleneck speed 0 m/s must be > 0"));
+}
+
+TEST(TravelTimeJam, TrackClassesAndHalves) {
+  const network::Scenario s = Ch4();
+  EXPECT_EQ(TrackClass(s, s.TrackIndex("5")), "64m_8mps_merge");    // 21 also ends at J6
+  EXPECT_EQ(TrackClass(s, s.TrackIndex("3")), "64m_8mps_nomerge");  // alone at J4
+  const std::vector<int> half = TrackHalves(s);
+  ASSERT_EQ(half.size(), s.tracks.size());
+  // Within a class the halves alternate, so they differ in size by at most one per class.
+  int count[2] = {0, 0};
+  for (std::size_t t = 0; t < s.tracks.size(); ++t) {
+    if (TrackClass(s, t) == "64m_8mps_nomerge") ++count[half[t]];
+  }
+  EXPECT_LE(std::abs(count[0] - count[1]), 1);
+  EXPECT_GT(count[1], 0);
+}
+
+// Out of sample: each half is predicted with the fit on the other; the fits file names every parameter.
+TEST(TravelTimeJam, OutOfSampleFitsAndTheFitFile) {
+  const network::Scenario s = Ch2();
+  std::vector<TraversalSample> samples = HandMadeSamples();
+  std::vector<int> half(samples.size(), 0);
+  half.back() = 1;
+  const TravelTimeAnalysis a = AnalyseTraversals(s, samples, 5, &half);
+  EXPECT_TRUE(a.out_of_sample);
+  EXPECT_EQ(a.fit_half[0].traversals + a.fit_half[1].traversals, a.fit_all.traversals);
+  const std::string yaml = TravelTimeFitYaml(s, a, "jam");
+  for (const char* key : {"scenario: ch2-integrated", "experiment: jam", "jam_density_per_m: 0.625", "all:",
+                          "half_0:", "half_1:", "discharge_carts_per_s:", "greenshields_jam_density_per_m:",
+                          "triangular_wave_speed_mps:", "bpr_alpha:", "bpr_beta:"}) {
+    EXPECT_THAT(yaml, HasSubstr(key));
+  }
+}
+
+// End to end on ch4-robust: a short jam (200 s ramp, 100 s hold) on SUMO writes the tables, the fits and
+// SUMO's fundamental diagram; the detectors see every track.
+TEST(TravelTimeStudy, Ch4ShortJamEndToEnd) {
+  TravelTimeRequest request;
+  request.out_dir = test::FreshTempDir();
+  request.jam.ramp.ramp_s = 200.0;
+  request.jam.ramp.hold_s = 100.0;
+  request.plots = false;
+  const TravelTimeResult r = RunTravelTimeStudy(Ch4(), request);
+  ASSERT_EQ(r.files.size(), 3u);
+  EXPECT_EQ(test::ReadFile(r.files[0]), TravelTimeCsv(r.analysis));
+  EXPECT_THAT(test::ReadFile(r.files[1]), HasSubstr("experiment: jam"));
+  const std::string fd = test::ReadFile(r.files[2]);
+  EXPECT_THAT(fd, ::testing::StartsWith("track,begin_s,end_s,density_per_m,flow_carts_per_s,speed_mps\n"));
+  EXPECT_THAT(fd, HasSubstr("\n6,0,60,"));
+  EXPECT_TRUE(r.analysis.out_of_sample);
+  EXPECT_GT(r.analysis.network, 100);
+  EXPECT_THAT(r.table, HasSubstr("bottleneck tracks at 0.3 m/s"));
+  EXPECT_THAT(r.table, HasSubstr("greenshields"));
 }
 
 }  // namespace
