@@ -79,7 +79,7 @@ step ch3-two-level-study two_level_study
 travel_time() {
   local scenario="$1"
   mkdir -p "$out/$scenario-travel-time"
-  "$bagflow" travel-time "scenarios/$scenario.yaml" --out "$work/$scenario-travel-time" \
+  "$bagflow" travel-time "scenarios/$scenario.yaml" --experiment ramp --out "$work/$scenario-travel-time" \
     >"$out/$scenario-travel-time/travel_time.txt"
   cp "$work/$scenario-travel-time/travel_time.csv" "$work/$scenario-travel-time/travel_time.png" \
     "$out/$scenario-travel-time/"

@@ -14,7 +14,7 @@
 #include "core/error.h"
 #include "core/gnuplot.h"
 #include "core/steps.h"
-#include "sumo_bridge/detectors.h"
+#include "sumo_plant/detector_outputs.h"
 
 namespace bagflow::studies {
 
@@ -767,25 +767,17 @@ std::string ReadWhole(const std::filesystem::path& path) {
 
 std::vector<FundamentalDiagramPoint> ReadFundamentalDiagram(const network::Scenario& scenario,
                                                             const std::string& sumo_dir) {
-  const std::filesystem::path d(sumo_dir);
-  const std::string e2_path = (d / sumo_bridge::kLaneAreaOutputFile).string();
-  const std::string e1_path = (d / sumo_bridge::kInductionLoopOutputFile).string();
-  const auto e2 = sumo_bridge::ParseLaneAreaOutput(ReadWhole(e2_path), e2_path);
-  const auto e1 = sumo_bridge::ParseInductionLoopOutput(ReadWhole(e1_path), e1_path);
-  std::map<std::pair<std::string, double>, const sumo_bridge::InductionLoopInterval*> loops;
-  for (const auto& i : e1) loops[{i.edge, i.begin_s}] = &i;
+  const std::vector<sumo_plant::DetectorSample> samples = sumo_plant::ReadDetectorOutputs(sumo_dir);
   std::vector<FundamentalDiagramPoint> points;
   for (const network::Track& track : scenario.tracks) {
-    for (const auto& i : e2) {
+    for (const sumo_plant::DetectorSample& i : samples) {
       if (i.edge != track.id || !(i.end_s > i.begin_s)) continue;
-      const auto loop = loops.find({i.edge, i.begin_s});
-      if (loop == loops.end()) continue;
       FundamentalDiagramPoint p;
       p.track = track.id;
       p.begin_s = i.begin_s;
       p.end_s = i.end_s;
       p.density_per_m = i.mean_vehicles / track.length_m;
-      p.flow_carts_per_s = loop->second->vehicles / (i.end_s - i.begin_s);
+      p.flow_carts_per_s = i.loop_vehicles / (i.end_s - i.begin_s);
       p.speed_mps = i.mean_speed_mps;
       points.push_back(p);
     }

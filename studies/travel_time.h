@@ -1,16 +1,18 @@
 #pragma once
 /// \file
-/// Travel-time validation against SUMO (docs/travel-time.md). A scenario is run on the SUMO
-/// plant under a stress demand that ramps the network up from empty to jammed; every cart's pass over every
-/// track (the run directory's traversals.csv, sumo_bridge/traversal.h) is compared with four predictions:
+/// Travel-time validation against SUMO (docs/travel-time.md). A scenario is run on the SUMO plant in an
+/// experiment that drives its tracks from free flow to jam (the jam experiment: a stress ramp held behind
+/// slowed bottleneck tracks; or the plain stress ramp); every cart's pass over every track (the run
+/// directory's traversals.csv, sumo_bridge/traversal.h) is compared with seven predictions:
 ///  - free flow: s_l / v;
 ///  - the thesis' queue-dependent travel time (2.15): k_l·Δt, k_l = ⌈(s_l − x_l·l_DCV)/(v·Δt)⌉, at least 1,
 ///    with x_l the carts queued (halting) on the track when the cart entered it;
 ///  - the thesis with queue discharge: k_l·Δt + x_l / u_max, the time to reach the queue's tail plus the time
 ///    the queue ahead needs to leave at the model's discharge limit (what the node model's x_{l,z} does);
-///  - the same with the discharge rate fitted to the measurements (least squares): what the thesis' structure
-///    gives with the rate SUMO actually discharges a queue at (a diagnostic, in-sample).
-/// Errors (mean absolute, RMSE, bias) are reported by the track's occupancy at entry, in bins.
+///  - the same with the discharge rate fitted (least squares): the fitted queue model;
+///  - Greenshields, a triangular fundamental diagram and BPR in the density at entry (density_models.h).
+/// The fitted models are fitted on one half of the tracks and evaluated on the other (jam) or in sample
+/// (ramp). Errors (mean absolute, RMSE, bias) are reported by the track's occupancy at entry, in bins.
 
 #include <optional>
 #include <string>
