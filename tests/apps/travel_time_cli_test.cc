@@ -45,6 +45,12 @@ TEST(TravelTimeCli, BadNumbersAreBadInput) {
   EXPECT_THAT(r.output, HasSubstr("peak_factor -1 must be > 0"));
   r = TravelTimeCli({ch2, "--bins", "many"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = TravelTimeCli({ch2, "--experiment", "flood"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--experiment 'flood' must be jam or ramp"));
+  r = TravelTimeCli({ch2, "--bottleneck-speed", "0"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("bottleneck speed 0 m/s must be > 0"));
 }
 
 TEST(TravelTimeCli, UnknownScenarioOrControllerIsBadInput) {
