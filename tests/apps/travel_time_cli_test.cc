@@ -50,7 +50,7 @@ TEST(TravelTimeCli, BadNumbersAreBadInput) {
   EXPECT_THAT(r.output, HasSubstr("--experiment 'flood' must be jam or ramp"));
   r = TravelTimeCli({ch2, "--bottleneck-speed", "0"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("bottleneck speed 0 m/s must be > 0"));
+  EXPECT_THAT(r.output, HasSubstr("bagflow travel-time: --bottleneck-speed '0' must be in [0.001, 100]"));
 }
 
 TEST(TravelTimeCli, UnknownScenarioOrControllerIsBadInput) {
