@@ -120,11 +120,10 @@ struct Group {
   std::vector<Bucket> by_track;
 };
 
-void AppendGroupRows(const network::Scenario& s, const std::string& name, const Group& g, int bins,
-                     std::vector<TravelTimeRow>* rows) {
+// One row set per occupancy bin of `g`, on top of `base` (its group and class set).
+void AppendBinRows(const network::Scenario& s, const Group& g, int bins, TravelTimeRow base,
+                   std::vector<TravelTimeRow>* rows) {
   const double jam_density_per_m = 1.0 / s.carts.SpaceM();
-  TravelTimeRow base;
-  base.group = name;
   for (int bin = 0; bin < bins; ++bin) {
     base.bin = bin;
     base.occupancy_lo = static_cast<double>(bin) / bins;
@@ -133,6 +132,14 @@ void AppendGroupRows(const network::Scenario& s, const std::string& name, const 
     base.density_hi_per_m = base.occupancy_hi * jam_density_per_m;
     AppendRows(g.by_bin[bin], base, rows);
   }
+}
+
+void AppendGroupRows(const network::Scenario& s, const std::string& name, const Group& g, int bins,
+                     std::vector<TravelTimeRow>* rows) {
+  const double jam_density_per_m = 1.0 / s.carts.SpaceM();
+  TravelTimeRow base;
+  base.group = name;
+  AppendBinRows(s, g, bins, base, rows);
   base.bin = -1;
   base.occupancy_lo = 0.0;
   base.occupancy_hi = 1.0;
@@ -148,18 +155,10 @@ void AppendGroupRows(const network::Scenario& s, const std::string& name, const 
 // The by-bin rows of one track class.
 void AppendClassRows(const network::Scenario& s, const std::string& name, const std::string& track_class,
                      const Group& g, int bins, std::vector<TravelTimeRow>* rows) {
-  const double jam_density_per_m = 1.0 / s.carts.SpaceM();
   TravelTimeRow base;
   base.group = name;
   base.track_class = track_class;
-  for (int bin = 0; bin < bins; ++bin) {
-    base.bin = bin;
-    base.occupancy_lo = static_cast<double>(bin) / bins;
-    base.occupancy_hi = static_cast<double>(bin + 1) / bins;
-    base.density_lo_per_m = base.occupancy_lo * jam_density_per_m;
-    base.density_hi_per_m = base.occupancy_hi * jam_density_per_m;
-    AppendRows(g.by_bin[bin], base, rows);
-  }
+  AppendBinRows(s, g, bins, base, rows);
 }
 
 // ---------------------------------------------------------------------------------------------------------
