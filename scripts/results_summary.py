@@ -223,8 +223,55 @@ def travel_time_section(results):
                          "bias s"], body), ""]
     if not parts:
         return ""
-    return "\n".join(["## Travel times on SUMO (`bagflow travel-time`, default stress ramp, static routing)", ""]
+    return "\n".join(["## Travel times on SUMO (`bagflow travel-time --experiment ramp`, static routing)", ""]
                      + parts)
+
+
+def jam_travel_time_section(results):
+    path = os.path.join(results, "travel-time", "ch4-robust-travel_time.txt")
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        text = f.read().rstrip()
+    return "\n".join([
+        "## Travel time up to jam on SUMO (`bagflow travel-time`, jam experiment, ch4-robust)", "",
+        "Written by `scripts/travel-time.sh` (docs/travel-time.md); the fit, the per-bin CSV and the fundamental "
+        "diagram: [`travel-time/`](travel-time/).", "", "```", text, "```", ""])
+
+
+def stress_section(results):
+    rows = []
+    for name in sorted(os.listdir(results)):
+        if name.startswith("stress-") and name.endswith("-capacity.csv"):
+            for r in read_csv(os.path.join(results, name)):
+                rows.append([r["scenario"], r["plant"], r["controller"], pct(r["reference_on_time_share"]),
+                             r["capacity_demand_factor"] or "none", small(r["capacity_interpolated"]) if
+                             r["capacity_interpolated"] else "–", fmt(r["saturation_throughput_bags_per_h"]),
+                             r["saturation_demand_factor"], r["fleet_95"] or "–"])
+    if not rows:
+        return ""
+    return "\n".join([
+        "## Capacity curves (`bagflow stress`)", "",
+        "Written by `scripts/stress-results.sh` (docs/stress.md), not by results.sh (hours of SUMO runs); the "
+        "points: `stress-<scenario>-<plant>-points.csv`. Capacity: the demand factor at which the on-time share "
+        "first drops below 95 % of its value at the first factor.", "",
+        table(["scenario", "plant", "controller", "on time at first factor", "capacity factor", "interpolated",
+               "saturation bags/h", "at factor", "fleet for 95 %"], rows), ""])
+
+
+def ch4_stress_section(results):
+    parts = []
+    for plant in ("flow", "sumo"):
+        path = os.path.join(results, "ch4-stress", f"compare-{plant}.txt")
+        if os.path.exists(path):
+            with open(path) as f:
+                parts += [f"### {plant}", "", "```", f.read().rstrip(), "```", ""]
+    if not parts:
+        return ""
+    return "\n".join([
+        "## ch4-stress (`scenarios/ch4-stress.yaml`, Table 4.61 comparison)", "",
+        "Written by `scripts/ch4-stress.sh` (the rule that chose its factor: "
+        "[`ch4-stress/rule.txt`](ch4-stress/rule.txt)).", ""] + parts)
 
 
 def physics_section(results):
@@ -338,7 +385,8 @@ def readme(results):
     ]
     for name, title in COMPARES:
         out.append(compare_section(results, name, title))
-    for section in (two_level_section, travel_time_section, physics_section, synth_feedback_section, l2_section,
+    for section in (two_level_section, travel_time_section, jam_travel_time_section, stress_section,
+                    ch4_stress_section, physics_section, synth_feedback_section, l2_section,
                     bench_section):
         text = section(results)
         if text:
