@@ -5,6 +5,7 @@
 /// so that a reader — or a run that is interrupted, killed or fails while writing — finds either the old
 /// file or the new one, never a part of one.
 
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -19,5 +20,8 @@ void WriteFileAtomically(const std::string& path, std::string_view content);
 /// regular file (a directory, a device) or cannot be read, or is larger than `max_bytes` (the message gives
 /// both sizes).
 std::string ReadRegularFile(const std::string& path, std::string_view what, std::size_t max_bytes);
+
+/// No size limit: for files bagflow or SUMO wrote during the run (a run log, a detector output).
+inline constexpr std::size_t kAnySize = std::numeric_limits<std::size_t>::max();
 
 }  // namespace bagflow::core

@@ -1,34 +1,23 @@
 #include "sumo_plant/detector_outputs.h"
 
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <utility>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "sumo_bridge/detectors.h"
 
 namespace bagflow::sumo_plant {
-
-namespace {
-
-std::string ReadWhole(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(path, "cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
 
 std::vector<DetectorSample> ReadDetectorOutputs(const std::string& sumo_dir) {
   const std::filesystem::path d(sumo_dir);
   const std::string e2_path = (d / sumo_bridge::kLaneAreaOutputFile).string();
   const std::string e1_path = (d / sumo_bridge::kInductionLoopOutputFile).string();
-  const auto e2 = sumo_bridge::ParseLaneAreaOutput(ReadWhole(e2_path), e2_path);
-  const auto e1 = sumo_bridge::ParseInductionLoopOutput(ReadWhole(e1_path), e1_path);
+  const auto e2 = sumo_bridge::ParseLaneAreaOutput(
+      core::ReadRegularFile(e2_path, "lane-area detector output", core::kAnySize), e2_path);
+  const auto e1 = sumo_bridge::ParseInductionLoopOutput(
+      core::ReadRegularFile(e1_path, "induction-loop detector output", core::kAnySize), e1_path);
   std::map<std::pair<std::string, double>, int> loops;
   for (const auto& i : e1) loops[{i.edge, i.begin_s}] = i.vehicles;
   std::vector<DetectorSample> samples;
