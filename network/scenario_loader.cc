@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
@@ -425,27 +426,51 @@ void ParsePlantAndFaults(const Section& root, Scenario* s) {
   });
 }
 
-// The file as one YAML document: a second document ('---') is refused, not ignored.
+// Where each document of a YAML stream starts; the events themselves are not needed.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  }
+  void OnMapEnd() override {}
+  std::vector<YAML::Mark> marks;
+};
+
+// The file as one YAML document: a second document ('---') is refused, not ignored. The documents are
+// counted by a parser asked for at most two, not by YAML::LoadAll: yaml-cpp 0.7's LoadAll never returns on
+// some malformed input (a stray ',' at block level makes every further call report one more empty
+// document), growing without bound.
 YAML::Node LoadSingleDocument(const std::string& yaml_text, const std::string& source) {
   if (yaml_text.size() > kMaxScenarioBytes) {
     throw core::InputError(source, fmt::format("the scenario holds {} bytes, more than the {} bagflow reads",
                                                yaml_text.size(), kMaxScenarioBytes));
   }
-  std::vector<YAML::Node> docs;
+  YAML::Node doc;
+  DocumentStarts starts;
   try {
-    docs = YAML::LoadAll(yaml_text);
+    doc = YAML::Load(yaml_text);
+    std::istringstream in(yaml_text);
+    YAML::Parser parser(in);
+    if (parser.HandleNextDocument(starts)) parser.HandleNextDocument(starts);
   } catch (const YAML::Exception& e) {
     throw core::InputError(
         source, fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, core::Shortened(e.msg)));
   }
-  if (docs.size() > 1) {
-    const int line = docs[1].Mark().line;
+  if (starts.marks.size() > 1) {
+    const int line = starts.marks[1].line;
     throw core::InputError(source,
-                           fmt::format("{}a second YAML document (after '---'): a scenario file holds "
-                                       "exactly one",
+                           fmt::format("{}a second YAML document (after '---', or where the YAML stops "
+                                       "being one): a scenario file holds exactly one",
                                        line >= 0 ? fmt::format("line {}: ", line + 1) : ""));
   }
-  return docs.empty() ? YAML::Node() : docs.front();
+  return doc;
 }
 
 // What no entry may hold, checked over the whole document before it is read: keys that are not plain names,

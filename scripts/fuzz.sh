@@ -20,7 +20,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
-"$build/fuzz/bagflow_scenario_fuzz" -max_total_time="$seconds" -max_len=16384 -timeout=20 -rss_limit_mb=4096 -malloc_limit_mb=2048 \
+"$build/fuzz/bagflow_scenario_fuzz" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -max_len=16384 -timeout=20 -rss_limit_mb=4096 -malloc_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$build/artifacts/" "$work" >"$build/fuzz.log" 2>&1 || status=$?
 grep -E "^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE)" "$build/fuzz.log" | tail -1
 grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$build/fuzz.log" || true

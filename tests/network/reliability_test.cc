@@ -122,9 +122,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "line 4: time.dt_s: the key is given twice in one map (first on line 4); give it once"},
         Example{"second_document", kNode, "     window_s: [2, 8]}", "     window_s: [2, 8]}\n---\nview: [",
                 "line 19: not valid YAML: end of sequence flow not found"},
-        Example{"second_valid_document", kNode, "     window_s: [2, 8]}",
-                "     window_s: [2, 8]}\n---\nname: x\n",
-                "line 17: a second YAML document (after '---'): a scenario file holds exactly one"},
+        Example{
+            "second_valid_document", kNode, "     window_s: [2, 8]}",
+            "     window_s: [2, 8]}\n---\nname: x\n",
+            "line 16: a second YAML document (after '---', or where the YAML stops being one): a scenario "
+            "file holds exactly one"},
         Example{"negative_node_weight", kNode, "name: tiny", "name: tiny\ncontroller: {weights: {s0: -1000}}",
                 "controller: weights: s0 -1000 must be in [0, 1000000]"},
         Example{"gap_1.8e19", kNode, "gap_m: 0.1", "gap_m: 1.8e19",
@@ -151,6 +153,15 @@ INSTANTIATE_TEST_SUITE_P(
                 "line 4: time.dt_s: '.inf' is not a finite number"},
         Example{"huge_integer", kNode, "fleet: 3", "fleet: 1e30",
                 "line 5: carts.fleet: '1e30' is outside the integer range [-2147483647, 2147483647]"}));
+
+// yaml-cpp 0.7's LoadAll never returned on this (a fuzzing find: a stray ',' after a block sequence), its
+// memory growing by gigabytes; the loader asks its parser for two documents at most.
+TEST(Reliability, AStrayCommaAfterABlockSequenceIsRefused) {
+  EXPECT_THAT(
+      ErrorOf("- {id: a}\n, {id: b}\n"),
+      HasSubstr("bad.yaml: line 2: a second YAML document (after '---', or where the YAML stops being "
+                "one): a scenario file holds exactly one"));
+}
 
 TEST(Reliability, LongValuesAreEchoedShortened) {
   const std::string long_name(100000, 'x');
