@@ -1,6 +1,6 @@
 // `bagflow run [SCENARIO] [--plant sumo|flow] [--controller …] [--out DIR] [--seed N] [--demand-factor F]
-// [--fleet-factor F] [--capacity-factor F]`. SIGINT or SIGTERM during the run ends it after the current
-// step, its outputs written with status interrupted (exit 130).
+// [--fleet-factor F] [--capacity-factor F] [--set PATH=VALUE …]`. SIGINT or SIGTERM during the run ends it
+// after the current step, its outputs written with status interrupted (exit 130).
 #include <unistd.h>
 
 #include <cstdio>
@@ -22,6 +22,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   struct Args {
     std::string scenario = "scenarios/ch2-integrated.yaml";
     co_sim::RunRequest request;
+    std::vector<std::string> settings;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
@@ -47,12 +48,18 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   AddNameListOption(cmd, "--sumo-output", &args->request.sumo_outputs,
                     "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, "
                     "detectors (comma-separated)");
+  cmd->add_option("--set", args->settings,
+                  "PATH=VALUE: set any scenario field before validation, e.g. demand.poisson=true "
+                  "(repeatable; docs/scenario-format.md)")
+      ->allow_extra_args(false);
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;
     request.plots = !args->no_plots;
     request.progress = isatty(fileno(stderr)) != 0;
-    const network::Scenario scenario = network::LoadScenario(args->scenario);
+    std::vector<network::ScenarioSetting> settings;
+    for (const std::string& text : args->settings) settings.push_back(network::ParseSetting(text, "--set"));
+    const network::Scenario scenario = network::LoadScenario(args->scenario, settings);
     std::string dir;
     const InterruptGuard guard;
     request.interrupted = &InterruptGuard::Interrupted;

@@ -39,6 +39,14 @@ endif()
 find_program(SUMO_NETCONVERT netconvert REQUIRED)
 find_program(SUMO_BINARY sumo)
 
+# MPI (OpenMPI from Debian) for `bagflow sweep` over the ranks of a job (docs/sweeps.md): optional; a build
+# without it runs sweeps locally and says so when started under mpirun with more than one rank.
+option(BAGFLOW_WITH_MPI "build bagflow sweep's MPI work queue when MPI is found" ON)
+if(BAGFLOW_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+find_program(BAGFLOW_MPIRUN NAMES mpirun mpiexec)
+
 if(BAGFLOW_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -83,6 +83,7 @@ Json OptionsJson(const RunOptionsEcho& o) {
       overrides[name] = Finite(factor, "options.scenario_overrides");
     j["scenario_overrides"] = overrides;
   }
+  if (!o.scenario_settings.empty()) j["scenario_settings"] = o.scenario_settings;
   return j;
 }
 
@@ -231,6 +232,15 @@ RunOptionsEcho ReadOptions(const ObjectReader& r) {
     const ObjectReader overrides = r.Object("scenario_overrides");
     for (const auto& [name, value] : r.Get("scenario_overrides").items())
       o.scenario_overrides.emplace_back(name, overrides.Number(name.c_str()));
+  }
+  if (r.Find("scenario_settings") != nullptr) {
+    const Json& settings = r.Get("scenario_settings");
+    for (std::size_t i = 0; settings.is_array() && i < settings.size(); ++i) {
+      if (!settings[i].is_string()) break;
+      o.scenario_settings.push_back(settings[i].get<std::string>());
+    }
+    if (!settings.is_array() || o.scenario_settings.size() != settings.size())
+      r.Fail("scenario_settings", "must be a list of strings");
   }
   return o;
 }

@@ -257,6 +257,8 @@ RunResult RunScenario(const network::Scenario& file_scenario, const RunRequest& 
     r->options.duration_s = scenario.time.duration_s;
     r->options.control_every_steps = scenario.controller.control_every_steps;
     r->options.scenario_overrides = request.overrides.Changed();
+    for (const network::ScenarioSetting& setting : scenario.settings)
+      r->options.scenario_settings.push_back(setting.Text());
     r->provenance = MakeProvenance(scenario, sumo_plant::SumoVersion());
   };
   RemoveStaleSummary(dir);

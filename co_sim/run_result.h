@@ -76,6 +76,9 @@ struct RunOptionsEcho {
   /// summary.json's `options.scenario_overrides`, written only when not empty, so that the summary of a run
   /// without overrides is what it always was.
   std::vector<std::pair<std::string, double>> scenario_overrides;
+  /// The `--set` settings of the run as "PATH=VALUE", in order: `options.scenario_settings`, written only
+  /// when not empty.
+  std::vector<std::string> scenario_settings;
 };
 
 /// Per-step records. Column names follow docs/outputs.md: "step", "t_s", then "bag[<loading station>]",

@@ -204,6 +204,14 @@ struct FaultSpec {
   double factor = 1.0;  ///< capacity drop and demand surge multiplier; controller budget in s
 };
 
+/// One `--set PATH=VALUE` (network/scenario_overrides.h): PATH is map keys joined by '.', a list item by its
+/// `id`, else by its 0-based index (`tracks.T12.capacity_carts`); VALUE is YAML (`true`, `8`, `[1, 2]`).
+struct ScenarioSetting {
+  std::string path;
+  std::string value;
+  std::string Text() const { return path + "=" + value; }  ///< "PATH=VALUE"
+};
+
 /// A file a scenario was read from, with the SHA-256 of its bytes (the provenance of a run).
 struct SourceFile {
   std::string path;    ///< as given (the scenario) or as resolved (the files it references)
@@ -218,6 +226,8 @@ struct Scenario {
   /// The scenario's text (under source_path), then every file it references (demand.manifest_path), as
   /// read; empty when built in code.
   std::vector<SourceFile> source_files;
+  /// The `--set` settings applied to the file as loaded (network/scenario_overrides.h), in order.
+  std::vector<ScenarioSetting> settings;
   View view = View::kNode;
   std::vector<Junction> junctions;
   std::vector<Track> tracks;

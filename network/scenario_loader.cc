@@ -2,9 +2,11 @@
 #include "network/scenario_loader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -16,6 +18,7 @@
 #include "core/files.h"
 #include "core/sha256.h"
 #include "network/scenario_bounds.h"
+#include "network/yaml_value.h"
 
 namespace bagflow::network {
 namespace {
@@ -523,6 +526,60 @@ void CheckDocument(const YAML::Node& doc, const std::string& source) {
   }
 }
 
+// One setting applied to the document: each part of its path steps into a map by key (added when absent,
+// a map when more parts follow) or into a list by index or by an item's id; the last part gets the value.
+void ApplySetting(YAML::Node doc, const ScenarioSetting& setting, const std::string& source) {
+  const std::string entry = fmt::format("--set {}", Echo(setting.Text()));
+  auto fail = [&](const std::string& rule) { throw core::InputError(source, entry + ": " + rule); };
+  YAML::Node value;
+  try {
+    value = YAML::Load(setting.value);
+  } catch (const YAML::Exception& e) {
+    fail(fmt::format("the value is not valid YAML: {}", core::Shortened(e.msg)));
+  }
+  std::vector<std::string> parts;
+  std::stringstream in(setting.path);
+  for (std::string part; std::getline(in, part, '.');) parts.push_back(part);
+  YAML::Node node = doc;
+  std::string walked;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const std::string& part = parts[k];
+    const bool last = k + 1 == parts.size();
+    const std::string here = walked.empty() ? part : walked + "." + part;
+    if (node.IsSequence()) {
+      // The item with that id (what a reader of the file sees), else the item at that index.
+      std::optional<std::size_t> index;
+      for (std::size_t i = 0; i < node.size() && !index; ++i) {
+        const YAML::Node id = node[i].IsMap() ? node[i]["id"] : YAML::Node();
+        if (id.IsDefined() && id.IsScalar() && id.Scalar() == part) index = i;
+      }
+      const bool digits =
+          !part.empty() && part.size() < 10 && std::all_of(part.begin(), part.end(), [](char c) {
+            return std::isdigit(static_cast<unsigned char>(c)) != 0;
+          });
+      if (!index && digits && std::stoul(part) < node.size()) index = std::stoul(part);
+      if (!index)
+        fail(fmt::format("'{}' has no item {} ({} items; give an id or a 0-based index)",
+                         walked.empty() ? "the document" : walked, Echo(part), node.size()));
+      if (last) {
+        node[*index] = value;
+        return;
+      }
+      node.reset(node[*index]);
+    } else if (node.IsMap() || node.IsNull()) {
+      if (last) {
+        node[part] = value;
+        return;
+      }
+      if (!node[part].IsDefined() || node[part].IsNull()) node[part] = YAML::Node(YAML::NodeType::Map);
+      node.reset(node[part]);
+    } else {
+      fail(fmt::format("'{}' is a value, not a map or a list, so '{}' cannot be set in it", walked, here));
+    }
+    walked = here;
+  }
+}
+
 Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   if (!doc.IsDefined() || !doc.IsMap()) throw core::InputError(source, "a scenario file must be a YAML map");
   const Section root(doc, "", source);
@@ -554,19 +611,56 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   return s;
 }
 
+YamlValue ToValue(const YAML::Node& node) {
+  YamlValue v;
+  v.line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+  if (node.IsScalar()) {
+    v.kind = YamlValue::Kind::kScalar;
+    v.scalar = node.Scalar();
+  } else if (node.IsSequence()) {
+    v.kind = YamlValue::Kind::kList;
+    for (const YAML::Node& item : node) v.items.push_back(ToValue(item));
+  } else if (node.IsMap()) {
+    v.kind = YamlValue::Kind::kMap;
+    for (const auto& kv : node) v.entries.emplace_back(kv.first.Scalar(), ToValue(kv.second));
+  }
+  return v;
+}
+
 }  // namespace
 
-Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name) {
+const YamlValue* YamlValue::Find(const std::string& key) const {
+  for (const auto& [name, value] : entries) {
+    if (name == key) return &value;
+  }
+  return nullptr;
+}
+
+YamlValue LoadYamlValue(const std::string& text, const std::string& source) {
+  const YAML::Node doc = LoadSingleDocument(text, source);
+  CheckDocument(doc, source);
+  return ToValue(doc);
+}
+
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
+                                const std::vector<ScenarioSetting>& settings) {
   const YAML::Node doc = LoadSingleDocument(yaml_text, source_name);
+  if (!settings.empty() && !doc.IsMap())
+    throw core::InputError(source_name, "a scenario file must be a YAML map");
+  for (const ScenarioSetting& setting : settings) ApplySetting(doc, setting, source_name);
   CheckDocument(doc, source_name);
   Scenario scenario = ParseScenario(doc, source_name);
   scenario.source_files.insert(scenario.source_files.begin(), {source_name, core::Sha256Hex(yaml_text)});
+  scenario.settings = settings;
   ValidateScenario(scenario);
   return scenario;
 }
 
-Scenario LoadScenario(const std::string& path) {
-  return LoadScenarioFromString(core::ReadRegularFile(path, "scenario file", kMaxScenarioBytes), path);
+Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); }
+
+Scenario LoadScenario(const std::string& path, const std::vector<ScenarioSetting>& settings) {
+  return LoadScenarioFromString(core::ReadRegularFile(path, "scenario file", kMaxScenarioBytes), path,
+                                settings);
 }
 
 std::vector<ManifestBag> LoadManifest(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "network/scenario.h"
+#include "network/scenario_overrides.h"
 
 namespace bagflow::network {
 
@@ -12,9 +13,15 @@ namespace bagflow::network {
 /// every rule of docs/scenario-format.md. Throws core::InputError whose message names the file, the entry,
 /// the value and the rule, e.g. "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
 Scenario LoadScenario(const std::string& path);
+/// The same with `settings` applied to the document, in order, before it is parsed (network/
+/// scenario_overrides.h); the scenario keeps them in `settings`. A path that leads through a value that is
+/// not a map or a list, or to a list item that does not exist, is refused naming the setting; a key the file
+/// lacks is added, and the loader's own rules then judge it (an unknown key is refused as in a file).
+Scenario LoadScenario(const std::string& path, const std::vector<ScenarioSetting>& settings);
 
 /// The same from YAML text; `source_name` stands for the file in messages and resolves relative paths.
-Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name);
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
+                                const std::vector<ScenarioSetting>& settings = {});
 
 /// Checks every rule of docs/scenario-format.md on a scenario built in code (LoadScenario calls it). Throws
 /// core::InputError.

@@ -100,6 +100,21 @@ void ScaleCapacities(const ScenarioOverrides& o, Scenario* s) {
 
 }  // namespace
 
+ScenarioSetting ParseSetting(const std::string& text, const std::string& entry) {
+  const std::size_t equals = text.find('=');
+  auto fail = [&](const std::string& rule) {
+    throw core::InputError(entry, fmt::format("'{}': {}", core::Shortened(text), rule));
+  };
+  if (equals == std::string::npos) fail("must be PATH=VALUE (e.g. demand.poisson=true)");
+  ScenarioSetting setting{text.substr(0, equals), text.substr(equals + 1)};
+  if (setting.path.empty()) fail("the path before '=' is empty");
+  if (setting.value.empty()) fail("the value after '=' is empty");
+  if (setting.path.front() == '.' || setting.path.back() == '.' ||
+      setting.path.find("..") != std::string::npos)
+    fail(fmt::format("the path '{}' has an empty part; parts are joined by single dots", setting.path));
+  return setting;
+}
+
 bool ScenarioOverrides::any() const {
   return demand_factor != 1.0 || fleet_factor != 1.0 || capacity_factor != 1.0;
 }

@@ -5,6 +5,10 @@
 /// `--fleet-factor` and `--capacity-factor` (docs/stress.md, "Overriding a scenario per run"). The
 /// overridden scenario is built in one place, here, from the scenario file as loaded; the file itself is
 /// never rewritten, so a run is its file, its hash in the provenance and these factors.
+///
+/// Any other field is set by its path (`bagflow run --set PATH=VALUE`, docs/scenario-format.md, "Setting a
+/// field from the command line"): the setting is applied to the YAML document as read, before it is parsed,
+/// so that the value meets every rule a value written in the file meets.
 
 #include <string>
 #include <utility>
@@ -13,6 +17,10 @@
 #include "network/scenario.h"
 
 namespace bagflow::network {
+
+/// "PATH=VALUE" as a setting. Throws core::InputError naming `entry` and the text when there is no '=', the
+/// path is empty or has an empty part, or the value is empty.
+ScenarioSetting ParseSetting(const std::string& text, const std::string& entry);
 
 struct ScenarioOverrides {
   /// Every nominal demand rate and every initial bag count × this. A bag manifest cannot be scaled.

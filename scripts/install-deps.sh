@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox
   clang-format
   clang
+  openmpi-bin libopenmpi-dev
 )
 
 missing=()

@@ -48,7 +48,10 @@ std::string RowName(const CompareRow& row) {
 std::string Optional(const std::optional<double>& v) { return v ? CsvNumber(*v) : std::string(); }
 std::string Optional(const std::optional<int>& v) { return v ? std::to_string(*v) : std::string(); }
 
-std::vector<std::string> CsvRecord(const CompareRow& row) {
+}  // namespace
+
+std::vector<std::string> CompareCsvRecord(const CompareRow& row,
+                                          const std::vector<std::string>& destinations) {
   const RunResult& r = row.result;
   const auto& ms = r.kpi.controller_ms;
   auto stat = [&](double Stats::*field) { return ms ? CsvNumber((*ms).*field) : std::string(); };
@@ -69,11 +72,17 @@ std::vector<std::string> CsvRecord(const CompareRow& row) {
                                 stat(&Stats::max),
                                 std::to_string(r.kpi.fallbacks),
                                 row.run_dir};
-  for (const DestinationKpi& d : r.per_destination) f.push_back(CsvNumber(d.on_time_share));
+  for (const std::string& id : destinations) {
+    const auto d = std::find_if(r.per_destination.begin(), r.per_destination.end(),
+                                [&](const DestinationKpi& k) { return k.id == id; });
+    f.push_back(d == r.per_destination.end() ? std::string() : CsvNumber(d->on_time_share));
+  }
   f.push_back(Optional(row.normalised_demand));
   f.push_back(Optional(row.cost_normalised));
   return f;
 }
+
+namespace {
 
 std::string CsvLine(const std::vector<std::string>& fields) {
   std::string line;
@@ -344,7 +353,7 @@ std::string CompareCsv(const std::vector<CompareRow>& rows) {
     for (const DestinationKpi& d : rows.front().result.per_destination) destinations.push_back(d.id);
   }
   std::string text = CsvLine(CompareCsvHeader(destinations));
-  for (const CompareRow& row : rows) text += CsvLine(CsvRecord(row));
+  for (const CompareRow& row : rows) text += CsvLine(CompareCsvRecord(row, destinations));
   return text;
 }
 

@@ -69,6 +69,10 @@ void FillNormalisedColumns(const network::Scenario& scenario, std::vector<Compar
 /// compare.csv's header: the fixed columns of docs/outputs.md, then on_time_share_<dest> per destination id
 /// given, then the extension normalised_demand, closed_loop_cost_normalised (docs/outputs.md).
 std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destinations);
+/// One row of compare.csv, its on_time_share_<dest> fields for `destinations` (empty where the row's run has
+/// no such destination), unquoted.
+std::vector<std::string> CompareCsvRecord(const CompareRow& row,
+                                          const std::vector<std::string>& destinations);
 /// The text of compare.csv (RFC 4180, null as an empty field).
 std::string CompareCsv(const std::vector<CompareRow>& rows);
 /// A table shaped like Table 2.2: N_p, scheme, iterations, min / mean / max controller ms per step,

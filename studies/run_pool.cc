@@ -1,6 +1,8 @@
 #include "studies/run_pool.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <deque>
@@ -22,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::optional<co_sim::RunResult> ReadSummary(const std::string& run_dir) {
+std::optional<co_sim::RunResult> ReadSummaryFile(const std::string& run_dir) {
   const fs::path path = fs::path(run_dir) / co_sim::kSummaryFile;
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -35,11 +37,24 @@ std::optional<co_sim::RunResult> ReadSummary(const std::string& run_dir) {
   }
 }
 
+void WriteFailure(const std::string& run_dir, int exit_code) {
+  std::ofstream(fs::path(run_dir) / kFailureFile, std::ios::trunc) << "exit_code " << exit_code << "\n";
+}
+
+// The exit code in a run directory's failure.txt, nullopt without one.
+std::optional<int> ReadFailure(const std::string& run_dir) {
+  std::ifstream in(fs::path(run_dir) / kFailureFile);
+  std::string word;
+  int code = 0;
+  if (in >> word >> code && word == "exit_code") return code;
+  return std::nullopt;
+}
+
 bool Finished(const co_sim::RunResult& summary) {
   return summary.status == co_sim::RunStatus::kCompleted || summary.status == co_sim::RunStatus::kGridlock;
 }
 
-void CheckRuns(const std::vector<PoolRun>& runs) {
+void CheckRunList(const std::vector<PoolRun>& runs) {
   std::set<std::string> names, dirs;
   for (const PoolRun& r : runs) {
     if (r.argv.empty())
@@ -62,11 +77,11 @@ std::string Describe(const PoolRunRecord& r) {
   return what;
 }
 
-// The runs in flight and what is left, stepped until everything is done or stopped.
+// The runs in flight, stepped until the queue has no more and they ended, or until stopped.
 class Pool {
  public:
-  Pool(const std::vector<PoolRun>& runs, const RunPoolOptions& options)
-      : runs_(runs), options_(options), records_(runs.size()) {
+  Pool(const std::vector<PoolRun>& runs, const RunPoolOptions& options, PoolQueue* queue)
+      : runs_(runs), options_(options), queue_(*queue), records_(runs.size()) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       records_[i].name = runs[i].name;
       records_[i].run_dir = runs[i].run_dir;
@@ -74,20 +89,19 @@ class Pool {
   }
 
   std::vector<PoolRunRecord> Run() {
-    for (std::size_t i = 0; i < runs_.size(); ++i) {
-      if (options_.resume) {
-        if (std::optional<co_sim::RunResult> s = ReadSummary(runs_[i].run_dir); s && Finished(*s)) {
-          records_[i].state = PoolRunState::kResumed;
-          records_[i].summary = std::move(s);
-          Report(i);
-          continue;
-        }
-      }
-      waiting_.push_back(i);
-    }
-    while (!waiting_.empty() || !running_.empty()) {
+    while (true) {
+      queue_.Poll();
       if (!stopping_ && options_.stop_requested && options_.stop_requested()) Stop();
-      while (!stopping_ && !waiting_.empty() && static_cast<int>(running_.size()) < options_.jobs) Start();
+      while (!stopping_ && more_ && static_cast<int>(running_.size()) < options_.jobs) {
+        const std::optional<std::size_t> next = queue_.Next();
+        if (!next) {
+          more_ = false;
+          break;
+        }
+        BAGFLOW_ASSERT(*next < runs_.size(), "the queue handed out run {} of {}", *next, runs_.size());
+        Start(*next);
+      }
+      if ((stopping_ || !more_) && running_.empty()) break;
       if (Reap() == 0) std::this_thread::sleep_for(std::chrono::duration<double>(options_.poll_interval_s));
     }
     return std::move(records_);
@@ -100,13 +114,12 @@ class Pool {
     Clock::time_point started;
   };
 
-  void Start() {
-    const std::size_t i = waiting_.front();
-    waiting_.pop_front();
+  void Start(std::size_t i) {
     const PoolRun& run = runs_[i];
     std::error_code ec;
     fs::create_directories(run.run_dir, ec);
     fs::remove(fs::path(run.run_dir) / co_sim::kSummaryFile, ec);  // no stale summary for a crash to leave
+    fs::remove(fs::path(run.run_dir) / kFailureFile, ec);
     core::ProcessOptions process;
     process.argv = run.argv;
     process.output_path = (fs::path(run.run_dir) / kRunLogFile).string();
@@ -116,7 +129,8 @@ class Pool {
       records_[i].state = PoolRunState::kFailed;
       records_[i].exit_code = -1;
       records_[i].log_tail = e.what();
-      Report(i);
+      WriteFailure(run.run_dir, -1);
+      queue_.Finished(i, records_[i]);
     }
   }
 
@@ -140,42 +154,57 @@ class Pool {
     PoolRunRecord& r = records_[i];
     r.exit_code = done.exit_code;
     r.wall_s = wall_s;
-    r.summary = ReadSummary(runs_[i].run_dir);
+    r.summary = ReadSummaryFile(runs_[i].run_dir);
     if (done.ok() && r.summary) {
       r.state = PoolRunState::kRan;
     } else {
       r.state = stopping_ ? PoolRunState::kInterrupted : PoolRunState::kFailed;
       r.log_tail = core::FileTail((fs::path(runs_[i].run_dir) / kRunLogFile).string(), 1000);
+      if (r.state == PoolRunState::kFailed) WriteFailure(runs_[i].run_dir, r.exit_code);
     }
-    Report(i);
+    queue_.Finished(i, r);
   }
 
   void Stop() {
     stopping_ = true;
     for (const Running& r : running_) r.child.Signal(SIGTERM);
-    if (options_.progress) {
-      std::fprintf(stderr, "stop requested: %zu runs finishing, %zu not started\n", running_.size(),
-                   waiting_.size());
-    }
-    waiting_.clear();  // their records stay kNotStarted
-  }
-
-  void Report(std::size_t i) {
-    ++done_;
-    if (!options_.progress) return;
-    std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done_, runs_.size(), records_[i].name.c_str(),
-                 Describe(records_[i]).c_str());
-    std::fflush(stderr);
+    if (options_.progress)
+      std::fprintf(stderr, "stop requested: %zu runs finishing, no more started\n", running_.size());
   }
 
   const std::vector<PoolRun>& runs_;
   const RunPoolOptions& options_;
+  PoolQueue& queue_;
   std::vector<PoolRunRecord> records_;
-  std::deque<std::size_t> waiting_;
   std::vector<Running> running_;
   bool stopping_ = false;
-  std::size_t done_ = 0;
+  bool more_ = true;
 };
+
+// The local pool's queue: the runs not resumed, in order; progress for every record.
+class InOrderQueue : public PoolQueue {
+ public:
+  InOrderQueue(std::deque<std::size_t> waiting, PoolProgress* progress)
+      : waiting_(std::move(waiting)), progress_(*progress) {}
+  std::optional<std::size_t> Next() override {
+    if (waiting_.empty()) return std::nullopt;
+    const std::size_t i = waiting_.front();
+    waiting_.pop_front();
+    return i;
+  }
+  void Finished(std::size_t, const PoolRunRecord& record) override { progress_.Add(record); }
+
+ private:
+  std::deque<std::size_t> waiting_;
+  PoolProgress& progress_;
+};
+
+std::string Duration(double s) {
+  const long total = std::lround(std::max(0.0, s));
+  if (total >= 3600) return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
+  if (total >= 60) return fmt::format("{}m{:02}s", total / 60, total % 60);
+  return fmt::format("{}s", total);
+}
 
 }  // namespace
 
@@ -201,10 +230,78 @@ std::string RunPoolOptions::Validate() const {
   return "";
 }
 
-std::vector<PoolRunRecord> RunPool(const std::vector<PoolRun>& runs, const RunPoolOptions& options) {
+std::optional<co_sim::RunResult> ReadRunSummary(const std::string& run_dir) {
+  return ReadSummaryFile(run_dir);
+}
+
+void CheckPoolRuns(const std::vector<PoolRun>& runs, const RunPoolOptions& options) {
   if (const std::string error = options.Validate(); !error.empty()) throw core::InputError("run pool", error);
-  CheckRuns(runs);
-  return Pool(runs, options).Run();
+  CheckRunList(runs);
+}
+
+std::optional<PoolRunRecord> ResumedRecord(const PoolRun& run, const RunPoolOptions& options) {
+  if (!options.resume) return std::nullopt;
+  PoolRunRecord r;
+  r.name = run.name;
+  r.run_dir = run.run_dir;
+  r.summary = ReadSummaryFile(run.run_dir);
+  if (r.summary && Finished(*r.summary)) {
+    r.state = PoolRunState::kResumed;
+    return r;
+  }
+  if (const std::optional<int> code = ReadFailure(run.run_dir); code && !options.retry_failed) {
+    r.state = PoolRunState::kFailed;
+    r.exit_code = *code;
+    r.log_tail = core::FileTail((fs::path(run.run_dir) / kRunLogFile).string(), 1000);
+    return r;
+  }
+  return std::nullopt;
+}
+
+std::vector<PoolRunRecord> RunPool(const std::vector<PoolRun>& runs, const RunPoolOptions& options) {
+  CheckPoolRuns(runs, options);
+  PoolProgress progress(runs.size(), options.progress);
+  std::vector<std::optional<PoolRunRecord>> resumed(runs.size());
+  std::deque<std::size_t> waiting;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    resumed[i] = ResumedRecord(runs[i], options);
+    if (resumed[i]) {
+      progress.Add(*resumed[i]);
+    } else {
+      waiting.push_back(i);
+    }
+  }
+  InOrderQueue queue(std::move(waiting), &progress);
+  std::vector<PoolRunRecord> records = Pool(runs, options, &queue).Run();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (resumed[i]) records[i] = std::move(*resumed[i]);
+  }
+  return records;
+}
+
+std::vector<PoolRunRecord> RunPoolFrom(const std::vector<PoolRun>& runs, const RunPoolOptions& options,
+                                       PoolQueue* queue) {
+  CheckPoolRuns(runs, options);
+  BAGFLOW_ASSERT(queue != nullptr, "RunPoolFrom needs a queue");
+  return Pool(runs, options, queue).Run();
+}
+
+PoolProgress::PoolProgress(std::size_t total, bool print)
+    : total_(total), print_(print), start_(Clock::now()) {}
+
+void PoolProgress::Add(const PoolRunRecord& record) {
+  ++done_;
+  ran_ += record.state == PoolRunState::kRan || record.state == PoolRunState::kFailed;
+  failed_ += record.state == PoolRunState::kFailed;
+  if (!print_) return;
+  std::string eta;
+  if (ran_ > 0 && done_ < total_) {
+    const double per_run_s = std::chrono::duration<double>(Clock::now() - start_).count() / ran_;
+    eta = fmt::format(", ETA {}", Duration(per_run_s * static_cast<double>(total_ - done_)));
+  }
+  std::fprintf(stderr, "[%zu/%zu] %s: %s; %zu failed%s\n", done_, total_, record.name.c_str(),
+               Describe(record).c_str(), failed_, eta.c_str());
+  std::fflush(stderr);
 }
 
 std::string PoolRecordsCsv(const std::vector<PoolRunRecord>& records) {

@@ -82,7 +82,8 @@ TEST(Layering, VendorHeadersStopAtTheirLayersSourceFiles) {
   const std::vector<Rule> rules = {{std::regex("^libsumo/"), "sumo_bridge"},
                                    {std::regex("^(coin/|Clp|Ipopt|Ip[A-Z]|sdpa|dsdp)"), "solvers"},
                                    {std::regex("^boost/graph"), "network"},
-                                   {std::regex("^yaml-cpp/"), "network"}};
+                                   {std::regex("^yaml-cpp/"), "network"},
+                                   {std::regex("^mpi\\.h$"), "apps"}};
   std::vector<std::string> layers = {"apps", "fuzz", "bench", "tests"};
   for (const auto& [layer, allowed] : kAllowed) layers.push_back(layer);
   for (const std::string& layer : layers) {

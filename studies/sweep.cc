@@ -1,0 +1,918 @@
+#include "studies/sweep.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "co_sim/run.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/files.h"
+#include "core/gnuplot.h"
+#include "core/log.h"
+#include "core/steps.h"
+#include "model/demand.h"
+#include "model/disturbance.h"
+#include "network/network_graph.h"
+#include "network/scenario_bounds.h"
+#include "network/scenario_loader.h"
+#include "network/scenario_overrides.h"
+#include "network/yaml_value.h"
+#include "studies/stress.h"
+
+namespace bagflow::studies {
+namespace {
+
+namespace fs = std::filesystem;
+using network::YamlValue;
+
+constexpr std::size_t kMaxSweepRuns = 100000;  // docs/sweeps.md: beyond this a sweep file is a mistake
+constexpr std::size_t kMaxSweepBytes = std::size_t{1} << 20;
+constexpr char kSweepCsv[] = "sweep.csv";
+constexpr char kAggregateCsv[] = "aggregate.csv";
+constexpr char kRunsCsv[] = "runs.csv";
+constexpr char kSetPrefix[] = "set:";
+
+// The file's list entries, in the axes' order: (key in the file, axis key, required).
+struct ListEntry {
+  const char* file_key;
+  const char* axis_key;
+  bool required;
+};
+constexpr ListEntry kListEntries[] = {
+    {"scenarios", "scenario", true},
+    {"plants", "plant", true},
+    {"disturbances", "disturbance", false},
+    {"controllers", "controller", true},
+    {"demand_factors", "demand_factor", false},
+    {"fleet_factors", "fleet_factor", false},
+    {"capacity_factors", "capacity_factor", false},
+    {"horizons", "horizon", false},
+    {"ilp_iterations", "ilp_iterations", false},
+};
+
+// Messages: "<file>: line N: <entry>: <rule>".
+[[noreturn]] void Fail(const std::string& source, const YamlValue& at, const std::string& entry,
+                       const std::string& rule) {
+  throw core::InputError(source, at.line > 0 ? fmt::format("line {}: {}: {}", at.line, entry, rule)
+                                             : fmt::format("{}: {}", entry, rule));
+}
+
+double Number(const std::string& source, const YamlValue& v, const std::string& entry) {
+  std::size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(v.scalar, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.scalar.size() || !std::isfinite(x))
+    Fail(source, v, entry, fmt::format("'{}' is not a finite number", core::Shortened(v.scalar)));
+  return x;
+}
+
+int Integer(const std::string& source, const YamlValue& v, const std::string& entry, double min, double max) {
+  const double x = Number(source, v, entry);
+  if (x != std::floor(x)) Fail(source, v, entry, fmt::format("'{}' is not an integer", v.scalar));
+  if (x < min || x > max)
+    Fail(source, v, entry,
+         fmt::format("{} must be in [{}, {}]", v.scalar, core::FormatNumber(min), core::FormatNumber(max)));
+  return static_cast<int>(x);
+}
+
+// The values of a list entry as text: a list of scalars, or one scalar for a list of one. Seeds may also be
+// "a:b" (a, a + 1, … b), factors "a:b:step" (studies/stress.h's ParseFactors).
+std::vector<std::string> Values(const std::string& source, const YamlValue& v, const std::string& entry,
+                                const std::string& axis) {
+  std::vector<const YamlValue*> items;
+  if (v.kind == YamlValue::Kind::kList) {
+    for (const YamlValue& item : v.items) items.push_back(&item);
+  } else if (v.kind == YamlValue::Kind::kScalar) {
+    items.push_back(&v);
+  } else {
+    Fail(source, v, entry, "must be a list of values (or one value)");
+  }
+  if (items.empty()) Fail(source, v, entry, "is empty; give at least one value");
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YamlValue& item = *items[i];
+    const std::string where = v.kind == YamlValue::Kind::kList ? fmt::format("{}[{}]", entry, i) : entry;
+    if (item.kind != YamlValue::Kind::kScalar) Fail(source, item, where, "must be a single value");
+    if (item.scalar.empty()) Fail(source, item, where, "is empty");
+    const bool factor = axis.ends_with("_factor");
+    if (axis == "seed" && std::count(item.scalar.begin(), item.scalar.end(), ':') == 1) {
+      const std::size_t colon = item.scalar.find(':');
+      const int a =
+          Integer(source, {YamlValue::Kind::kScalar, item.scalar.substr(0, colon), {}, {}, item.line}, where,
+                  0, 2147483647);
+      const int b =
+          Integer(source, {YamlValue::Kind::kScalar, item.scalar.substr(colon + 1), {}, {}, item.line}, where,
+                  0, 2147483647);
+      if (b < a)
+        Fail(source, item, where,
+             fmt::format("'{}': the last seed {} is below the first {}", item.scalar, b, a));
+      if (b - a >= static_cast<int>(kMaxSweepRuns))
+        Fail(source, item, where, fmt::format("'{}' gives more than {} seeds", item.scalar, kMaxSweepRuns));
+      for (int s = a; s <= b; ++s) values.push_back(std::to_string(s));
+    } else if (axis == "seed") {
+      values.push_back(std::to_string(Integer(source, item, where, 0, 2147483647)));
+    } else if (factor) {
+      std::vector<double> factors;
+      try {
+        factors = ParseFactors(item.scalar, where);
+      } catch (const core::InputError& e) {
+        Fail(source, item, where, e.detail());
+      }
+      for (const double f : factors) {
+        if (f < 1e-3 || f > 1e3)
+          Fail(source, item, where, fmt::format("factor {} must be in [0.001, 1000]", core::FormatNumber(f)));
+        values.push_back(core::FormatNumber(f));
+      }
+    } else if (axis == "horizon" || axis == "ilp_iterations") {
+      const network::Bound& b =
+          network::BoundOf(axis == "horizon" ? "controller.horizon_steps" : "controller.ilp_iterations");
+      values.push_back(std::to_string(Integer(source, item, where, b.min, b.max)));
+    } else if (axis == "plant") {
+      if (item.scalar != "flow" && item.scalar != "sumo")
+        Fail(source, item, where, fmt::format("'{}' must be flow or sumo", core::Shortened(item.scalar)));
+      values.push_back(item.scalar);
+    } else {
+      values.push_back(item.scalar);
+    }
+  }
+  std::set<std::string> seen;
+  for (const std::string& value : values) {
+    if (!seen.insert(value).second)
+      Fail(source, v, entry, fmt::format("'{}' is given twice; give each value once", value));
+  }
+  return values;
+}
+
+// A value as a part of a run's name: characters other than letters, digits and ._=+- become '_'.
+std::string NamePart(const std::string& text) {
+  std::string part;
+  for (const char c : text) {
+    const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' ||
+                       c == '+' || c == '-';
+    part += plain ? c : '_';
+  }
+  return part;
+}
+
+std::string NameOf(const SweepAxis& axis, const std::string& value) {
+  if (axis.key == "scenario") return NamePart(fs::path(value).stem().string());
+  if (axis.key == "demand_factor") return "df" + value;
+  if (axis.key == "fleet_factor") return "ff" + value;
+  if (axis.key == "capacity_factor") return "cf" + value;
+  if (axis.key == "horizon") return "np" + value;
+  if (axis.key == "ilp_iterations") return "it" + value;
+  if (axis.key == "seed") return "s" + value;
+  if (axis.key.starts_with(kSetPrefix)) {
+    const std::string path = axis.key.substr(std::string(kSetPrefix).size());
+    const std::size_t dot = path.rfind('.');
+    return NamePart((dot == std::string::npos ? path : path.substr(dot + 1)) + "=" + value);
+  }
+  return NamePart(value);
+}
+
+// The value of `point` on the axis `key`, or nullptr when the sweep has no such axis.
+const std::string* ValueOf(const Sweep& sweep, const SweepPoint& point, const std::string& key) {
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    if (sweep.axes[a].key == key) return &point.values[a];
+  }
+  return nullptr;
+}
+
+std::string ValueOr(const Sweep& sweep, const SweepPoint& point, const std::string& key,
+                    const std::string& fallback) {
+  const std::string* v = ValueOf(sweep, point, key);
+  return v ? *v : fallback;
+}
+
+double FactorOf(const Sweep& sweep, const SweepPoint& point, const std::string& key) {
+  const std::string* v = ValueOf(sweep, point, key);
+  return v ? std::stod(*v) : 1.0;
+}
+
+std::vector<network::ScenarioSetting> SettingsOf(const Sweep& sweep, const SweepPoint& point) {
+  std::vector<network::ScenarioSetting> settings;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    if (sweep.axes[a].key.starts_with(kSetPrefix))
+      settings.push_back({sweep.axes[a].key.substr(std::string(kSetPrefix).size()), point.values[a]});
+  }
+  return settings;
+}
+
+// The axes that tell a run's group in aggregate.csv: every axis but the seed.
+bool GroupAxis(const SweepAxis& axis) { return axis.key != "seed"; }
+
+std::string GroupKey(const Sweep& sweep, const SweepPoint& point) {
+  std::string key;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    if (GroupAxis(sweep.axes[a])) key += point.values[a] + '\x1f';
+  }
+  return key;
+}
+
+// The scenario as a run of `point` loads it (file and settings, no factors): for normalised demand.
+struct LoadedScenarios {
+  std::map<std::string, network::Scenario> by_key;
+  const network::Scenario& Get(const Sweep& sweep, const SweepPoint& point) {
+    const std::string file = ValueOr(sweep, point, "scenario", "");
+    const std::vector<network::ScenarioSetting> settings = SettingsOf(sweep, point);
+    std::string key = file;
+    for (const network::ScenarioSetting& s : settings) key += '\x1f' + s.Text();
+    auto it = by_key.find(key);
+    if (it == by_key.end()) it = by_key.emplace(key, network::LoadScenario(file, settings)).first;
+    return it->second;
+  }
+};
+
+// ---- checks before any run ------------------------------------------------------------------------------
+
+void CheckScenarios(const Sweep& sweep, const std::vector<SweepPoint>& points) {
+  LoadedScenarios loaded;
+  std::set<std::string> checked;
+  for (const SweepPoint& p : points) {
+    const std::string file = ValueOr(sweep, p, "scenario", "");
+    const std::string controller = ValueOr(sweep, p, "controller", "");
+    const std::string disturbance = ValueOr(sweep, p, "disturbance", "nominal");
+    const std::string plant = ValueOr(sweep, p, "plant", "flow");
+    network::ScenarioOverrides o;
+    o.demand_factor = FactorOf(sweep, p, "demand_factor");
+    o.fleet_factor = FactorOf(sweep, p, "fleet_factor");
+    o.capacity_factor = FactorOf(sweep, p, "capacity_factor");
+    std::string key = GroupKey(sweep, p);
+    if (!checked.insert(key).second) continue;
+    const network::Scenario& file_scenario = loaded.Get(sweep, p);
+    const network::Scenario scenario = network::ApplyOverrides(file_scenario, o);
+    const std::vector<std::string> available = co_sim::ControllersForView(scenario.view);
+    if (std::find(available.begin(), available.end(), controller) == available.end()) {
+      throw core::InputError(
+          sweep.source_path,
+          fmt::format("controllers: '{}' is not available for the {} view of '{}' "
+                      "(available: {})",
+                      controller, network::ToString(scenario.view), file, fmt::join(available, ", ")));
+    }
+    if (plant == "sumo" && scenario.view == network::View::kVertical) {
+      throw core::InputError(
+          sweep.source_path,
+          fmt::format("plants: sumo needs the node or link view ('{}' is vertical)", file));
+    }
+    const network::NetworkGraph graph = network::NetworkGraph::Build(scenario);
+    const model::DemandIndex demand = model::DemandIndex::Build(scenario, graph);
+    try {
+      model::MakeDisturbance(scenario, demand, disturbance, 1);
+    } catch (const core::InputError& e) {
+      throw core::InputError(sweep.source_path, fmt::format("disturbances: '{}': {}", disturbance, e.what()));
+    }
+  }
+}
+
+// ---- reading the runs back ------------------------------------------------------------------------------
+
+CompareRow RowOf(const Sweep& sweep, const SweepPoint& point, const PoolRunRecord& record) {
+  CompareRow row;
+  row.name = point.name;
+  row.controller = ValueOr(sweep, point, "controller", "");
+  row.disturbance = ValueOr(sweep, point, "disturbance", "nominal");
+  row.run_dir = (fs::path("runs") / point.name).string();
+  if (record.usable()) {
+    row.result = *record.summary;
+    row.horizon = row.result.options.horizon;
+    row.iterations = row.result.options.ilp_iterations;
+  } else {  // what the run was to be, without results
+    row.result.scenario = fs::path(ValueOr(sweep, point, "scenario", "")).stem().string();
+    row.result.plant = ValueOr(sweep, point, "plant", "");
+    row.result.controller = row.controller;
+    row.result.options.disturbance = row.disturbance;
+    row.result.seed = std::stoi(ValueOr(sweep, point, "seed", "1"));
+    if (const std::string* h = ValueOf(sweep, point, "horizon")) row.result.options.horizon = std::stoi(*h);
+  }
+  return row;
+}
+
+// Table 4.61's normalised columns within each set of runs that differ only in the controller (and horizon).
+void FillNormalised(const Sweep& sweep, std::vector<SweepRow>* rows) {
+  std::map<std::string, std::vector<std::size_t>> sets;
+  for (std::size_t i = 0; i < rows->size(); ++i) {
+    const SweepRow& r = (*rows)[i];
+    if (!r.record.usable()) continue;
+    std::string key;
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      const std::string& k = sweep.axes[a].key;
+      if (k != "controller" && k != "horizon" && k != "ilp_iterations") key += r.point.values[a] + '\x1f';
+    }
+    sets[key].push_back(i);
+  }
+  LoadedScenarios loaded;
+  for (const auto& [key, members] : sets) {
+    std::vector<CompareRow> compare;
+    for (const std::size_t i : members) compare.push_back((*rows)[i].compare);
+    FillNormalisedColumns(loaded.Get(sweep, (*rows)[members.front()].point), &compare);
+    for (std::size_t k = 0; k < members.size(); ++k) (*rows)[members[k]].compare = std::move(compare[k]);
+  }
+}
+
+std::vector<std::string> Destinations(const std::vector<SweepRow>& rows) {
+  std::vector<std::string> destinations;
+  for (const SweepRow& r : rows) {
+    for (const co_sim::DestinationKpi& d : r.compare.result.per_destination) {
+      if (std::find(destinations.begin(), destinations.end(), d.id) == destinations.end())
+        destinations.push_back(d.id);
+    }
+  }
+  return destinations;
+}
+
+// The swept values sweep.csv adds after compare.csv's columns: those compare.csv has no column for.
+bool ExtraColumn(const SweepAxis& axis) {
+  return axis.key == "demand_factor" || axis.key == "fleet_factor" || axis.key == "capacity_factor" ||
+         axis.key == "ilp_iterations" || axis.key.starts_with(kSetPrefix);
+}
+
+std::string CsvLine(const std::vector<std::string>& fields) {
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + core::CsvField(fields[i]);
+  return line + "\n";
+}
+
+// ---- aggregation ----------------------------------------------------------------------------------------
+
+struct Metric {
+  const char* name;
+  std::optional<double> (*get)(const SweepRow&);
+};
+const Metric kMetrics[] = {
+    {"on_time_share",
+     [](const SweepRow& r) -> std::optional<double> { return r.compare.result.kpi.on_time_share; }},
+    {"loss_share",
+     [](const SweepRow& r) -> std::optional<double> { return r.compare.result.kpi.loss_share; }},
+    {"closed_loop_cost", [](const SweepRow& r) { return r.compare.result.kpi.closed_loop_cost; }},
+    {"closed_loop_cost_normalised", [](const SweepRow& r) { return r.compare.cost_normalised; }},
+    {"fallbacks", [](const SweepRow& r) -> std::optional<double> { return r.compare.result.kpi.fallbacks; }},
+};
+
+struct Group {
+  std::vector<std::string> values;  // on the group axes
+  std::vector<const SweepRow*> rows;
+};
+
+std::vector<Group> Groups(const Sweep& sweep, const std::vector<SweepRow>& rows) {
+  std::vector<Group> groups;
+  std::map<std::string, std::size_t> index;
+  for (const SweepRow& r : rows) {
+    const std::string key = GroupKey(sweep, r.point);
+    auto [it, inserted] = index.emplace(key, groups.size());
+    if (inserted) {
+      Group g;
+      for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+        if (GroupAxis(sweep.axes[a])) g.values.push_back(r.point.values[a]);
+      }
+      groups.push_back(std::move(g));
+    }
+    groups[it->second].rows.push_back(&r);
+  }
+  return groups;
+}
+
+std::optional<SampleStats> StatsOf(const Group& g, const Metric& m) {
+  std::vector<double> values;
+  for (const SweepRow* r : g.rows) {
+    if (!r->record.usable()) continue;
+    if (const std::optional<double> v = m.get(*r)) values.push_back(*v);
+  }
+  return ComputeSampleStats(values);
+}
+
+int Usable(const Group& g) {
+  return static_cast<int>(
+      std::count_if(g.rows.begin(), g.rows.end(), [](const SweepRow* r) { return r->record.usable(); }));
+}
+
+std::vector<std::string> GroupHeader(const Sweep& sweep) {
+  std::vector<std::string> h;
+  for (const SweepAxis& a : sweep.axes) {
+    if (GroupAxis(a)) h.push_back(a.key);
+  }
+  return h;
+}
+
+// ---- plots ----------------------------------------------------------------------------------------------
+
+// The swept variable on the x axis: the first group axis with more than one value, other than the
+// scenario, plant and controller (those tell the lines apart); the controller when there is none.
+std::size_t XAxis(const Sweep& sweep) {
+  const std::vector<std::string> skip = {"scenario", "plant", "controller"};
+  std::size_t g = 0, controller = 0;
+  for (const SweepAxis& a : sweep.axes) {
+    if (!GroupAxis(a)) continue;
+    if (a.key == "controller") controller = g;
+    if (a.values.size() > 1 && std::find(skip.begin(), skip.end(), a.key) == skip.end()) return g;
+    ++g;
+  }
+  return controller;
+}
+
+std::vector<std::string> DrawPlots(const Sweep& sweep, const std::vector<SweepRow>& rows,
+                                   const fs::path& dir) {
+  const std::vector<Group> groups = Groups(sweep, rows);
+  const std::vector<std::string> header = GroupHeader(sweep);
+  const std::size_t x = XAxis(sweep);
+  // x positions: the axis' values in sweep order.
+  std::vector<std::string> xs;
+  for (const Group& g : groups) {
+    if (std::find(xs.begin(), xs.end(), g.values[x]) == xs.end()) xs.push_back(g.values[x]);
+  }
+  // One line per combination of the other group axes' values.
+  std::vector<std::string> lines;
+  std::vector<std::vector<const Group*>> members;
+  for (const Group& g : groups) {
+    std::string label;
+    for (std::size_t k = 0; k < g.values.size(); ++k) {
+      if (k == x) continue;
+      const SweepAxis* axis = nullptr;
+      for (const SweepAxis& a : sweep.axes) {
+        if (a.key == header[k]) axis = &a;
+      }
+      if (axis != nullptr && axis->values.size() > 1) label += (label.empty() ? "" : " ") + g.values[k];
+    }
+    const auto it = std::find(lines.begin(), lines.end(), label);
+    if (it == lines.end()) {
+      lines.push_back(label);
+      members.push_back({&g});
+    } else {
+      members[it - lines.begin()].push_back(&g);
+    }
+  }
+  auto num = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.10g}", *v) : std::string("NaN");
+  };
+  std::string gp;
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    gp += fmt::format("$line{} << EOD\n", l);
+    for (const Group* g : members[l]) {
+      const std::size_t pos = std::find(xs.begin(), xs.end(), g->values[x]) - xs.begin();
+      gp += fmt::format("{} {}", pos, core::GnuplotString(g->values[x]));
+      for (const char* metric : {"on_time_share", "loss_share"}) {
+        const Metric* m = nullptr;
+        for (const Metric& k : kMetrics) {
+          if (std::string(k.name) == metric) m = &k;
+        }
+        const std::optional<SampleStats> s = StatsOf(*g, *m);
+        gp += fmt::format(" {} {}", s ? num(s->mean) : "NaN", s ? num(s->ci95_half.value_or(0.0)) : "NaN");
+      }
+      gp += "\n";
+    }
+    gp += "EOD\n";
+  }
+  const double spread = lines.size() > 1 ? 0.3 / static_cast<double>(lines.size() - 1) : 0.0;
+  gp += "set terminal pngcairo size 1200,500 noenhanced font 'sans,10'\nset grid\nset key outside right\n";
+  gp += "set output 'sweep.png'\nset multiplot layout 1,2 title " +
+        core::GnuplotString(fmt::format("{}: mean and 95 % confidence interval over the seeds", sweep.name)) +
+        "\nset xlabel " + core::GnuplotString(header[x]) +
+        fmt::format("\nset xrange [-0.5:{}]\n", xs.size() - 0.5);
+  const char* ylabels[] = {"on-time share", "loss share"};
+  for (int panel = 0; panel < 2; ++panel) {
+    gp += "set ylabel " + core::GnuplotString(ylabels[panel]) + "\nplot ";
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      const double shift = lines.size() > 1 ? -0.15 + spread * static_cast<double>(l) : 0.0;
+      gp += fmt::format("{}$line{} using ($1+{:.4f}):{}:{}:xtic(2) with yerrorlines lw 2 pt 7 title {}",
+                        l ? ", " : "", l, shift, 3 + 2 * panel, 4 + 2 * panel,
+                        core::GnuplotString(lines[l].empty() ? sweep.name : lines[l]));
+    }
+    gp += "\n";
+  }
+  gp += "unset multiplot\nset output\n";
+  core::WriteFileAtomically((dir / "sweep.gp").string(), gp);
+  fs::remove(dir / "sweep.png");
+  const core::ProcessResult r = core::RunGnuplot(
+      {"gnuplot", (dir / "sweep.gp").string(), dir.string(), (dir / "sweep_plots.log").string()});
+  if (r.ok() && fs::is_regular_file(dir / "sweep.png")) return {(dir / "sweep.png").string()};
+  core::Log(core::LogLevel::kWarning, "sweep plots not drawn; see {}", (dir / "sweep_plots.log").string());
+  return {};
+}
+
+}  // namespace
+
+const SweepAxis* Sweep::Find(const std::string& key) const {
+  for (const SweepAxis& a : axes) {
+    if (a.key == key) return &a;
+  }
+  return nullptr;
+}
+
+Sweep LoadSweepFromString(const std::string& text, const std::string& source) {
+  const YamlValue doc = network::LoadYamlValue(text, source);
+  if (doc.kind != YamlValue::Kind::kMap) throw core::InputError(source, "a sweep file must be a YAML map");
+  Sweep sweep;
+  sweep.source_path = source;
+  sweep.name = fs::path(source).stem().string();
+  std::set<std::string> known = {"name", "description", "combine", "seeds", "set"};
+  for (const ListEntry& e : kListEntries) known.insert(e.file_key);
+  for (const auto& [key, value] : doc.entries) {
+    if (!known.contains(key)) {
+      Fail(source, value, core::Shortened(key),
+           "unknown key; expected one of: name, description, combine, scenarios, plants, disturbances, "
+           "controllers, demand_factors, fleet_factors, capacity_factors, horizons, ilp_iterations, set, "
+           "seeds");
+    }
+  }
+  if (const YamlValue* name = doc.Find("name")) {
+    if (name->kind != YamlValue::Kind::kScalar || name->scalar.empty())
+      Fail(source, *name, "name", "must be a non-empty text");
+    sweep.name = name->scalar;
+  }
+  if (const YamlValue* combine = doc.Find("combine")) {
+    if (combine->kind != YamlValue::Kind::kScalar ||
+        (combine->scalar != "product" && combine->scalar != "list"))
+      Fail(source, *combine, "combine",
+           fmt::format("'{}' must be product or list", core::Shortened(combine->scalar)));
+    sweep.product = combine->scalar == "product";
+  }
+  const fs::path folder = fs::path(source).parent_path();
+  for (const ListEntry& e : kListEntries) {
+    const YamlValue* v = doc.Find(e.file_key);
+    if (v == nullptr || v->kind == YamlValue::Kind::kNull) {
+      if (e.required) Fail(source, doc, e.file_key, "is required");
+      if (std::string(e.axis_key) == "disturbance") sweep.axes.push_back({"disturbance", {"nominal"}});
+      continue;
+    }
+    SweepAxis axis{e.axis_key, Values(source, *v, e.file_key, e.axis_key)};
+    if (axis.key == "scenario") {
+      for (std::string& path : axis.values) {
+        if (fs::path(path).is_relative()) path = (folder / path).lexically_normal().string();
+      }
+    }
+    sweep.axes.push_back(std::move(axis));
+  }
+  if (const YamlValue* set = doc.Find("set")) {
+    if (set->kind != YamlValue::Kind::kMap)
+      Fail(source, *set, "set", "must be a map of scenario field paths to their values");
+    for (const auto& [path, values] : set->entries) {
+      const std::string entry = "set." + path;
+      try {
+        network::ParseSetting(path + "=x", entry);
+      } catch (const core::InputError& e) {
+        Fail(source, values, entry, e.detail());
+      }
+      sweep.axes.push_back({kSetPrefix + path, Values(source, values, entry, "set")});
+    }
+  }
+  const YamlValue* seeds = doc.Find("seeds");
+  sweep.axes.push_back(
+      {"seed", seeds ? Values(source, *seeds, "seeds", "seed") : std::vector<std::string>{"1"}});
+  // The number of runs, and under `combine: list` the lengths.
+  std::size_t runs = sweep.product ? 1 : 0;
+  for (const SweepAxis& a : sweep.axes) {
+    if (sweep.product) {
+      runs = std::min(runs * a.values.size(), kMaxSweepRuns + 1);
+    } else if (a.values.size() > 1) {
+      if (runs > 1 && a.values.size() != runs) {
+        throw core::InputError(source, fmt::format("combine: list: {} has {} values, the lists before it {}; "
+                                                   "every list with more than one value has the same length",
+                                                   a.key, a.values.size(), runs));
+      }
+      runs = a.values.size();
+    }
+  }
+  if (runs > kMaxSweepRuns)
+    throw core::InputError(source, fmt::format("the sweep has more than {} runs", kMaxSweepRuns));
+  return sweep;
+}
+
+Sweep LoadSweep(const std::string& path) {
+  return LoadSweepFromString(core::ReadRegularFile(path, "sweep file", kMaxSweepBytes), path);
+}
+
+std::vector<SweepPoint> ExpandSweep(const Sweep& sweep) {
+  std::size_t runs = 1;
+  for (const SweepAxis& a : sweep.axes)
+    runs = sweep.product ? runs * a.values.size() : std::max(runs, a.values.size());
+  std::vector<SweepPoint> points(runs);
+  for (std::size_t i = 0; i < runs; ++i) {
+    std::size_t rest = i;
+    points[i].values.resize(sweep.axes.size());
+    for (std::size_t a = sweep.axes.size(); a-- > 0;) {  // the last axis fastest
+      const std::vector<std::string>& values = sweep.axes[a].values;
+      std::size_t k = 0;
+      if (sweep.product) {
+        k = rest % values.size();
+        rest /= values.size();
+      } else {
+        k = values.size() == 1 ? 0 : i;
+      }
+      points[i].values[a] = values[k];
+    }
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      if (sweep.axes[a].values.size() > 1)
+        points[i].name += (points[i].name.empty() ? "" : "-") + NameOf(sweep.axes[a], points[i].values[a]);
+    }
+    if (points[i].name.empty()) points[i].name = "run";
+  }
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto [it, inserted] = names.emplace(points[i].name, i);
+    if (!inserted) {
+      throw core::InputError(sweep.source_path,
+                             fmt::format("runs {} and {} are both named '{}' (values that differ only in "
+                                         "characters a directory name cannot hold); give distinct values",
+                                         it->second + 1, i + 1, points[i].name));
+    }
+  }
+  return points;
+}
+
+std::vector<SweepPoint> RestrictSweep(const Sweep& sweep, const std::vector<SweepPoint>& points,
+                                      const std::vector<std::string>& only) {
+  std::vector<std::pair<std::size_t, std::set<std::string>>> keep;
+  for (const std::string& text : only) {
+    const std::size_t equals = text.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
+      throw core::InputError("--only", fmt::format("'{}' must be KEY=VALUE[,VALUE…]", core::Shortened(text)));
+    std::string key = text.substr(0, equals);
+    for (const ListEntry& e : kListEntries) {
+      if (key == e.file_key) key = e.axis_key;
+    }
+    if (key == "seeds") key = "seed";
+    if (key.starts_with("set.")) key = kSetPrefix + key.substr(4);
+    std::size_t axis = sweep.axes.size();
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      if (sweep.axes[a].key == key) axis = a;
+    }
+    if (axis == sweep.axes.size()) {
+      std::vector<std::string> keys;
+      for (const SweepAxis& a : sweep.axes) keys.push_back(a.key);
+      throw core::InputError("--only", fmt::format("'{}': the sweep has no entry '{}' (it has: {})", text,
+                                                   text.substr(0, equals), fmt::join(keys, ", ")));
+    }
+    YamlValue list{YamlValue::Kind::kList, "", {}, {}, 0};
+    for (std::size_t start = equals + 1; start <= text.size();) {
+      const std::size_t comma = std::min(text.find(',', start), text.size());
+      list.items.push_back({YamlValue::Kind::kScalar, text.substr(start, comma - start), {}, {}, 0});
+      start = comma + 1;
+    }
+    const std::string axis_kind = key.starts_with(kSetPrefix) ? "set" : key;
+    std::vector<std::string> values = Values("--only", list, text.substr(0, equals), axis_kind);
+    for (std::string& v : values) {
+      if (key == "scenario" && fs::path(v).is_relative() &&
+          std::find(sweep.axes[axis].values.begin(), sweep.axes[axis].values.end(), v) ==
+              sweep.axes[axis].values.end()) {
+        for (const std::string& s : sweep.axes[axis].values) {
+          if (fs::path(s).stem() == fs::path(v).stem()) v = s;
+        }
+      }
+      if (std::find(sweep.axes[axis].values.begin(), sweep.axes[axis].values.end(), v) ==
+          sweep.axes[axis].values.end()) {
+        throw core::InputError("--only", fmt::format("'{}': '{}' is not among the sweep's values of {} ({})",
+                                                     text, v, key, fmt::join(sweep.axes[axis].values, ", ")));
+      }
+    }
+    keep.emplace_back(axis, std::set<std::string>(values.begin(), values.end()));
+  }
+  std::vector<SweepPoint> kept;
+  for (const SweepPoint& p : points) {
+    if (std::all_of(keep.begin(), keep.end(),
+                    [&](const auto& k) { return k.second.contains(p.values[k.first]); }))
+      kept.push_back(p);
+  }
+  return kept;
+}
+
+std::vector<std::string> SweepRunArgv(const Sweep& sweep, const SweepPoint& point, const std::string& program,
+                                      const std::string& run_dir) {
+  std::vector<std::string> argv = {program,
+                                   "run",
+                                   ValueOr(sweep, point, "scenario", ""),
+                                   "--plant",
+                                   ValueOr(sweep, point, "plant", "flow"),
+                                   "--controller",
+                                   ValueOr(sweep, point, "controller", ""),
+                                   "--seed",
+                                   ValueOr(sweep, point, "seed", "1"),
+                                   "--disturbance",
+                                   ValueOr(sweep, point, "disturbance", "nominal"),
+                                   "--out",
+                                   run_dir,
+                                   "--no-plots"};
+  const std::pair<const char*, const char*> flags[] = {{"demand_factor", "--demand-factor"},
+                                                       {"fleet_factor", "--fleet-factor"},
+                                                       {"capacity_factor", "--capacity-factor"},
+                                                       {"horizon", "--horizon"},
+                                                       {"ilp_iterations", "--ilp-iterations"}};
+  for (const auto& [key, flag] : flags) {
+    if (const std::string* v = ValueOf(sweep, point, key)) argv.insert(argv.end(), {flag, *v});
+  }
+  for (const network::ScenarioSetting& s : SettingsOf(sweep, point))
+    argv.insert(argv.end(), {"--set", s.Text()});
+  return argv;
+}
+
+std::string SweepRequest::Validate() const {
+  if (sweep_path.empty()) return "SWEEP is required";
+  if (out_dir.empty()) return "--out DIR is required";
+  if (bagflow_program.empty()) return "the bagflow program to run is not known";
+  if (jobs < 1 || jobs > 256) return fmt::format("--jobs {} must be in [1, 256]", jobs);
+  return "";
+}
+
+SweepPlan PlanSweep(const SweepRequest& request) {
+  if (const std::string error = request.Validate(); !error.empty())
+    throw core::InputError("bagflow sweep", error);
+  SweepPlan plan;
+  plan.sweep = LoadSweep(request.sweep_path);
+  plan.points = RestrictSweep(plan.sweep, ExpandSweep(plan.sweep), request.only);
+  if (plan.points.empty()) throw core::InputError("--only", "no run of the sweep is left");
+  CheckScenarios(plan.sweep, plan.points);
+  for (const SweepPoint& p : plan.points) {
+    const std::string dir = (fs::path(request.out_dir) / "runs" / p.name).string();
+    plan.runs.push_back({p.name, SweepRunArgv(plan.sweep, p, request.bagflow_program, dir), dir});
+  }
+  plan.pool.jobs = request.jobs;
+  plan.pool.resume = request.resume;
+  plan.pool.retry_failed = request.retry_failed;
+  plan.pool.progress = request.progress;
+  plan.pool.stop_requested = request.stop_requested;
+  CheckPoolRuns(plan.runs, plan.pool);
+  return plan;
+}
+
+std::optional<SampleStats> ComputeSampleStats(const std::vector<double>& values) {
+  if (values.empty()) return std::nullopt;
+  SampleStats s;
+  s.n = static_cast<int>(values.size());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  s.mean = sum / s.n;
+  if (s.n >= 2) {
+    double squares = 0.0;
+    for (const double v : values) squares += (v - s.mean) * (v - s.mean);
+    s.std_dev = std::sqrt(squares / (s.n - 1));
+    s.ci95_half = StudentT975(s.n - 1) * *s.std_dev / std::sqrt(static_cast<double>(s.n));
+  }
+  return s;
+}
+
+// P(|T| < t) for Student's t with integer dof, by the finite series of Abramowitz & Stegun 26.7.3 (odd)
+// and 26.7.4 (even) in θ = atan(t / √ν); the quantile by bisection on it.
+double StudentT975(int dof) {
+  BAGFLOW_ASSERT(dof >= 1, "Student's t needs dof >= 1, not {}", dof);
+  auto central = [dof](double t) {
+    const double theta = std::atan(t / std::sqrt(static_cast<double>(dof)));
+    const double c = std::cos(theta), s = std::sin(theta);
+    if (dof % 2 == 1) {
+      double term = c, sum = dof > 1 ? c : 0.0;
+      for (int k = 3; k <= dof - 2; k += 2) {
+        term *= c * c * (k - 1) / k;
+        sum += term;
+      }
+      return 2.0 / std::numbers::pi * (theta + s * sum);
+    }
+    double term = 1.0, sum = 1.0;
+    for (int k = 2; k <= dof - 2; k += 2) {
+      term *= c * c * (k - 1) / k;
+      sum += term;
+    }
+    return s * sum;
+  };
+  double lo = 0.0, hi = 1000.0;  // t(0.975, 1) = 12.7
+  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (central(mid) < 0.95 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::string SweepCsv(const Sweep& sweep, const std::vector<SweepRow>& rows) {
+  const std::vector<std::string> destinations = Destinations(rows);
+  std::vector<std::string> header = CompareCsvHeader(destinations);
+  header.insert(header.end(), {"run", "state", "status", "exit_code", "scenario_file"});
+  for (const SweepAxis& a : sweep.axes) {
+    if (ExtraColumn(a)) header.push_back(a.key);
+  }
+  std::string text = CsvLine(header);
+  for (const SweepRow& r : rows) {
+    std::vector<std::string> f = CompareCsvRecord(r.compare, destinations);
+    if (!r.record.usable()) {  // no KPIs: empty fields, not the defaults of an empty summary
+      const std::set<std::string> kept = {"scenario",   "plant",       "controller", "horizon",
+                                          "iterations", "disturbance", "seed",       "run_dir"};
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        if (!kept.contains(header[k])) f[k].clear();
+      }
+    }
+    f.insert(f.end(), {r.point.name, ToString(r.record.state),
+                       r.record.summary ? std::string(co_sim::ToString(r.record.summary->status)) : "",
+                       std::to_string(r.record.exit_code), ValueOr(sweep, r.point, "scenario", "")});
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      if (ExtraColumn(sweep.axes[a])) f.push_back(r.point.values[a]);
+    }
+    text += CsvLine(f);
+  }
+  return text;
+}
+
+std::string AggregateCsv(const Sweep& sweep, const std::vector<SweepRow>& rows) {
+  std::vector<std::string> header = GroupHeader(sweep);
+  header.insert(header.end(), {"runs", "n", "failed"});
+  for (const Metric& m : kMetrics) {
+    for (const char* s : {"_mean", "_std", "_ci95_low", "_ci95_high"})
+      header.push_back(m.name + std::string(s));
+  }
+  std::string text = CsvLine(header);
+  auto number = [](const std::optional<double>& v) { return v ? core::CsvNumber(*v) : std::string(); };
+  for (const Group& g : Groups(sweep, rows)) {
+    std::vector<std::string> f = g.values;
+    const int failed = static_cast<int>(std::count_if(g.rows.begin(), g.rows.end(), [](const SweepRow* r) {
+      return r->record.state == PoolRunState::kFailed;
+    }));
+    f.insert(f.end(), {std::to_string(g.rows.size()), std::to_string(Usable(g)), std::to_string(failed)});
+    for (const Metric& m : kMetrics) {
+      const std::optional<SampleStats> s = StatsOf(g, m);
+      std::optional<double> low, high;
+      if (s && s->ci95_half) low = s->mean - *s->ci95_half, high = s->mean + *s->ci95_half;
+      f.insert(f.end(), {s ? core::CsvNumber(s->mean) : "", number(s ? s->std_dev : std::nullopt),
+                         number(low), number(high)});
+    }
+    text += CsvLine(f);
+  }
+  return text;
+}
+
+std::string AggregateTable(const Sweep& sweep, const std::vector<SweepRow>& rows) {
+  const std::vector<std::string> header = GroupHeader(sweep);
+  std::vector<std::size_t> shown;  // the group axes with more than one value
+  std::size_t g = 0;
+  for (const SweepAxis& a : sweep.axes) {
+    if (!GroupAxis(a)) continue;
+    if (a.values.size() > 1) shown.push_back(g);
+    ++g;
+  }
+  auto cell = [](const std::optional<SampleStats>& s, double scale, const char* format) {
+    if (!s) return std::string("-");
+    std::string text = fmt::format(fmt::runtime(format), scale * s->mean);
+    if (s->ci95_half) text += fmt::format(fmt::runtime(" ± " + std::string(format)), scale * *s->ci95_half);
+    return text;
+  };
+  std::string t =
+      fmt::format("{}: mean ± 95 % confidence interval (Student's t) over the seeds\n", sweep.name);
+  std::string head;
+  for (const std::size_t k : shown) head += fmt::format("{:<14} ", header[k]);
+  t += head + fmt::format("{:>4} {:>6} {:>18} {:>16} {:>18}\n", "n", "failed", "on time [%]", "loss [%]",
+                          "cost / reference");
+  for (const Group& grp : Groups(sweep, rows)) {
+    std::string line;
+    for (const std::size_t k : shown) line += fmt::format("{:<14} ", grp.values[k]);
+    const int failed =
+        static_cast<int>(std::count_if(grp.rows.begin(), grp.rows.end(), [](const SweepRow* r) {
+          return r->record.state == PoolRunState::kFailed;
+        }));
+    t += line + fmt::format("{:>4} {:>6} {:>18} {:>16} {:>18}\n", Usable(grp), failed,
+                            cell(StatsOf(grp, kMetrics[0]), 100.0, "{:.1f}"),
+                            cell(StatsOf(grp, kMetrics[1]), 100.0, "{:.2f}"),
+                            cell(StatsOf(grp, kMetrics[3]), 1.0, "{:.3f}"));
+  }
+  return t;
+}
+
+SweepResult FinishSweep(const SweepPlan& plan, const SweepRequest& request,
+                        std::vector<PoolRunRecord> records) {
+  BAGFLOW_ASSERT(records.size() == plan.points.size(), "{} records for {} runs", records.size(),
+                 plan.points.size());
+  SweepResult result;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    SweepRow row{plan.points[i], std::move(records[i]), {}};
+    row.compare = RowOf(plan.sweep, row.point, row.record);
+    const PoolRunState state = row.record.state;
+    result.failed += state == PoolRunState::kFailed;
+    result.interrupted =
+        result.interrupted || state == PoolRunState::kInterrupted || state == PoolRunState::kNotStarted;
+    result.rows.push_back(std::move(row));
+  }
+  FillNormalised(plan.sweep, &result.rows);
+  const fs::path dir(request.out_dir);
+  fs::create_directories(dir);
+  std::vector<PoolRunRecord> all;
+  for (const SweepRow& r : result.rows) all.push_back(r.record);
+  core::WriteFileAtomically((dir / kSweepCsv).string(), SweepCsv(plan.sweep, result.rows));
+  core::WriteFileAtomically((dir / kAggregateCsv).string(), AggregateCsv(plan.sweep, result.rows));
+  core::WriteFileAtomically((dir / kRunsCsv).string(), PoolRecordsCsv(all));
+  result.files = {(dir / kSweepCsv).string(), (dir / kAggregateCsv).string(), (dir / kRunsCsv).string()};
+  if (request.plots) {
+    for (const std::string& png : DrawPlots(plan.sweep, result.rows, dir)) result.files.push_back(png);
+  }
+  return result;
+}
+
+SweepResult RunSweep(const SweepRequest& request) {
+  const SweepPlan plan = PlanSweep(request);
+  fs::create_directories(request.out_dir);
+  return FinishSweep(plan, request, RunPool(plan.runs, plan.pool));
+}
+
+}  // namespace bagflow::studies
