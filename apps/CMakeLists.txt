@@ -5,9 +5,9 @@ bagflow_target_defaults(bagflow)
 target_link_libraries(bagflow PRIVATE bagflow_studies bagflow_co_sim bagflow_network bagflow_sumo_bridge bagflow_positive bagflow_model bagflow_solvers
                                       bagflow_core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 # The sweep's MPI work queue (apps/sweep_mpi.h): MPI's header in sweep_mpi.cc only, built when MPI is found.
-if(MPI_C_FOUND)
+if(MPI_CXX_FOUND)
   target_sources(bagflow PRIVATE sweep_mpi.cc)
-  target_link_libraries(bagflow PRIVATE MPI::MPI_C)
+  target_link_libraries(bagflow PRIVATE MPI::MPI_CXX)
   target_compile_definitions(bagflow PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # the C API only
 else()
   target_sources(bagflow PRIVATE sweep_mpi_none.cc)

@@ -43,7 +43,7 @@ find_program(SUMO_BINARY sumo)
 # without it runs sweeps locally and says so when started under mpirun with more than one rank.
 option(BAGFLOW_WITH_MPI "build bagflow sweep's MPI work queue when MPI is found" ON)
 if(BAGFLOW_WITH_MPI)
-  find_package(MPI COMPONENTS C)
+  find_package(MPI COMPONENTS CXX)
 endif()
 find_program(BAGFLOW_MPIRUN NAMES mpirun mpiexec)
 

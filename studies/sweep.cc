@@ -88,6 +88,49 @@ int Integer(const std::string& source, const YamlValue& v, const std::string& en
 
 // The values of a list entry as text: a list of scalars, or one scalar for a list of one. Seeds may also be
 // "a:b" (a, a + 1, … b), factors "a:b:step" (studies/stress.h's ParseFactors).
+// One item of a list entry: its value(s) as text (a range gives several).
+void AddItemValues(const std::string& source, const YamlValue& item, const std::string& where,
+                   const std::string& axis, std::vector<std::string>* values) {
+  if (item.kind != YamlValue::Kind::kScalar) Fail(source, item, where, "must be a single value");
+  if (item.scalar.empty()) Fail(source, item, where, "is empty");
+  const std::string& text = item.scalar;
+  if (axis == "seed" && std::count(text.begin(), text.end(), ':') == 1) {
+    const std::size_t colon = text.find(':');
+    auto part = [&](std::string t) {
+      return YamlValue{YamlValue::Kind::kScalar, std::move(t), {}, {}, item.line};
+    };
+    const int a = Integer(source, part(text.substr(0, colon)), where, 0, 2147483647);
+    const int b = Integer(source, part(text.substr(colon + 1)), where, 0, 2147483647);
+    if (b < a)
+      Fail(source, item, where, fmt::format("'{}': the last seed {} is below the first {}", text, b, a));
+    if (b - a >= static_cast<int>(kMaxSweepRuns))
+      Fail(source, item, where, fmt::format("'{}' gives more than {} seeds", text, kMaxSweepRuns));
+    for (int s = a; s <= b; ++s) values->push_back(std::to_string(s));
+  } else if (axis == "seed") {
+    values->push_back(std::to_string(Integer(source, item, where, 0, 2147483647)));
+  } else if (axis.ends_with("_factor")) {
+    std::vector<double> factors;
+    try {
+      factors = ParseFactors(text, where);
+    } catch (const core::InputError& e) {
+      Fail(source, item, where, e.detail());
+    }
+    for (const double f : factors) {
+      if (f < 1e-3 || f > 1e3)  // bagflow run's range for the factors
+        Fail(source, item, where, fmt::format("factor {} must be in [0.001, 1000]", core::FormatNumber(f)));
+      values->push_back(core::FormatNumber(f));
+    }
+  } else if (axis == "horizon" || axis == "ilp_iterations") {
+    const network::Bound& b =
+        network::BoundOf(axis == "horizon" ? "controller.horizon_steps" : "controller.ilp_iterations");
+    values->push_back(std::to_string(Integer(source, item, where, b.min, b.max)));
+  } else if (axis == "plant" && text != "flow" && text != "sumo") {
+    Fail(source, item, where, fmt::format("'{}' must be flow or sumo", core::Shortened(text)));
+  } else {
+    values->push_back(text);
+  }
+}
+
 std::vector<std::string> Values(const std::string& source, const YamlValue& v, const std::string& entry,
                                 const std::string& axis) {
   std::vector<const YamlValue*> items;
@@ -101,50 +144,8 @@ std::vector<std::string> Values(const std::string& source, const YamlValue& v, c
   if (items.empty()) Fail(source, v, entry, "is empty; give at least one value");
   std::vector<std::string> values;
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const YamlValue& item = *items[i];
     const std::string where = v.kind == YamlValue::Kind::kList ? fmt::format("{}[{}]", entry, i) : entry;
-    if (item.kind != YamlValue::Kind::kScalar) Fail(source, item, where, "must be a single value");
-    if (item.scalar.empty()) Fail(source, item, where, "is empty");
-    const bool factor = axis.ends_with("_factor");
-    if (axis == "seed" && std::count(item.scalar.begin(), item.scalar.end(), ':') == 1) {
-      const std::size_t colon = item.scalar.find(':');
-      const int a =
-          Integer(source, {YamlValue::Kind::kScalar, item.scalar.substr(0, colon), {}, {}, item.line}, where,
-                  0, 2147483647);
-      const int b =
-          Integer(source, {YamlValue::Kind::kScalar, item.scalar.substr(colon + 1), {}, {}, item.line}, where,
-                  0, 2147483647);
-      if (b < a)
-        Fail(source, item, where,
-             fmt::format("'{}': the last seed {} is below the first {}", item.scalar, b, a));
-      if (b - a >= static_cast<int>(kMaxSweepRuns))
-        Fail(source, item, where, fmt::format("'{}' gives more than {} seeds", item.scalar, kMaxSweepRuns));
-      for (int s = a; s <= b; ++s) values.push_back(std::to_string(s));
-    } else if (axis == "seed") {
-      values.push_back(std::to_string(Integer(source, item, where, 0, 2147483647)));
-    } else if (factor) {
-      std::vector<double> factors;
-      try {
-        factors = ParseFactors(item.scalar, where);
-      } catch (const core::InputError& e) {
-        Fail(source, item, where, e.detail());
-      }
-      for (const double f : factors) {
-        if (f < 1e-3 || f > 1e3)
-          Fail(source, item, where, fmt::format("factor {} must be in [0.001, 1000]", core::FormatNumber(f)));
-        values.push_back(core::FormatNumber(f));
-      }
-    } else if (axis == "horizon" || axis == "ilp_iterations") {
-      const network::Bound& b =
-          network::BoundOf(axis == "horizon" ? "controller.horizon_steps" : "controller.ilp_iterations");
-      values.push_back(std::to_string(Integer(source, item, where, b.min, b.max)));
-    } else if (axis == "plant") {
-      if (item.scalar != "flow" && item.scalar != "sumo")
-        Fail(source, item, where, fmt::format("'{}' must be flow or sumo", core::Shortened(item.scalar)));
-      values.push_back(item.scalar);
-    } else {
-      values.push_back(item.scalar);
-    }
+    AddItemValues(source, *items[i], where, axis, &values);
   }
   std::set<std::string> seen;
   for (const std::string& value : values) {
@@ -420,51 +421,49 @@ std::size_t XAxis(const Sweep& sweep) {
   return controller;
 }
 
-std::vector<std::string> DrawPlots(const Sweep& sweep, const std::vector<SweepRow>& rows,
-                                   const fs::path& dir) {
-  const std::vector<Group> groups = Groups(sweep, rows);
-  const std::vector<std::string> header = GroupHeader(sweep);
-  const std::size_t x = XAxis(sweep);
-  // x positions: the axis' values in sweep order.
+// The plot's x positions (the x axis' values in sweep order) and lines (one per combination of the other
+// group axes' values with more than one value), each with its groups.
+struct PlotLayout {
   std::vector<std::string> xs;
-  for (const Group& g : groups) {
-    if (std::find(xs.begin(), xs.end(), g.values[x]) == xs.end()) xs.push_back(g.values[x]);
-  }
-  // One line per combination of the other group axes' values.
-  std::vector<std::string> lines;
+  std::vector<std::string> labels;
   std::vector<std::vector<const Group*>> members;
+};
+
+PlotLayout Layout(const Sweep& sweep, const std::vector<Group>& groups, std::size_t x) {
+  std::vector<const SweepAxis*> group_axes;
+  for (const SweepAxis& a : sweep.axes) {
+    if (GroupAxis(a)) group_axes.push_back(&a);
+  }
+  PlotLayout p;
   for (const Group& g : groups) {
+    if (std::find(p.xs.begin(), p.xs.end(), g.values[x]) == p.xs.end()) p.xs.push_back(g.values[x]);
     std::string label;
     for (std::size_t k = 0; k < g.values.size(); ++k) {
-      if (k == x) continue;
-      const SweepAxis* axis = nullptr;
-      for (const SweepAxis& a : sweep.axes) {
-        if (a.key == header[k]) axis = &a;
-      }
-      if (axis != nullptr && axis->values.size() > 1) label += (label.empty() ? "" : " ") + g.values[k];
+      if (k != x && group_axes[k]->values.size() > 1) label += (label.empty() ? "" : " ") + g.values[k];
     }
-    const auto it = std::find(lines.begin(), lines.end(), label);
-    if (it == lines.end()) {
-      lines.push_back(label);
-      members.push_back({&g});
+    const auto it = std::find(p.labels.begin(), p.labels.end(), label);
+    if (it == p.labels.end()) {
+      p.labels.push_back(label);
+      p.members.push_back({&g});
     } else {
-      members[it - lines.begin()].push_back(&g);
+      p.members[it - p.labels.begin()].push_back(&g);
     }
   }
+  return p;
+}
+
+// One data block per line: x position, x label, then mean and CI half-width of on-time share and loss.
+std::string PlotData(const PlotLayout& p, std::size_t x) {
   auto num = [](const std::optional<double>& v) {
     return v ? fmt::format("{:.10g}", *v) : std::string("NaN");
   };
   std::string gp;
-  for (std::size_t l = 0; l < lines.size(); ++l) {
+  for (std::size_t l = 0; l < p.labels.size(); ++l) {
     gp += fmt::format("$line{} << EOD\n", l);
-    for (const Group* g : members[l]) {
-      const std::size_t pos = std::find(xs.begin(), xs.end(), g->values[x]) - xs.begin();
+    for (const Group* g : p.members[l]) {
+      const std::size_t pos = std::find(p.xs.begin(), p.xs.end(), g->values[x]) - p.xs.begin();
       gp += fmt::format("{} {}", pos, core::GnuplotString(g->values[x]));
-      for (const char* metric : {"on_time_share", "loss_share"}) {
-        const Metric* m = nullptr;
-        for (const Metric& k : kMetrics) {
-          if (std::string(k.name) == metric) m = &k;
-        }
+      for (const Metric* m : {&kMetrics[0], &kMetrics[1]}) {  // on_time_share, loss_share
         const std::optional<SampleStats> s = StatsOf(*g, *m);
         gp += fmt::format(" {} {}", s ? num(s->mean) : "NaN", s ? num(s->ci95_half.value_or(0.0)) : "NaN");
       }
@@ -472,20 +471,29 @@ std::vector<std::string> DrawPlots(const Sweep& sweep, const std::vector<SweepRo
     }
     gp += "EOD\n";
   }
-  const double spread = lines.size() > 1 ? 0.3 / static_cast<double>(lines.size() - 1) : 0.0;
+  return gp;
+}
+
+std::vector<std::string> DrawPlots(const Sweep& sweep, const std::vector<SweepRow>& rows,
+                                   const fs::path& dir) {
+  const std::size_t x = XAxis(sweep);
+  const PlotLayout p = Layout(sweep, Groups(sweep, rows), x);
+  std::string gp = PlotData(p, x);
+  // The lines side by side around each x position, so that their error bars do not hide each other.
+  const double spread = p.labels.size() > 1 ? 0.3 / static_cast<double>(p.labels.size() - 1) : 0.0;
   gp += "set terminal pngcairo size 1200,500 noenhanced font 'sans,10'\nset grid\nset key outside right\n";
   gp += "set output 'sweep.png'\nset multiplot layout 1,2 title " +
         core::GnuplotString(fmt::format("{}: mean and 95 % confidence interval over the seeds", sweep.name)) +
-        "\nset xlabel " + core::GnuplotString(header[x]) +
-        fmt::format("\nset xrange [-0.5:{}]\n", xs.size() - 0.5);
+        "\nset xlabel " + core::GnuplotString(GroupHeader(sweep)[x]) +
+        fmt::format("\nset xrange [-0.5:{}]\n", p.xs.size() - 0.5);
   const char* ylabels[] = {"on-time share", "loss share"};
   for (int panel = 0; panel < 2; ++panel) {
     gp += "set ylabel " + core::GnuplotString(ylabels[panel]) + "\nplot ";
-    for (std::size_t l = 0; l < lines.size(); ++l) {
-      const double shift = lines.size() > 1 ? -0.15 + spread * static_cast<double>(l) : 0.0;
+    for (std::size_t l = 0; l < p.labels.size(); ++l) {
+      const double shift = p.labels.size() > 1 ? -0.15 + spread * static_cast<double>(l) : 0.0;
       gp += fmt::format("{}$line{} using ($1+{:.4f}):{}:{}:xtic(2) with yerrorlines lw 2 pt 7 title {}",
                         l ? ", " : "", l, shift, 3 + 2 * panel, 4 + 2 * panel,
-                        core::GnuplotString(lines[l].empty() ? sweep.name : lines[l]));
+                        core::GnuplotString(p.labels[l].empty() ? sweep.name : p.labels[l]));
     }
     gp += "\n";
   }
