@@ -35,7 +35,17 @@ void Check(int code, const char* what) {
 // Starts MPI and ends it when it goes out of scope.
 class MpiSession {
  public:
-  MpiSession() { Check(MPI_Init(nullptr, nullptr), "MPI_Init"); }
+  MpiSession() {
+    Check(MPI_Init(nullptr, nullptr), "MPI_Init");
+    // A stub MPI_Init of another library (MUMPS' sequential one) would leave MPI uninitialised.
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      throw core::RuntimeError(
+          "MPI: MPI_Init did not start MPI: another library's MPI_Init (MUMPS' sequential stub) was bound "
+          "before libmpi's; libmpi must be linked first (apps/CMakeLists.txt)");
+    }
+  }
   ~MpiSession() { MPI_Finalize(); }
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;

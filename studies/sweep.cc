@@ -477,7 +477,8 @@ std::string PlotData(const PlotLayout& p, std::size_t x) {
 std::vector<std::string> DrawPlots(const Sweep& sweep, const std::vector<SweepRow>& rows,
                                    const fs::path& dir) {
   const std::size_t x = XAxis(sweep);
-  const PlotLayout p = Layout(sweep, Groups(sweep, rows), x);
+  const std::vector<Group> groups = Groups(sweep, rows);
+  const PlotLayout p = Layout(sweep, groups, x);  // points into `groups`
   std::string gp = PlotData(p, x);
   // The lines side by side around each x position, so that their error bars do not hide each other.
   const double spread = p.labels.size() > 1 ? 0.3 / static_cast<double>(p.labels.size() - 1) : 0.0;
