@@ -486,13 +486,16 @@ std::vector<std::string> DrawPlots(const Sweep& sweep, const std::vector<SweepRo
   gp += "set output 'sweep.png'\nset multiplot layout 1,2 title " +
         core::GnuplotString(fmt::format("{}: mean and 95 % confidence interval over the seeds", sweep.name)) +
         "\nset xlabel " + core::GnuplotString(GroupHeader(sweep)[x]) +
-        fmt::format("\nset xrange [-0.5:{}]\n", p.xs.size() - 0.5);
+        fmt::format("\nset xrange [-0.5:{}]\nset xtics (", p.xs.size() - 0.5);
+  for (std::size_t i = 0; i < p.xs.size(); ++i)
+    gp += fmt::format("{}{} {}", i ? ", " : "", core::GnuplotString(p.xs[i]), i);
+  gp += ")\n";
   const char* ylabels[] = {"on-time share", "loss share"};
   for (int panel = 0; panel < 2; ++panel) {
     gp += "set ylabel " + core::GnuplotString(ylabels[panel]) + "\nplot ";
     for (std::size_t l = 0; l < p.labels.size(); ++l) {
       const double shift = p.labels.size() > 1 ? -0.15 + spread * static_cast<double>(l) : 0.0;
-      gp += fmt::format("{}$line{} using ($1+{:.4f}):{}:{}:xtic(2) with yerrorlines lw 2 pt 7 title {}",
+      gp += fmt::format("{}$line{} using ($1+{:.4f}):{}:{} with yerrorlines lw 2 pt 7 title {}",
                         l ? ", " : "", l, shift, 3 + 2 * panel, 4 + 2 * panel,
                         core::GnuplotString(p.labels[l].empty() ? sweep.name : p.labels[l]));
     }

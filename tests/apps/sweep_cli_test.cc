@@ -120,10 +120,11 @@ TEST(SweepCli, ARestartAfterAStopRedoesNothingThatCompleted) {
   EXPECT_THAT(first_log, HasSubstr("stop requested"));
   const std::string runs_csv = test::ReadFile(dir + "/out/runs.csv");
   const std::vector<std::string> names = Column(runs_csv, "name"), states = Column(runs_csv, "state");
+  const std::vector<std::string> statuses = Column(runs_csv, "status");
   std::vector<std::string> completed;
   std::vector<std::string> summaries;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    if (states[i] != "ran") continue;
+    if (statuses[i] != "completed") continue;  // ran, or ended just as the stop came
     completed.push_back(names[i]);
     summaries.push_back(test::ReadFile(dir + "/out/runs/" + names[i] + "/summary.json"));
   }
@@ -218,20 +219,20 @@ TEST(RunCli, SetChangesAScenarioFieldBeforeValidation) {
                   "r",
                   "--no-plots",
                   "--set",
-                  "time.duration_s=600",
+                  "time.sim_steps=100",
                   "--set",
                   "stations.L1.capacity_carts=30"};
   options.output_path = dir + "/run.log";
   options.working_dir = dir;
   ASSERT_EQ(core::RunProcess(options).exit_code, 0) << test::ReadFile(options.output_path);
   const std::string summary = test::ReadFile(dir + "/r/summary.json");
-  EXPECT_THAT(summary, HasSubstr("\"duration_s\": 600"));
-  EXPECT_THAT(summary, HasSubstr("\"time.duration_s=600\""));  // options.scenario_settings
+  EXPECT_THAT(summary, HasSubstr("\"duration_s\": 50"));
+  EXPECT_THAT(summary, HasSubstr("\"time.sim_steps=100\""));  // options.scenario_settings
   options.argv = {BAGFLOW_CLI, "run",   test::ScenarioPath("ch2-integrated"),
                   "--plant",   "flow",  "--out",
-                  "r2",        "--set", "time.duration_s=-5"};
+                  "r2",        "--set", "time.sim_steps=-5"};
   EXPECT_EQ(core::RunProcess(options).exit_code, 2);
-  EXPECT_THAT(test::ReadFile(options.output_path), HasSubstr("duration_s"));
+  EXPECT_THAT(test::ReadFile(options.output_path), HasSubstr("sim_steps"));
   options.argv = {BAGFLOW_CLI, "run", test::ScenarioPath("ch2-integrated"), "--out", "r3", "--set", "time"};
   EXPECT_EQ(core::RunProcess(options).exit_code, 2);
   EXPECT_THAT(test::ReadFile(options.output_path), HasSubstr("must be PATH=VALUE"));
