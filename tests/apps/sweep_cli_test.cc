@@ -232,7 +232,7 @@ TEST(RunCli, SetChangesAScenarioFieldBeforeValidation) {
                   "--plant",   "flow",  "--out",
                   "r2",        "--set", "time.sim_steps=-5"};
   EXPECT_EQ(core::RunProcess(options).exit_code, 2);
-  EXPECT_THAT(test::ReadFile(options.output_path), HasSubstr("sim_steps"));
+  EXPECT_THAT(test::ReadFile(options.output_path), HasSubstr("duration_s -2.5 s must be in"));
   options.argv = {BAGFLOW_CLI, "run", test::ScenarioPath("ch2-integrated"), "--out", "r3", "--set", "time"};
   EXPECT_EQ(core::RunProcess(options).exit_code, 2);
   EXPECT_THAT(test::ReadFile(options.output_path), HasSubstr("must be PATH=VALUE"));
