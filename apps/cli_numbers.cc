@@ -168,4 +168,17 @@ CLI::Option* AddTextOption(CLI::App* cmd, const std::string& name, std::string* 
       ->type_name("TEXT");
 }
 
+CLI::Option* AddCalibrationOption(CLI::App* cmd, std::optional<std::string>* value) {
+  const std::string command = cmd->get_name();
+  return cmd
+      ->add_option_function<std::string>(
+          "--calibration",
+          [=](const std::string& text) {
+            if (text.empty()) throw core::InputError(Where(command), "--calibration '' is empty");
+            *value = text;
+          },
+          "calibration file (docs/calibration.md), or none; default: the scenario's calibration:")
+      ->type_name("FILE|none");
+}
+
 }  // namespace bagflow::apps

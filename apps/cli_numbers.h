@@ -57,4 +57,8 @@ CLI::Option* AddNameListOption(CLI::App* cmd, const std::string& name, std::vect
 CLI::Option* AddTextOption(CLI::App* cmd, const std::string& name, std::string* value,
                            const std::string& help);
 
+/// `--calibration FILE|none` (docs/calibration.md): the calibration the command loads its scenario with
+/// (network::CalibrationChoice); left empty when not given (the scenario's own `calibration:`).
+CLI::Option* AddCalibrationOption(CLI::App* cmd, std::optional<std::string>* value);
+
 }  // namespace bagflow::apps

@@ -21,6 +21,7 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
       "run several controllers on the same plant and demand; print a Table 2.2 (link view with several "
       "disturbances: a Table 4.61) and write compare.csv");
   struct Args {
+    std::optional<std::string> calibration;
     std::string scenario;
     studies::CompareRequest request;
   };
@@ -41,9 +42,10 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of every run");
   AddTextOption(cmd, "--out", &args->request.out_dir, "output directory: compare.csv and one run per row")
       ->required();
+  AddCalibrationOption(cmd, &args->calibration);
   cmd->add_flag("--plots", args->request.plots, "draw each run's plots");
   cmd->callback([args, &result] {
-    const network::Scenario scenario = network::LoadScenario(args->scenario);
+    const network::Scenario scenario = network::LoadScenario(args->scenario, args->calibration);
     studies::CompareRequest request = args->request;
     const InterruptGuard guard;
     request.interrupted = &InterruptGuard::Interrupted;

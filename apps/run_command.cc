@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -20,6 +21,7 @@ namespace bagflow::apps {
 void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
   struct Args {
+    std::optional<std::string> calibration;
     std::string scenario = "scenarios/ch2-integrated.yaml";
     co_sim::RunRequest request;
     bool no_plots = false;
@@ -47,12 +49,13 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   AddNameListOption(cmd, "--sumo-output", &args->request.sumo_outputs,
                     "SUMO's own outputs into the run's sumo/ directory: tripinfo, fcd, summary, stops, "
                     "detectors (comma-separated)");
+  AddCalibrationOption(cmd, &args->calibration);
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;
     request.plots = !args->no_plots;
     request.progress = isatty(fileno(stderr)) != 0;
-    const network::Scenario scenario = network::LoadScenario(args->scenario);
+    const network::Scenario scenario = network::LoadScenario(args->scenario, args->calibration);
     std::string dir;
     const InterruptGuard guard;
     request.interrupted = &InterruptGuard::Interrupted;

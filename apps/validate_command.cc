@@ -1,9 +1,12 @@
 // `bagflow validate SCENARIO`: loads and checks a scenario and prints what it describes (docs/outputs.md).
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
 
+#include "apps/cli_numbers.h"
 #include "apps/command.h"
 #include "core/steps.h"
 #include "network/network_graph.h"
@@ -36,6 +39,14 @@ void PrintSummary(const Scenario& s, const NetworkGraph& g) {
   bags += static_cast<double>(s.demand.manifest.size());
   fmt::print("demand      {} bags (nominal)\n", core::FormatNumber(bags));
   fmt::print("controller  {}\n", s.controller.name);
+  if (s.calibration) {
+    fmt::print("calibration {} (layout {}; {} stations, {} tracks, {} merges{})\n", s.calibration_path,
+               s.calibration->layout_sha256.substr(0, 12), s.calibration->stations.size(),
+               s.calibration->tracks.size(), s.calibration->merges.size(),
+               s.calibration->travel_time ? ", travel-time fit" : "");
+  } else {
+    fmt::print("calibration none (layout {})\n", network::LayoutSha256(s).substr(0, 12));
+  }
 
   fmt::print("\nnominal travel times, loading -> unloading station ({}):\n",
              s.view == network::View::kNode ? "virtual links included" : "on tracks");
@@ -70,9 +81,11 @@ void PrintSummary(const Scenario& s, const NetworkGraph& g) {
 void RegisterValidateCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("validate", "check a scenario file and print a summary of it");
   auto path = std::make_shared<std::string>();
+  auto calibration = std::make_shared<std::optional<std::string>>();
   cmd->add_option("SCENARIO", *path, "scenario YAML file")->required();
-  cmd->callback([path, &result] {
-    const Scenario scenario = network::LoadScenario(*path);
+  AddCalibrationOption(cmd, calibration.get());
+  cmd->callback([path, calibration, &result] {
+    const Scenario scenario = network::LoadScenario(*path, *calibration);
     PrintSummary(scenario, NetworkGraph::Build(scenario));
     result.exit_code = 0;
   });

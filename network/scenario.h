@@ -8,11 +8,14 @@
 /// Loading and validation: network/scenario_loader.h. Derived sets and travel times: network/network_graph.h.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace bagflow::network {
+
+struct Calibration;  // network/calibration.h
 
 /// The model view a scenario is written for (docs/design.md, "Model views").
 enum class View {
@@ -229,6 +232,12 @@ struct Scenario {
   ControllerSpec controller;
   PlantSpec plant;
   std::vector<FaultSpec> faults;
+  /// The calibration file as resolved (`calibration:` relative to the scenario file, or `--calibration`);
+  /// "" for none.
+  std::string calibration_path;
+  /// What SUMO measured the layout to achieve (docs/calibration.md); nullptr: none, the models use the
+  /// scenario's own parameters.
+  std::shared_ptr<const Calibration> calibration;
 
   /// Index lookups; -1 when absent.
   int JunctionIndex(const std::string& id) const;

@@ -56,6 +56,16 @@ const std::vector<Bound>& ScenarioBounds() {
       {"faults.factor.demand_surge", 0, 1000, ""},
       {"faults.factor.controller_budget", 0, 86400, "s"},
       {"faults.factor", 0, 1e6, ""},
+      {"calibration.seed", 0, 2147483647, ""},
+      {"calibration.rate_carts_per_s", 1e-3, 1000, "carts/s"},
+      {"calibration.capacity_carts", 1, 1e6, "carts"},
+      {"calibration.jam_spacing_m", 0.01, 200, "m"},
+      {"calibration.travel_time.traversals", 0, 1e9, ""},
+      {"calibration.travel_time.density_per_m", 0, 100, "carts/m"},
+      {"calibration.travel_time.discharge_carts_per_s", 0, 1000, "carts/s"},
+      {"calibration.travel_time.wave_speed_mps", 0, 1000, "m/s"},
+      {"calibration.travel_time.bpr_alpha", 0, 1e6, ""},
+      {"calibration.travel_time.bpr_beta", 0.5, 20, ""},
   };
   return kBounds;
 }

@@ -193,6 +193,13 @@ void ForEachItem(const Section& parent, const std::string& key, F&& visit) {
   }
 }
 
+// A path a scenario names, relative to the scenario file's folder unless absolute.
+std::string Resolved(const std::string& scenario_path, const std::string& path) {
+  const std::filesystem::path given = path;
+  const std::filesystem::path base = std::filesystem::path(scenario_path).parent_path();
+  return (given.is_absolute() ? given : base / given).string();
+}
+
 View ParseView(const Section& root) {
   const std::string v = root.Require<std::string>("view");
   if (v == "node") return View::kNode;
@@ -348,8 +355,7 @@ void ParseDemand(const Section& root, Scenario* s) {
   s->demand.poisson = d.Get<bool>("poisson", false);
   if (d.Has("manifest")) {
     const std::filesystem::path manifest = d.Require<std::string>("manifest");
-    const std::filesystem::path base = std::filesystem::path(s->source_path).parent_path();
-    s->demand.manifest_path = (manifest.is_absolute() ? manifest : base / manifest).string();
+    s->demand.manifest_path = Resolved(s->source_path, manifest.string());
     if (!std::filesystem::is_regular_file(s->demand.manifest_path)) {
       throw core::InputError(s->source_path,
                              fmt::format("demand: manifest: {} is not a readable file (resolved against the "
@@ -527,7 +533,7 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   if (!doc.IsDefined() || !doc.IsMap()) throw core::InputError(source, "a scenario file must be a YAML map");
   const Section root(doc, "", source);
   root.AllowOnly({"name", "description", "view", "time", "carts", "sumo", "junctions", "tracks", "stations",
-                  "demand", "controller", "plant", "faults"});
+                  "demand", "controller", "plant", "faults", "calibration"});
   Scenario s;
   s.source_path = source;
   const std::string stem = std::filesystem::path(source).stem().string();
@@ -540,6 +546,8 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   ParseDemand(root, &s);
   ParseController(root, &s);
   ParsePlantAndFaults(root, &s);
+  if (root.Has("calibration"))
+    s.calibration_path = Resolved(s.source_path, root.Require<std::string>("calibration"));
   // Default capacity: the carts a track holds queued, ⌊length / (cart length + gap)⌋ (snapped like steps).
   // Only where the ratio fits an int: validation refuses the lengths that do not (docs/scenario-format.md,
   // "Bounds"), with the entry's own message.
@@ -554,19 +562,105 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   return s;
 }
 
+// A calibration file (docs/calibration.md); its rules against the scenario are network/calibration.cc's.
+Calibration ParseCalibration(const YAML::Node& doc, const std::string& source) {
+  if (!doc.IsDefined() || !doc.IsMap())
+    throw core::InputError(source, "a calibration file must be a YAML map");
+  const Section root(doc, "", source);
+  root.AllowOnly(
+      {"format", "scenario", "layout_sha256", "seed", "stations", "tracks", "merges", "travel_time"});
+  if (const std::string format = root.Require<std::string>("format"); format != kCalibrationFormat) {
+    root.Fail("format",
+              fmt::format("{} is not {}, the format this bagflow reads", Echo(format), kCalibrationFormat));
+  }
+  Calibration c;
+  c.source_path = source;
+  c.scenario_name = root.Get<std::string>("scenario", "");
+  c.layout_sha256 = root.Require<std::string>("layout_sha256");
+  c.seed = root.Get<int>("seed", c.seed);
+  ForEachItem(root, "stations", [&](const Section& st) {
+    st.AllowOnly({"id", "in_rate_carts_per_s", "out_rate_carts_per_s"});
+    c.stations.push_back({st.Require<std::string>("id"), st.Require<double>("in_rate_carts_per_s"),
+                          st.Require<double>("out_rate_carts_per_s")});
+  });
+  ForEachItem(root, "tracks", [&](const Section& t) {
+    t.AllowOnly({"id", "saturation_flow_carts_per_s", "capacity_carts", "jam_spacing_m"});
+    c.tracks.push_back({t.Require<std::string>("id"), t.Require<double>("saturation_flow_carts_per_s"),
+                        t.Require<int>("capacity_carts"), t.Require<double>("jam_spacing_m")});
+  });
+  ForEachItem(root, "merges", [&](const Section& m) {
+    m.AllowOnly({"junction", "capacity_carts_per_s", "inputs"});
+    MergeCalibration merge{m.Require<std::string>("junction"), m.Require<double>("capacity_carts_per_s"), {}};
+    if (!m.Has("inputs")) m.Fail(m.Path("inputs"), "is required");
+    ForEachItem(m, "inputs", [&](const Section& in) {
+      in.AllowOnly({"link", "capacity_carts_per_s"});
+      merge.inputs.push_back({in.Require<std::string>("link"), in.Require<double>("capacity_carts_per_s")});
+    });
+    c.merges.push_back(std::move(merge));
+  });
+  if (root.Has("travel_time")) {
+    const Section t = root.Child("travel_time");
+    t.AllowOnly({"experiment", "traversals", "jam_density_per_m", "discharge_carts_per_s",
+                 "greenshields_jam_density_per_m", "triangular_wave_speed_mps", "bpr_alpha", "bpr_beta"});
+    TravelTimeCalibration fit;
+    fit.experiment = t.Require<std::string>("experiment");
+    fit.traversals = t.Require<int>("traversals");
+    fit.jam_density_per_m = t.Require<double>("jam_density_per_m");
+    fit.discharge_carts_per_s = t.Require<double>("discharge_carts_per_s");
+    fit.greenshields_jam_density_per_m = t.Require<double>("greenshields_jam_density_per_m");
+    fit.triangular_wave_speed_mps = t.Require<double>("triangular_wave_speed_mps");
+    fit.bpr_alpha = t.Require<double>("bpr_alpha");
+    fit.bpr_beta = t.Require<double>("bpr_beta");
+    c.travel_time = fit;
+  }
+  return c;
+}
+
 }  // namespace
 
-Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name) {
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
+                                const CalibrationChoice& calibration) {
   const YAML::Node doc = LoadSingleDocument(yaml_text, source_name);
   CheckDocument(doc, source_name);
   Scenario scenario = ParseScenario(doc, source_name);
   scenario.source_files.insert(scenario.source_files.begin(), {source_name, core::Sha256Hex(yaml_text)});
   ValidateScenario(scenario);
+  if (calibration) {
+    scenario.calibration_path = *calibration == kNoCalibration ? "" : *calibration;
+  } else if (!scenario.calibration_path.empty() &&
+             !std::filesystem::is_regular_file(scenario.calibration_path)) {
+    throw core::InputError(source_name,
+                           fmt::format("calibration: {} is not a readable file (resolved against "
+                                       "the scenario's folder)",
+                                       Echo(scenario.calibration_path)));
+  }
+  if (!scenario.calibration_path.empty()) {
+    const std::string text =
+        core::ReadRegularFile(scenario.calibration_path, "calibration file", kMaxScenarioBytes);
+    scenario.calibration = std::make_shared<const Calibration>(
+        LoadCalibrationFromString(text, scenario.calibration_path, scenario));
+    scenario.source_files.push_back({scenario.calibration_path, core::Sha256Hex(text)});
+  }
   return scenario;
 }
 
-Scenario LoadScenario(const std::string& path) {
-  return LoadScenarioFromString(core::ReadRegularFile(path, "scenario file", kMaxScenarioBytes), path);
+Scenario LoadScenario(const std::string& path, const CalibrationChoice& calibration) {
+  return LoadScenarioFromString(core::ReadRegularFile(path, "scenario file", kMaxScenarioBytes), path,
+                                calibration);
+}
+
+Calibration LoadCalibration(const std::string& path, const Scenario& scenario) {
+  return LoadCalibrationFromString(core::ReadRegularFile(path, "calibration file", kMaxScenarioBytes), path,
+                                   scenario);
+}
+
+Calibration LoadCalibrationFromString(const std::string& yaml_text, const std::string& source_name,
+                                      const Scenario& scenario) {
+  const YAML::Node doc = LoadSingleDocument(yaml_text, source_name);
+  CheckDocument(doc, source_name);
+  Calibration calibration = ParseCalibration(doc, source_name);
+  ValidateCalibration(calibration, scenario);
+  return calibration;
 }
 
 std::vector<ManifestBag> LoadManifest(const std::string& path) {

@@ -2,19 +2,36 @@
 /// \file
 /// Loading and validating scenario files (docs/scenario-format.md; every field in docs/scenario-format.md).
 
+#include <optional>
 #include <string>
 
+#include "network/calibration.h"
 #include "network/scenario.h"
 
 namespace bagflow::network {
 
-/// Reads a YAML scenario file, resolves its bag manifest (relative to the file), applies defaults and checks
-/// every rule of docs/scenario-format.md. Throws core::InputError whose message names the file, the entry,
-/// the value and the rule, e.g. "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
-Scenario LoadScenario(const std::string& path);
+/// The calibration a load takes (`--calibration FILE|none`): the scenario's own `calibration:` when absent,
+/// none for "none", else the file (relative to the working directory).
+using CalibrationChoice = std::optional<std::string>;
+inline constexpr char kNoCalibration[] = "none";
+
+/// Reads a YAML scenario file, resolves its bag manifest and its calibration (relative to the file), applies
+/// defaults and checks every rule of docs/scenario-format.md and docs/calibration.md. Throws
+/// core::InputError whose message names the file, the entry, the value and the rule, e.g.
+/// "scenarios/x.yaml: track 'T12': to-junction 'J99' is not defined".
+Scenario LoadScenario(const std::string& path, const CalibrationChoice& calibration = std::nullopt);
 
 /// The same from YAML text; `source_name` stands for the file in messages and resolves relative paths.
-Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name);
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
+                                const CalibrationChoice& calibration = std::nullopt);
+
+/// Reads a calibration file (docs/calibration.md) and checks it against `scenario`
+/// (network/calibration.h, ValidateCalibration). Throws core::InputError naming the file, the entry, the
+/// value and the rule.
+Calibration LoadCalibration(const std::string& path, const Scenario& scenario);
+/// The same from YAML text; `source_name` stands for the file in messages.
+Calibration LoadCalibrationFromString(const std::string& yaml_text, const std::string& source_name,
+                                      const Scenario& scenario);
 
 /// Checks every rule of docs/scenario-format.md on a scenario built in code (LoadScenario calls it). Throws
 /// core::InputError.
