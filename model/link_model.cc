@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "network/calibration.h"
 
 namespace bagflow::model {
 namespace {
@@ -286,9 +287,67 @@ class LinkModelBuilder {
       if (row_of[l] < 0) row_of[l] = m_.outflow_row_names_.Add(fmt::format("out[{}]", Links()[l].id));
       g.emplace_back(row_of[l], i, 1.0);
     }
+    std::vector<double> u_max(m_.outflow_row_names_.size(), scenario_.controller.u_max_carts_per_s);
+    if (scenario_.calibration != nullptr) Calibrate(*scenario_.calibration, &g, &u_max);
     m_.g_ = FromTriplets(m_.outflow_row_names_.size(), nu, g);
-    m_.u_max_ =
-        Eigen::VectorXd::Constant(m_.outflow_row_names_.size(), scenario_.controller.u_max_carts_per_s);
+    m_.u_max_ = Eigen::Map<Eigen::VectorXd>(u_max.data(), static_cast<int>(u_max.size()));
+  }
+
+  // docs/calibration.md, "What the models take": a link's outflow row is bounded by its track's saturation
+  // flow and, on a station's link, by the station's out-rate (never above u_max: a controller's bound stays a
+  // bound); every merge and every station's in-rate adds a row. The capacities come before the rows.
+  void Calibrate(const network::Calibration& c, Triplets* g, std::vector<double>* u_max) {
+    for (int l = 0; l < NumLinks(); ++l) {
+      const network::Link& link = Links()[l];
+      const bool station_holds = link.role == LinkRole::kStorage || link.role == LinkRole::kDepot;
+      const network::TrackCalibration* t = c.Track(link.id);
+      if (t != nullptr && !station_holds) m_.link_capacity_[l] = t->capacity_carts;
+    }
+    for (int q = 0; q < m_.num_queue_states(); ++q) m_.x_max_[q] = m_.link_capacity_[m_.states_[q].link];
+    for (int r = 0; r < m_.h_max_.size(); ++r) {
+      const std::string& row = m_.capacity_row_names_.Name(r);  // "cap[<link>]"
+      m_.h_max_[r] = m_.link_capacity_[LinkIndexOf(row.substr(4, row.size() - 5))];
+    }
+    for (int r = 0; r < static_cast<int>(u_max->size()); ++r) {
+      const std::string& row = m_.outflow_row_names_.Name(r);
+      const int l = LinkIndexOf(row.substr(4, row.size() - 5));  // "out[<link>]"
+      const network::Link& link = Links()[l];
+      if (const network::TrackCalibration* t = c.Track(link.id))
+        (*u_max)[r] = std::min((*u_max)[r], t->saturation_flow_carts_per_s);
+      if (link.station >= 0 && link.role != LinkRole::kSource) {
+        if (const network::StationCalibration* st = c.Station(scenario_.stations[link.station].id))
+          (*u_max)[r] = std::min((*u_max)[r], st->out_rate_carts_per_s);
+      }
+    }
+    const int nu = m_.num_inputs();
+    for (const network::MergeCalibration& m : c.merges) {
+      const int row = m_.outflow_row_names_.Add(fmt::format("merge[{}]", m.junction));
+      u_max->push_back(m.capacity_carts_per_s);
+      for (int i = 0; i < nu; ++i) {
+        const std::string& from = Links()[m_.inputs_[i].from_link].id;
+        for (const network::MergeInput& in : m.inputs) {
+          if (in.link == from) g->emplace_back(row, i, 1.0);
+        }
+      }
+    }
+    for (const network::StationCalibration& st : c.stations) {
+      const network::Station& station = scenario_.stations[scenario_.StationIndex(st.id)];
+      const std::string& link_id =
+          station.kind == network::StationKind::kLoading ? station.source_link : station.link;
+      const int row = m_.outflow_row_names_.Add(fmt::format("in[{}]", st.id));
+      u_max->push_back(st.in_rate_carts_per_s);
+      for (int i = 0; i < nu; ++i) {
+        if (Links()[m_.inputs_[i].to_link].id == link_id) g->emplace_back(row, i, 1.0);
+      }
+    }
+  }
+
+  int LinkIndexOf(const std::string& id) const {
+    for (int l = 0; l < NumLinks(); ++l) {
+      if (Links()[l].id == id) return l;
+    }
+    BAGFLOW_ASSERT(false, "no link '{}'", id);
+    return -1;
   }
 
   void CountFleet() {

@@ -20,6 +20,25 @@ double FitFactor(double available, double requested) {
   return std::max(0.0, available) / requested;
 }
 
+// A calibrated scenario's plant discharges no more than SUMO measured (docs/calibration.md, "What the
+// models take"): the flows of each row of G u ≤ u_max above its bound are scaled down together, row by row
+// (a later row only lowers flows, so earlier rows stay within theirs). Without a calibration the flows are
+// the commanded ones: the thesis' plant has no discharge limit of its own.
+Eigen::VectorXd WithinOutflowRows(const LinkModel& model, Eigen::VectorXd u) {
+  if (model.scenario().calibration == nullptr) return u;
+  const SparseMatrix& g = model.G();
+  const Eigen::VectorXd& u_max = model.u_max();
+  for (int r = 0; r < g.rows(); ++r) {
+    const Eigen::VectorXd total = g * u;
+    if (total[r] <= u_max[r]) continue;
+    const double factor = u_max[r] / total[r];
+    for (int i = 0; i < u.size(); ++i) {
+      if (g.coeff(r, i) != 0.0) u[i] *= factor;
+    }
+  }
+  return u;
+}
+
 }  // namespace
 
 LinkPlant::LinkPlant(const LinkModel& model, LinkPlantOptions options) : model_(model), options_(options) {
@@ -147,7 +166,8 @@ LinkStepResult LinkPlant::Advance(const Eigen::VectorXd& omega, const Eigen::Vec
                  commanded.size(), model_.num_inputs());
   BAGFLOW_ASSERT(omega.allFinite() && commanded.allFinite() && (omega.array() >= 0.0).all());
   const double dt = model_.dt_s();
-  const Eigen::VectorXd u = commanded.cwiseMax(0.0);
+  const Eigen::VectorXd requested = commanded.cwiseMax(0.0);
+  const Eigen::VectorXd u = WithinOutflowRows(model_, requested);
   const std::vector<double> occupancy = Occupancy();
   LinkStepResult result;
   const Eigen::VectorXd admitted = AdmitDemand(omega, occupancy);
@@ -157,7 +177,7 @@ LinkStepResult LinkPlant::Advance(const Eigen::VectorXd& omega, const Eigen::Vec
     if (Held(i)) result.applied[i] = 0.0;
   }
   result.admitted_demand = admitted / dt;
-  result.clipped_carts = dt * (u - sendable).sum();
+  result.clipped_carts = dt * (requested - sendable).sum();
   result.blocked_carts = dt * (sendable - result.applied).sum();  // includes what faults held
   result.blocked_bags = waiting_.sum();
   result.delivered_bags = Eigen::VectorXd::Zero(model_.graph().destinations().size());

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "model/link_plant.h"
+#include "network/calibration.h"
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 #include "tests/common/tiny_link.h"
@@ -398,6 +399,53 @@ TEST(LinkModel, RefusesOtherViewsAndMissingCds) {
     EXPECT_EQ(std::string(e.what()),
               "no-cds.yaml: link view: no CDS link (a station of kind 'depot' with a link)");
   }
+}
+
+// A calibration bounds each link's outflow by its track's saturation flow and its station's out-rate, adds
+// an in-rate row per station, and replaces the tracks' capacities (docs/calibration.md); the plant keeps
+// within the rows. Hand-computed on the tiny link network (u_max 4 carts/s).
+TEST(LinkModel, TakesACalibrationsLimitsAndThePlantKeepsThem) {
+  network::Scenario s = network::LoadScenarioFromString(kTinyLink, "tiny-link.yaml");
+  auto c = std::make_shared<network::Calibration>();
+  c->layout_sha256 = network::LayoutSha256(s);
+  c->stations = {{"LS", 0.7, 0.6}, {"US", 0.9, 0.5}, {"CDS", 1.1, 0.8}};
+  c->tracks = {{"n", 1.5, 4, 1.6}, {"d", 3.0, 25, 1.6}, {"c", 3.0, 30, 1.6}, {"s", 3.0, 21, 1.6}};
+  EXPECT_TRUE(network::MergesOf(s).empty());  // B: the origin link o is a conveyor, not a SUMO edge
+  network::ValidateCalibration(*c, s);
+  const Built plain = Tiny();
+  s.calibration = c;
+  const Built b(s);
+  const LinkModel& m = b.model;
+  auto row = [&](const std::string& name) {
+    const int r = m.outflow_row_names().Find(name);
+    EXPECT_GE(r, 0) << name;
+    return r < 0 ? -1.0 : m.u_max()[r];
+  };
+  EXPECT_DOUBLE_EQ(row("out[o]"), 0.6);  // LS's out-rate (o is no SUMO track)
+  EXPECT_DOUBLE_EQ(row("out[n]"), 1.5);  // n's saturation flow
+  EXPECT_DOUBLE_EQ(row("out[d]"), 0.5);  // min(d's 3.0, US's out-rate 0.5)
+  EXPECT_DOUBLE_EQ(row("out[c]"), 0.8);  // min(c's 3.0, the CDS's 0.8)
+  EXPECT_DOUBLE_EQ(row("in[LS]"), 0.7);
+  EXPECT_DOUBLE_EQ(row("in[US]"), 0.9);
+  EXPECT_DOUBLE_EQ(row("in[CDS]"), 1.1);
+  EXPECT_EQ(m.G().rows(), plain.model.G().rows() + 3);
+  for (int r = 0; r < plain.model.u_max().size(); ++r) EXPECT_DOUBLE_EQ(plain.model.u_max()[r], 4.0);
+  const int n = b.graph.LinkIndex("n"), d = b.graph.LinkIndex("d"), cds = b.graph.LinkIndex("c");
+  EXPECT_DOUBLE_EQ(m.LinkCapacityCarts(n), 4.0);
+  EXPECT_DOUBLE_EQ(m.LinkCapacityCarts(d), 25.0);
+  EXPECT_DOUBLE_EQ(m.LinkCapacityCarts(cds), 50.0);  // the depot holds its carts in storage
+  EXPECT_DOUBLE_EQ(m.x_max()[State(m, "x[n, US]")], 4.0);
+
+  // 3 carts/s commanded from o (10 bags and 10 empties wait): the plant lets LS's 0.6 through.
+  LinkPlant plant(m);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.num_inputs());
+  u[Input(m, "q[o → n, US]")] = 3.0;
+  const LinkStepResult r = plant.Advance(Eigen::VectorXd::Zero(1), u);
+  EXPECT_DOUBLE_EQ(r.applied[Input(m, "q[o → n, US]")], 0.6);
+  EXPECT_DOUBLE_EQ(r.clipped_carts, 2.4);
+  LinkPlant thesis(plain.model);
+  EXPECT_DOUBLE_EQ(thesis.Advance(Eigen::VectorXd::Zero(1), u).applied[Input(plain.model, "q[o → n, US]")],
+                   3.0);
 }
 
 }  // namespace
