@@ -233,6 +233,28 @@ std::string AdditionalXml(const std::vector<Chain>& chains) {
   return xml + "</additional>\n";
 }
 
+// One experiment's files next to its network (<base>.net.xml): routes, additional, a .sumocfg whose route
+// files start with the export's (it defines the cart's vType "dcv"); then its session.
+struct RunFiles {
+  std::string base, name, routes_xml, additional_xml;
+};
+
+SumoSession StartRun(const RunFiles& f, const network::Scenario& s, const ExportResult& exported,
+                     const IdentificationOptions& o) {
+  core::WriteFileAtomically(f.base + ".rou.xml", f.routes_xml);
+  core::WriteFileAtomically(f.base + ".add.xml", f.additional_xml);
+  core::WriteFileAtomically(
+      f.base + ".sumocfg",
+      internal::SumoConfigXml(
+          f.name, std::filesystem::absolute(exported.routes_path).string() + "," + f.name + ".rou.xml",
+          s.sumo.step_s));
+  SumoSessionOptions so;
+  so.config_path = f.base + ".sumocfg";
+  so.seed = o.seed;
+  so.sumo_home = o.sumo_home;
+  return SumoSession::Start(so);
+}
+
 // Steady rate over sorted event times after the first `skip`, at most `counted` of them: (n − 1) / span.
 double SteadyRate(std::vector<double> times, int skip, int counted, const std::string& what) {
   std::sort(times.begin(), times.end());
@@ -406,19 +428,8 @@ Identification IdentifyTracksAndStations(const network::Scenario& s, const Expor
   internal::RunNetconvert({base + ".nod.xml", base + ".edg.xml", base + ".con.xml", base + ".net.xml",
                            base + ".netconvert.log", true, o.netconvert_path, o.sumo_home},
                           "calibrate: ");
-  core::WriteFileAtomically(base + ".rou.xml", RoutesXml(chains, plan.release_s));
-  core::WriteFileAtomically(base + ".add.xml", AdditionalXml(chains));
-  core::WriteFileAtomically(
-      base + ".sumocfg",
-      internal::SumoConfigXml(
-          kLab, std::filesystem::absolute(exported.routes_path).string() + "," + kLab + ".rou.xml",
-          s.sumo.step_s));
-
-  SumoSessionOptions so;
-  so.config_path = base + ".sumocfg";
-  so.seed = o.seed;
-  so.sumo_home = o.sumo_home;
-  SumoSession session = SumoSession::Start(so);
+  SumoSession session =
+      StartRun({base, kLab, RoutesXml(chains, plan.release_s), AdditionalXml(chains)}, s, exported, o);
   std::vector<ChainResult> results(chains.size());
   std::vector<StationRelease> releases;
   for (std::size_t i = tracks; i < chains.size(); ++i) {
@@ -558,18 +569,8 @@ MergeMeasurement MeasureMerge(const network::Scenario& s, const network::MergeLa
         "    <inductionLoop id=\"loop{}\" lane=\"{}_0\" pos=\"{}\" period=\"1e6\" file=\"NUL\"/>\n", i,
         XmlEscape(in), std::max(0.0, EdgeLength(exported, in) - kHoldBackM));
   }
-  core::WriteFileAtomically(base + ".rou.xml", routes + "</routes>\n");
-  core::WriteFileAtomically(base + ".add.xml", add + "</additional>\n");
-  core::WriteFileAtomically(
-      base + ".sumocfg",
-      internal::SumoConfigXml(
-          name, std::filesystem::absolute(exported.routes_path).string() + "," + name + ".rou.xml",
-          s.sumo.step_s));
-  SumoSessionOptions so;
-  so.config_path = base + ".sumocfg";
-  so.seed = o.seed;
-  so.sumo_home = o.sumo_home;
-  SumoSession session = SumoSession::Start(so);
+  SumoSession session =
+      StartRun({base, name, routes + "</routes>\n", add + "</additional>\n"}, s, exported, o);
   std::vector<std::set<std::string>> counted(merge.inputs.size());
   while (session.time_s() < end_s - session.step_length_s() / 2) {
     session.Step();

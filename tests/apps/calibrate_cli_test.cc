@@ -9,6 +9,7 @@
 
 #include "core/process.h"
 #include "tests/common/test_util.h"
+#include "tests/common/tiny_node.h"
 
 namespace bagflow {
 namespace {
@@ -30,29 +31,15 @@ CalibrateCliRun Bagflow(const std::string& dir, const std::vector<std::string>& 
   return {r.exit_code, test::ReadFile(options.output_path)};
 }
 
-// Two 16 m tracks A⇄B; each station holds 6 carts, so that every rate is measured over a few carts.
-const char* kLoop = R"(
-name: loop
-view: node
-time: {dt_s: 0.5, duration_s: 10}
-carts: {fleet: 3, initial: {L: 2, U: 1}, length_m: 1.5, gap_m: 0.1, max_speed_mps: 10}
-junctions:
-  - {id: A, x_m: 0, y_m: 0}
-  - {id: B, x_m: 16, y_m: 0}
-tracks:
-  - {id: AB, from: A, to: B, length_m: 16}
-  - {id: BA, from: B, to: A, length_m: 16}
-stations:
-  - {id: L, kind: loading, junction: A, capacity_carts: 6, load_time_s: 1, store_empty_time_s: 0.5}
-  - {id: U, kind: unloading, junction: B, capacity_carts: 6, unload_time_s: 1, release_time_s: 0.5}
-demand:
-  rates:
-    - {from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 4}
-)";
+// The tiny loop with stacks of 6, so that every rate is measured over a few carts.
+std::string Loop() {
+  return test::Replace(test::Replace(test::kTinyNode, "capacity_carts: 5, load", "capacity_carts: 6, load"),
+                       "capacity_carts: 5, unload", "capacity_carts: 6, unload");
+}
 
 TEST(CalibrateCli, WritesALoadableDeterministicCalibration) {
   const std::string dir = test::FreshTempDir();
-  std::ofstream(dir + "/loop.yaml") << kLoop;
+  std::ofstream(dir + "/loop.yaml") << Loop();
   const CalibrateCliRun r =
       Bagflow(dir, {"calibrate", dir + "/loop.yaml", "--out", dir + "/a.yaml", "--work-dir", dir + "/work"});
   ASSERT_EQ(r.exit_code, 0) << r.output;

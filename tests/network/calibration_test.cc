@@ -12,6 +12,7 @@
 #include "core/sha256.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
+#include "tests/common/tiny_node.h"
 
 namespace bagflow::network {
 namespace {
@@ -19,26 +20,8 @@ namespace {
 using test::Replace;
 using ::testing::HasSubstr;
 
-// A two-track loop A⇄B with L at A and U at B: two merges (A: BA and L.out; B: AB and U.out).
-const char* kNode = R"(
-name: tiny
-view: node
-time: {dt_s: 0.5, duration_s: 10}
-carts: {fleet: 3, initial: {L: 2, U: 1}, length_m: 1.5, gap_m: 0.1, max_speed_mps: 10}
-junctions:
-  - {id: A, x_m: 0, y_m: 0}
-  - {id: B, x_m: 16, y_m: 0}
-tracks:
-  - {id: AB, from: A, to: B, length_m: 16}
-  - {id: BA, from: B, to: A, length_m: 16}
-stations:
-  - {id: L, kind: loading, junction: A, capacity_carts: 5, load_time_s: 0.5, store_empty_time_s: 0.5}
-  - {id: U, kind: unloading, junction: B, capacity_carts: 5, unload_time_s: 0.5, release_time_s: 0.5,
-     window_s: [2, 8]}
-demand:
-  rates:
-    - {from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 4}
-)";
+// Two merges: A (BA and L.out) and B (AB and U.out).
+const char* const kNode = test::kTinyNode;
 
 void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

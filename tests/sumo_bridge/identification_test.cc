@@ -13,6 +13,7 @@
 #include "network/network_graph.h"
 #include "network/scenario_loader.h"
 #include "sumo_bridge/sumo_session.h"
+#include "tests/common/tiny_node.h"
 #include "tests/sumo_bridge/test_util.h"
 
 namespace bagflow::sumo_bridge {
@@ -21,29 +22,16 @@ namespace {
 using testing::FreshTempDir;
 using ::testing::HasSubstr;
 
-// A loop A⇄B of two 16 m tracks at 10 m/s. L loads for 5 s on one server (the parking area's exit takes
-// about 1.2 s a cart, so loading is the bottleneck); U unloads for 6 s on one server.
-const char* kLoop = R"(
-name: loop
-view: node
-time: {dt_s: 0.5, duration_s: 10}
-carts: {fleet: 3, initial: {L: 2, U: 1}, length_m: 1.5, gap_m: 0.1, max_speed_mps: 10}
-junctions:
-  - {id: A, x_m: 0, y_m: 0}
-  - {id: B, x_m: 16, y_m: 0}
-tracks:
-  - {id: AB, from: A, to: B, length_m: 16}
-  - {id: BA, from: B, to: A, length_m: 16}
-stations:
-  - {id: L, kind: loading, junction: A, capacity_carts: 12, load_time_s: 5, store_empty_time_s: 0.5}
-  - {id: U, kind: unloading, junction: B, capacity_carts: 12, unload_time_s: 6, release_time_s: 0.5}
-demand:
-  rates:
-    - {from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 4}
-)";
+// The tiny loop (two 16 m tracks at 10 m/s) with stacks of 12. L loads for 5 s on one server (the parking
+// area's exit takes about 1.2 s a cart, so loading is the bottleneck); U unloads for 6 s on one server.
+std::string Loop() {
+  return test::Replace(test::Replace(test::kTinyNode, "capacity_carts: 5, load_time_s: 0.5",
+                                     "capacity_carts: 12, load_time_s: 5"),
+                       "capacity_carts: 5, unload_time_s: 0.5", "capacity_carts: 12, unload_time_s: 6");
+}
 
 struct Lab {
-  network::Scenario scenario = network::LoadScenarioFromString(kLoop, "loop.yaml");
+  network::Scenario scenario = network::LoadScenarioFromString(Loop(), "loop.yaml");
   std::string dir = FreshTempDir();
   ExportResult exported;
   IdentificationOptions options;
