@@ -295,19 +295,9 @@ class LinkModelBuilder {
 
   // docs/calibration.md, "What the models take": a link's outflow row is bounded by its track's saturation
   // flow and, on a station's link, by the station's out-rate (never above u_max: a controller's bound stays a
-  // bound); every merge and every station's in-rate adds a row. The capacities come before the rows.
+  // bound); every merge and every station's in-rate adds a row. The tracks' capacities come calibrated from
+  // the graph (network_graph.cc).
   void Calibrate(const network::Calibration& c, Triplets* g, std::vector<double>* u_max) {
-    for (int l = 0; l < NumLinks(); ++l) {
-      const network::Link& link = Links()[l];
-      const bool station_holds = link.role == LinkRole::kStorage || link.role == LinkRole::kDepot;
-      const network::TrackCalibration* t = c.Track(link.id);
-      if (t != nullptr && !station_holds) m_.link_capacity_[l] = t->capacity_carts;
-    }
-    for (int q = 0; q < m_.num_queue_states(); ++q) m_.x_max_[q] = m_.link_capacity_[m_.states_[q].link];
-    for (int r = 0; r < m_.h_max_.size(); ++r) {
-      const std::string& row = m_.capacity_row_names_.Name(r);  // "cap[<link>]"
-      m_.h_max_[r] = m_.link_capacity_[LinkIndexOf(row.substr(4, row.size() - 5))];
-    }
     for (int r = 0; r < static_cast<int>(u_max->size()); ++r) {
       const std::string& row = m_.outflow_row_names_.Name(r);
       const int l = LinkIndexOf(row.substr(4, row.size() - 5));  // "out[<link>]"

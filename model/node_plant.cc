@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "model/node_limits.h"
 #include "model/node_occupancy.h"
 
 namespace bagflow::model {
@@ -179,9 +180,16 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
       }
     }
   }
-  for (const auto& track_inputs : by_track) {
-    if (!track_inputs.empty()) report->unavailable_carts += CapSum(track_inputs, u_max * dt, &r);
+  // Each track's end within its discharge limit (u_max; with a calibration its saturation flow), and the
+  // calibration's groups within theirs (model/node_limits.h): what a group cuts from an out-link's end
+  // returns to its stack in Apply, as blocked flow there does.
+  const NodeLimits limits = NodeLimitsOf(model_);
+  for (std::size_t l = 0; l < by_track.size(); ++l) {
+    if (!by_track[l].empty())
+      report->unavailable_carts += CapSum(by_track[l], limits.discharge_carts_per_s[l] * dt, &r);
   }
+  for (const NodeInputGroup& group : limits.groups)
+    report->unavailable_carts += CapSum(group.inputs, group.limit_carts_per_s * dt, &r);
   // Faults: a closed track's carts wait; a station out of service dispatches nothing.
   for (int i = 0; i < r.size(); ++i) {
     const NodeInput& in = inputs[i];

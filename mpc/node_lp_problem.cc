@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 
 #include "core/error.h"
+#include "model/node_limits.h"
 #include "model/node_occupancy.h"
 
 namespace bagflow::mpc {
@@ -103,7 +104,7 @@ class NodeLpProblem::Builder {
 
   // Columns: u(j), x(j) (j = 0 … N, x(0) fixed to the observation), c(j) (occupancy, c(0) fixed), r(j).
   // Rows: state dynamics (per step, per state), out-link balances (per step, per out-link pair), occupancy
-  // dynamics (j < N − 1), capacities, per-track discharge.
+  // dynamics (j < N − 1), capacities, per-track discharge, then a calibration's groups.
   void LayOut() {
     const int n = p_.horizon_;
     p_.num_inputs_ = static_cast<int>(m_.inputs().size());
@@ -137,9 +138,21 @@ class NodeLpProblem::Builder {
       for (int u = 0; u < p_.num_units_; ++u) {
         if (j + 1 < n) occ_dyn_row_[j][u] = AddRow(0.0, 0.0);
         cap_row_[j][u] = AddRow(-kInfinity, p_.units_[u].capacity);
-        if (p_.units_[u].station < 0 && !p_.units_[u].out.empty())
-          discharge_row_[j][p_.units_[u].link] = AddRow(-kInfinity, m_.u_max_carts_per_s());
+        if (p_.units_[u].station < 0 && !p_.units_[u].out.empty()) {
+          const int link = p_.units_[u].link;
+          discharge_row_[j][link] = AddRow(-kInfinity, limits_.discharge_carts_per_s[link]);
+        }
       }
+    }
+    // A calibration's groups (model/node_limits.h), per step: the plant keeps the same bounds.
+    groups_of_input_.assign(p_.num_inputs_, {});
+    for (int g = 0; g < static_cast<int>(limits_.groups.size()); ++g) {
+      for (int i : limits_.groups[g].inputs) groups_of_input_[i].push_back(g);
+    }
+    group_row_.assign(n, std::vector<int>(limits_.groups.size(), -1));
+    for (int j = 0; j < n; ++j) {
+      for (std::size_t g = 0; g < limits_.groups.size(); ++g)
+        group_row_[j][g] = AddRow(-kInfinity, limits_.groups[g].limit_carts_per_s);
     }
   }
 
@@ -179,6 +192,7 @@ class NodeLpProblem::Builder {
         BAGFLOW_ASSERT(balance_row_[j][in.from_pair] >= 0, "route {} leaves a link without a balance", i);
         Add(balance_row_[j][in.from_pair], col, dt_);  // (2.5), (2.9), (2.13): no queue on the out-link
       }
+      for (int g : groups_of_input_[i]) Add(group_row_[j][g], col, 1.0);
       AddTaps(i, j);
       if (const int u = unit_into_[in.to_link]; u >= 0) {
         Add(cap_row_[j][u], col, dt_);  // room at the start of the step
@@ -234,6 +248,8 @@ class NodeLpProblem::Builder {
   std::vector<Eigen::Triplet<double>> triplets_;
   std::vector<int> unit_into_, unit_from_, return_dispatch_;
   std::vector<std::vector<int>> dyn_row_, balance_row_, occ_dyn_row_, cap_row_, discharge_row_;
+  const model::NodeLimits limits_ = model::NodeLimitsOf(m_);
+  std::vector<std::vector<int>> groups_of_input_, group_row_;
 };
 
 NodeLpProblem::NodeLpProblem(const model::NodeModel& model, const model::NodeCost& cost, int horizon_steps,

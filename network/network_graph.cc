@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/steps.h"
+#include "network/calibration.h"
 
 namespace bagflow::network {
 namespace {
@@ -142,6 +143,11 @@ class GraphBuilder {
     link.to_node = NodeOf(track.to);
     link.length_m = track.length_m;
     link.capacity_carts = track.capacity_carts;
+    // A calibration's jam capacity replaces the model's x_max (docs/calibration.md, "What the models take").
+    if (scenario_.calibration != nullptr) {
+      if (const network::TrackCalibration* c = scenario_.calibration->Track(track.id))
+        link.capacity_carts = c->capacity_carts;
+    }
     if (scenario_.view == View::kLink) link.role = RoleOfTrack(scenario_, track.id, &link.station);
     SetDelay(&link, track.length_m / scenario_.TrackSpeedMps(track),
              fmt::format("track '{}': travel time", track.id));

@@ -1,0 +1,110 @@
+// The node view's limits with a calibration (model/node_limits.h, docs/calibration.md "What the models
+// take"), hand-computed on a triangle, and the node plant keeping them.
+#include "model/node_limits.h"
+
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "model/node_plant.h"
+#include "network/calibration.h"
+#include "network/network_graph.h"
+#include "network/scenario_loader.h"
+
+namespace bagflow::model {
+namespace {
+
+// A→B→C→A of 30 m tracks, Δt = 1 s; L at A with 6 carts and 5 bags for U at C; u_max 100 carts/s.
+const char* kTriangle = R"(
+view: node
+time: {dt_s: 1, duration_s: 100}
+carts: {fleet: 6, initial: {L: 6}, length_m: 1.5, gap_m: 0.5, max_speed_mps: 10}
+junctions: [{id: A}, {id: B}, {id: C}]
+tracks:
+  - {id: AB, from: A, to: B, length_m: 30}
+  - {id: BC, from: B, to: C, length_m: 30}
+  - {id: CA, from: C, to: A, length_m: 30}
+stations:
+  - {id: L, kind: loading, junction: A, capacity_carts: 10, load_time_s: 1, store_empty_time_s: 2}
+  - {id: U, kind: unloading, junction: C, capacity_carts: 10,
+     unload_time_s: 3, release_time_s: 1, window_s: [5, 50]}
+demand:
+  initial_bags: [{from: L, to: U, bags: 5}]
+controller: {u_max_carts_per_s: 100}
+)";
+
+struct Calibrated {
+  explicit Calibrated(bool with_calibration)
+      : scenario(network::LoadScenarioFromString(kTriangle, "t.yaml")) {
+    if (with_calibration) {
+      auto c = std::make_shared<network::Calibration>();
+      c->layout_sha256 = network::LayoutSha256(scenario);
+      c->stations = {{"L", 1.0, 0.5}, {"U", 0.8, 0.9}};
+      c->tracks = {{"AB", 2.0, 12, 2.0}, {"BC", 3.0, 15, 2.0}, {"CA", 3.0, 15, 2.0}};
+      c->merges = {{"A", 1.5, {{"CA", 1.0}, {"L.out", 0.5}}}, {"C", 3.0, {{"BC", 3.0}, {"U.out", 0.0}}}};
+      network::ValidateCalibration(*c, scenario);
+      scenario.calibration = c;
+    }
+    graph = std::make_unique<network::NetworkGraph>(network::NetworkGraph::Build(scenario));
+    model = std::make_unique<NodeModel>(NodeModel::Build(scenario, *graph));
+  }
+  int Input(const std::string& name) const { return model->input_names().Find(name); }
+  network::Scenario scenario;
+  std::unique_ptr<network::NetworkGraph> graph;
+  std::unique_ptr<NodeModel> model;
+};
+
+const NodeInputGroup* Group(const NodeLimits& limits, const std::string& name) {
+  for (const NodeInputGroup& g : limits.groups) {
+    if (g.name == name) return &g;
+  }
+  return nullptr;
+}
+
+TEST(NodeLimits, WithoutACalibrationEveryTrackDischargesUMax) {
+  const Calibrated t(false);
+  const NodeLimits limits = NodeLimitsOf(*t.model);
+  EXPECT_TRUE(limits.groups.empty());
+  for (double d : limits.discharge_carts_per_s) EXPECT_DOUBLE_EQ(d, 100.0);
+  EXPECT_EQ(t.graph->links()[t.graph->LinkIndex("AB")].capacity_carts, 15);  // ⌊30 / 2⌋
+}
+
+TEST(NodeLimits, ACalibrationBoundsTracksStationsAndMerges) {
+  const Calibrated t(true);
+  const NodeLimits limits = NodeLimitsOf(*t.model);
+  EXPECT_DOUBLE_EQ(limits.discharge_carts_per_s[t.graph->LinkIndex("AB")], 2.0);
+  EXPECT_DOUBLE_EQ(limits.discharge_carts_per_s[t.graph->LinkIndex("BC")], 3.0);
+  EXPECT_DOUBLE_EQ(limits.discharge_carts_per_s[t.graph->LinkIndex("L.out")], 100.0);  // virtual: u_max
+  EXPECT_EQ(t.graph->links()[t.graph->LinkIndex("AB")].capacity_carts, 12);
+  ASSERT_EQ(limits.groups.size(), 6u);  // out and in of L and U, merges A and C
+  const NodeInputGroup* out_l = Group(limits, "out[L]");
+  ASSERT_NE(out_l, nullptr);
+  EXPECT_DOUBLE_EQ(out_l->limit_carts_per_s, 0.5);
+  EXPECT_EQ(out_l->inputs, std::vector<int>{t.Input("dispatch[L, U]")});
+  const NodeInputGroup* in_u = Group(limits, "in[U]");
+  ASSERT_NE(in_u, nullptr);
+  EXPECT_EQ(in_u->inputs, std::vector<int>{t.Input("q[BC → U.in, U]")});
+  const NodeInputGroup* merge_a = Group(limits, "merge[A]");
+  ASSERT_NE(merge_a, nullptr);
+  EXPECT_DOUBLE_EQ(merge_a->limit_carts_per_s, 1.5);
+  for (int i : merge_a->inputs) {
+    const std::string& from = t.graph->links()[t.model->inputs()[i].from_link].id;
+    EXPECT_TRUE(from == "CA" || from == "L.out") << from;
+  }
+}
+
+// 5 carts/s commanded out of L: the thesis' plant dispatches them (u_max 100), the calibrated one L's 0.5.
+TEST(NodeLimits, ThePlantDispatchesNoFasterThanTheStationsOutRate) {
+  for (const bool calibrated : {false, true}) {
+    const Calibrated t(calibrated);
+    NodePlant plant(*t.model);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(static_cast<int>(t.model->inputs().size()));
+    u[t.Input("dispatch[L, U]")] = 5.0;
+    const PlantStep r = plant.Step(u, Eigen::VectorXd::Zero(t.model->demand().size()));
+    EXPECT_DOUBLE_EQ(r.realised_inputs[t.Input("dispatch[L, U]")], calibrated ? 0.5 : 5.0);
+    EXPECT_DOUBLE_EQ(r.unavailable_carts, calibrated ? 4.5 : 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace bagflow::model
