@@ -24,5 +24,6 @@ void RegisterSynthL2Command(CLI::App& app, CommandResult& result);
 void RegisterTwoLevelStudyCommand(CLI::App& app, CommandResult& result);
 void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result);
 void RegisterStressCommand(CLI::App& app, CommandResult& result);
+void RegisterReplayCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

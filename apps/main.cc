@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   apps::RegisterTwoLevelStudyCommand(app, result);
   apps::RegisterTravelTimeCommand(app, result);
   apps::RegisterStressCommand(app, result);
+  apps::RegisterReplayCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {

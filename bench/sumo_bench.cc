@@ -27,6 +27,7 @@
 #include "model/disturbance.h"
 #include "model/link_model.h"
 #include "network/scenario_loader.h"
+#include "sumo_bridge/replay.h"
 #include "sumo_bridge/sumo_session.h"
 #include "sumo_bridge/traversal.h"
 #include "sumo_plant/sumo_link_plant.h"
@@ -88,6 +89,7 @@ struct CoSimRun {
   double t0_sumo_s = 0.0, end_sumo_s = 0.0;  // SUMO time at model t = 0 and at the end
   int steps = 0;
   double bags_delivered = 0.0;
+  std::vector<sumo_bridge::InitialStay> fleet;
   std::vector<sumo_bridge::Traversal> traversals;
   sumo_bridge::ExportResult exported;
 };
@@ -122,6 +124,7 @@ CoSimRun Ch4CoSim(const network::Scenario& s, const std::string& dir) {
   r.controller_ms_mean = result.kpi.controller_ms ? result.kpi.controller_ms->mean : 0.0;
   r.steps = static_cast<int>(std::lround((r.end_sumo_s - r.t0_sumo_s) / s.time.dt_s));
   r.bags_delivered = plant.bags_delivered();
+  r.fleet = plant.fleet().initial_stays();
   r.traversals = plant.traversals();
   r.exported = plant.exported();
   return r;
@@ -137,61 +140,12 @@ std::map<std::string, std::string> ParkingAreaByEdge(const sumo_bridge::ExportRe
   return by_edge;
 }
 
-// One cart's vehicle: its tracks in order of entry (a stay in a parking area keeps its edge once: the cart
-// parks on it and leaves on it), a parking stop until the co-simulation's departure for every stay (the
-// first in its initial stack, where it is inserted as the fleet inserts it), and a final stop where the cart
-// was at the end (parked, or on its last track), so that no cart leaves SUMO.
-std::string CartVehicle(const std::string& cart, const std::vector<const sumo_bridge::Traversal*>& passes,
-                        const std::map<std::string, std::string>& parking) {
-  std::vector<std::string> edges;
-  std::string stops;
-  // The cart starts in its initial stack: the co-simulation's first pass of it leaves that parking area.
-  if (const auto first = parking.find(passes.front()->track);
-      passes.front()->from_parking && first != parking.end()) {
-    stops += fmt::format("        <stop parkingArea=\"{}\" parking=\"true\" until=\"{}\"/>\n", first->second,
-                         passes.front()->entry_s);
-  }
-  for (std::size_t i = 0; i < passes.size(); ++i) {
-    const sumo_bridge::Traversal& t = *passes[i];
-    const bool continues_stay =
-        i > 0 && passes[i - 1]->to_parking && t.from_parking && passes[i - 1]->track == t.track;
-    if (!continues_stay) edges.push_back(t.track);
-    if (!t.to_parking) continue;
-    const auto area = parking.find(t.track);
-    if (area == parking.end()) continue;
-    const bool leaves = i + 1 < passes.size() && passes[i + 1]->from_parking;
-    stops += leaves ? fmt::format("        <stop parkingArea=\"{}\" parking=\"true\" until=\"{}\"/>\n",
-                                  area->second, passes[i + 1]->entry_s)
-                    : fmt::format("        <stop parkingArea=\"{}\" parking=\"true\" duration=\"1e7\"/>\n",
-                                  area->second);
-  }
-  if (!passes.back()->to_parking) {
-    stops += fmt::format("        <stop lane=\"{}_0\" duration=\"1e7\"/>\n", passes.back()->track);
-  }
-  std::string route;
-  for (const std::string& e : edges) route += (route.empty() ? "" : " ") + e;
-  return fmt::format(
-      "    <vehicle id=\"{}\" type=\"dcv\" depart=\"0\" departPos=\"stop\">\n        <route "
-      "edges=\"{}\"/>\n{}"
-      "    </vehicle>\n",
-      cart, route, stops);
-}
-
 // The replay's route file and configuration next to the co-simulation's exported network; returns the
 // configuration's path and counts the carts replayed.
 std::string WriteReplay(const CoSimRun& run, const std::string& dir, double step_s, int* carts) {
-  std::map<std::string, std::vector<const sumo_bridge::Traversal*>> by_cart;
-  for (const sumo_bridge::Traversal& t : run.traversals) by_cart[t.cart].push_back(&t);
-  const auto parking = ParkingAreaByEdge(run.exported);
-  std::vector<std::pair<int, std::string>> ordered;  // cart number, vehicle
-  for (const auto& [cart, passes] : by_cart) {
-    ordered.push_back(
-        {std::atoi(cart.c_str() + cart.find_first_of("0123456789")), CartVehicle(cart, passes, parking)});
-  }
-  std::sort(ordered.begin(), ordered.end());
-  std::string routes = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<routes>\n";
-  for (const auto& [n, vehicle] : ordered) routes += vehicle;
-  routes += "</routes>\n";
+  const sumo_bridge::ReplayPlan plan = sumo_bridge::PlanReplay(
+      run.fleet, run.traversals, ParkingAreaByEdge(run.exported), step_s, "the co-simulation");
+  const std::string routes = sumo_bridge::ReplayRoutesXml(plan, run.exported.vtype_id);
   std::ofstream(dir + "/replay.rou.xml") << routes;
   const std::string config = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<configuration>\n    <input>\n"
@@ -203,7 +157,7 @@ std::string WriteReplay(const CoSimRun& run, const std::string& dir, double step
       run.exported.net_path, run.exported.routes_path, dir + "/replay.rou.xml", run.exported.additional_path,
       step_s);
   std::ofstream(dir + "/replay.sumocfg") << config;
-  *carts = static_cast<int>(ordered.size());
+  *carts = static_cast<int>(plan.vehicles.size());
   return dir + "/replay.sumocfg";
 }
 

@@ -50,9 +50,6 @@ std::vector<ControllerRecord> ParseControllerCsv(const std::string& text, const 
 /// A number and a field as bagflow's CSV files write them (core/csv.h).
 using core::CsvField;
 using core::CsvNumber;
-/// The records of an RFC 4180 text as fields. Quoted fields may hold commas, doubled quotes and line breaks;
-/// lines may end in LF or CRLF; a final line break is optional. Throws core::InputError naming `where` and
-/// the line on an unterminated quote or text after a closing quote.
-std::vector<std::vector<std::string>> ParseCsv(std::string_view text, const std::string& where);
+using core::ParseCsv;
 
 }  // namespace bagflow::co_sim

@@ -5,6 +5,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace bagflow::core {
 
@@ -14,5 +15,10 @@ std::string CsvNumber(double value);
 /// `field` as a CSV field (RFC 4180): verbatim, or in double quotes with inner quotes doubled when it holds a
 /// comma, a double quote, CR or LF.
 std::string CsvField(std::string_view field);
+
+/// The records of an RFC 4180 text as fields. Quoted fields may hold commas, doubled quotes and line breaks;
+/// lines may end in LF or CRLF; a final line break is optional. Throws core::InputError naming `where` and
+/// the line on an unterminated quote or text after a closing quote.
+std::vector<std::vector<std::string>> ParseCsv(std::string_view text, const std::string& where);
 
 }  // namespace bagflow::core

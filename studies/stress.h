@@ -62,16 +62,17 @@ struct StressPoint {
 struct StressCapacity {
   std::string controller;
   double reference_demand_factor = 0.0;  ///< the smallest demand factor
-  std::optional<double> reference_on_time_share;
+  std::optional<double> reference_on_time_share = std::nullopt;
   /// The first demand factor whose on-time share is below 95 % of the reference; nullopt: none in the range.
-  std::optional<double> capacity_demand_factor;
+  std::optional<double> capacity_demand_factor = std::nullopt;
   /// The same by linear interpolation between that factor and the one before.
-  std::optional<double> capacity_interpolated;
-  std::optional<double> saturation_throughput_bags_per_h;  ///< the highest throughput on the demand curve
-  std::optional<double> saturation_demand_factor;          ///< where it is reached
+  std::optional<double> capacity_interpolated = std::nullopt;
+  std::optional<double> saturation_throughput_bags_per_h =
+      std::nullopt;  ///< the highest throughput on the demand curve
+  std::optional<double> saturation_demand_factor = std::nullopt;  ///< where it is reached
   /// The fleet curve: the smallest fleet (carts) whose on-time share reaches 95 % of the curve's best.
-  std::optional<int> fleet_95;
-  std::optional<double> fleet_best_on_time_share;
+  std::optional<int> fleet_95 = std::nullopt;
+  std::optional<double> fleet_best_on_time_share = std::nullopt;
 };
 
 struct StressResult {

@@ -15,6 +15,7 @@
 #include "core/files.h"
 #include "core/gnuplot.h"
 #include "core/steps.h"
+#include "sumo_bridge/traversal.h"
 #include "sumo_plant/detector_outputs.h"
 
 namespace bagflow::studies {
@@ -31,39 +32,6 @@ constexpr char kMeansPng[] = "travel_time.png";
 constexpr char kScatterPng[] = "travel_time_scatter.png";
 
 int ModelIndex(TravelTimeModel model) { return static_cast<int>(model); }
-
-// ---------------------------------------------------------------------------------------------------------
-// Reading traversals.csv.
-
-int Column(const std::vector<std::string>& header, const std::string& name, const std::string& where) {
-  const auto it = std::find(header.begin(), header.end(), name);
-  if (it == header.end()) throw core::InputError(where, fmt::format("no column '{}'", name));
-  return static_cast<int>(it - header.begin());
-}
-
-double ParseNumber(const std::string& field, const std::string& where, std::size_t line, const char* name) {
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(field, &used);
-    if (used == field.size() && std::isfinite(value)) return value;
-  } catch (const std::exception&) {
-  }
-  throw core::InputError(where, fmt::format("line {}: {} '{}' is not a number", line, name, field));
-}
-
-int ParseCount(const std::string& field, const std::string& where, std::size_t line, const char* name) {
-  const double value = ParseNumber(field, where, line, name);
-  if (value < 0 || value != std::floor(value)) {
-    throw core::InputError(where,
-                           fmt::format("line {}: {} '{}' must be a whole number >= 0", line, name, field));
-  }
-  return static_cast<int>(value);
-}
-
-bool ParseFlag(const std::string& field, const std::string& where, std::size_t line, const char* name) {
-  if (field == "0" || field == "1") return field == "1";
-  throw core::InputError(where, fmt::format("line {}: {} '{}' must be 0 or 1", line, name, field));
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // The analysis.
@@ -253,33 +221,11 @@ void WriteText(const std::string& path, const std::string& text) { core::WriteFi
 // ---------------------------------------------------------------------------------------------------------
 
 std::vector<TraversalSample> ParseTraversalsCsv(const std::string& text, const std::string& where) {
-  const std::vector<std::vector<std::string>> records = co_sim::ParseCsv(text, where);
-  if (records.empty()) throw core::InputError(where, "empty: no header row");
-  const std::vector<std::string>& h = records.front();
-  const int cart = Column(h, "cart", where), track = Column(h, "track", where);
-  const int entry = Column(h, "entry_s", where), travel = Column(h, "travel_s", where);
-  const int on = Column(h, "carts_on_track", where), halting = Column(h, "halting_on_track", where);
-  const int from = Column(h, "from_parking", where), to = Column(h, "to_parking", where);
-  const int held = Column(h, "held", where);
   std::vector<TraversalSample> samples;
-  for (std::size_t i = 1; i < records.size(); ++i) {
-    const std::vector<std::string>& r = records[i];
-    const std::size_t line = i + 1;
-    if (r.size() != h.size()) {
-      throw core::InputError(where,
-                             fmt::format("line {}: {} fields, the header has {}", line, r.size(), h.size()));
-    }
-    TraversalSample t;
-    t.cart = r[cart];
-    t.track = r[track];
-    t.entry_s = ParseNumber(r[entry], where, line, "entry_s");
-    if (!r[travel].empty()) t.travel_s = ParseNumber(r[travel], where, line, "travel_s");
-    t.carts_on_track = ParseCount(r[on], where, line, "carts_on_track");
-    t.halting_on_track = ParseCount(r[halting], where, line, "halting_on_track");
-    t.from_parking = ParseFlag(r[from], where, line, "from_parking");
-    t.to_parking = ParseFlag(r[to], where, line, "to_parking");
-    t.held = ParseFlag(r[held], where, line, "held");
-    samples.push_back(std::move(t));
+  for (sumo_bridge::Traversal& t : sumo_bridge::ParseTraversalsCsv(text, where)) {
+    samples.push_back({std::move(t.cart), std::move(t.track), t.entry_s, t.travel_s(),
+                       t.carts_on_track_at_entry, t.halting_on_track_at_entry, t.from_parking, t.to_parking,
+                       t.held});
   }
   return samples;
 }

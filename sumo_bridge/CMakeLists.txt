@@ -2,7 +2,7 @@
 # PRIVATE dependency: its headers appear only in this folder's .cc files.
 add_library(bagflow_sumo_bridge
   detectors.cc export.cc fleet.cc fleet_commands.cc gridlock.cc libsumo_call.cc measurement.cc physics.cc sumo_files.cc
-  sumo_outputs.cc sumo_session.cc traversal.cc version.cc xml.cc
+  replay.cc sumo_outputs.cc sumo_session.cc traversal.cc version.cc xml.cc
 )
 bagflow_target_defaults(bagflow_sumo_bridge)
 target_link_libraries(bagflow_sumo_bridge PUBLIC bagflow_network bagflow_core PRIVATE SUMO::libsumocpp)

@@ -108,6 +108,7 @@ SumoFleet::SumoFleet(SumoSession& session, const network::Scenario& scenario, co
       cart.state.station = s;
       cart.state.park_target = s;
       carts_.push_back(std::move(cart));
+      initial_stays_.push_back({id, st.id, area->parking_area, area->edge});
     }
   }
   if (size() != scenario.carts.fleet) {

@@ -123,6 +123,14 @@ struct FleetCounts {
   }
 };
 
+/// Where a cart starts: parked in its station's parking area (the stack it is spawned into).
+struct InitialStay {
+  std::string cart;
+  std::string station;       ///< the scenario's station id
+  std::string parking_area;  ///< the export's parking area id
+  std::string edge;          ///< the parking area's edge
+};
+
 /// The fleet: its state tracking (fleet.cc: stepping, events, counts, the checks) and its commands
 /// (fleet_commands.cc), both through the one libsumo call wrapper (libsumo_call.h).
 class SumoFleet {
@@ -177,6 +185,9 @@ class SumoFleet {
   const FleetOptions& options() const { return options_; }
   /// The tracks that may follow `track` in the exported network (by id); empty for an unknown track.
   std::vector<int> SuccessorsOf(int track) const;
+
+  /// Every cart's initial stay, in fleet order (cart 0 first).
+  const std::vector<InitialStay>& initial_stays() const { return initial_stays_; }
 
   int refused_route_changes() const { return refused_route_changes_; }  ///< libsumo refusals, in total
   int collisions() const { return collisions_; }                        ///< colliding vehicles, summed
@@ -242,7 +253,8 @@ class SumoFleet {
   std::map<std::string, int> track_index_;       ///< edge id → track
   std::vector<ExportedConnection> connections_;  ///< sorted
   std::vector<Cart> carts_;
-  std::map<std::string, int> index_;  ///< cart id → index
+  std::vector<InitialStay> initial_stays_;  ///< per cart, set when it is added
+  std::map<std::string, int> index_;        ///< cart id → index
   /// (track, parking edge) → SUMO's shortest edges between them (FleetOptions::cache_routes).
   mutable std::map<std::pair<std::string, std::string>, std::vector<std::string>> tails_;
   bool full_check_done_ = false;  ///< a per-id fleet check has run (the first step always does one)

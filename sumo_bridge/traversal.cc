@@ -1,6 +1,7 @@
 #include "sumo_bridge/traversal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -11,6 +12,39 @@
 
 namespace bagflow::sumo_bridge {
 namespace {
+
+// ---------------------------------------------------------------------------------------------------------
+// Reading traversals.csv: a column by name, and its fields.
+
+int Column(const std::vector<std::string>& header, const std::string& name, const std::string& where) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) throw core::InputError(where, fmt::format("no column '{}'", name));
+  return static_cast<int>(it - header.begin());
+}
+
+double ParseNumber(const std::string& field, const std::string& where, std::size_t line, const char* name) {
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(field, &used);
+    if (used == field.size() && std::isfinite(value)) return value;
+  } catch (const std::exception&) {
+  }
+  throw core::InputError(where, fmt::format("line {}: {} '{}' is not a number", line, name, field));
+}
+
+int ParseCount(const std::string& field, const std::string& where, std::size_t line, const char* name) {
+  const double value = ParseNumber(field, where, line, name);
+  if (value < 0 || value != std::floor(value)) {
+    throw core::InputError(where,
+                           fmt::format("line {}: {} '{}' must be a whole number >= 0", line, name, field));
+  }
+  return static_cast<int>(value);
+}
+
+bool ParseFlag(const std::string& field, const std::string& where, std::size_t line, const char* name) {
+  if (field == "0" || field == "1") return field == "1";
+  throw core::InputError(where, fmt::format("line {}: {} '{}' must be 0 or 1", line, name, field));
+}
 
 // Carts on `track` after the step, and of those the halting ones.
 struct LaneCount {
@@ -94,6 +128,38 @@ std::string TraversalsCsv(const std::vector<Traversal>& traversals) {
 
 void WriteTraversalsCsv(const std::vector<Traversal>& traversals, const std::string& path) {
   core::WriteFileAtomically(path, TraversalsCsv(traversals));
+}
+
+std::vector<Traversal> ParseTraversalsCsv(const std::string& text, const std::string& where) {
+  const std::vector<std::vector<std::string>> records = core::ParseCsv(text, where);
+  if (records.empty()) throw core::InputError(where, "empty: no header row");
+  const std::vector<std::string>& h = records.front();
+  const int cart = Column(h, "cart", where), track = Column(h, "track", where);
+  const int entry = Column(h, "entry_s", where), exit = Column(h, "exit_s", where);
+  const int on = Column(h, "carts_on_track", where), halting = Column(h, "halting_on_track", where);
+  const int from = Column(h, "from_parking", where), to = Column(h, "to_parking", where);
+  const int held = Column(h, "held", where);
+  std::vector<Traversal> traversals;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const std::vector<std::string>& r = records[i];
+    const std::size_t line = i + 1;
+    if (r.size() != h.size()) {
+      throw core::InputError(where,
+                             fmt::format("line {}: {} fields, the header has {}", line, r.size(), h.size()));
+    }
+    Traversal t;
+    t.cart = r[cart];
+    t.track = r[track];
+    t.entry_s = ParseNumber(r[entry], where, line, "entry_s");
+    if (!r[exit].empty()) t.exit_s = ParseNumber(r[exit], where, line, "exit_s");
+    t.carts_on_track_at_entry = ParseCount(r[on], where, line, "carts_on_track");
+    t.halting_on_track_at_entry = ParseCount(r[halting], where, line, "halting_on_track");
+    t.from_parking = ParseFlag(r[from], where, line, "from_parking");
+    t.to_parking = ParseFlag(r[to], where, line, "to_parking");
+    t.held = ParseFlag(r[held], where, line, "held");
+    traversals.push_back(std::move(t));
+  }
+  return traversals;
 }
 
 }  // namespace bagflow::sumo_bridge

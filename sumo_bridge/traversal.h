@@ -56,5 +56,8 @@ class TraversalRecorder {
 void WriteTraversalsCsv(const std::vector<Traversal>& traversals, const std::string& path);
 /// The text of traversals.csv (header row, then one row per traversal).
 std::string TraversalsCsv(const std::vector<Traversal>& traversals);
+/// Parses the text of a traversals.csv (columns looked up by name; travel_s is not read, it is exit − entry).
+/// Throws core::InputError naming `where` and the line for a missing column, a bad number or flag.
+std::vector<Traversal> ParseTraversalsCsv(const std::string& text, const std::string& where);
 
 }  // namespace bagflow::sumo_bridge

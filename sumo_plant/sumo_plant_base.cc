@@ -12,7 +12,9 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/log.h"
+#include "sumo_bridge/replay.h"
 #include "sumo_bridge/sumo_outputs.h"
 #include "sumo_bridge/version.h"
 #include "sumo_plant/tolerance.h"
@@ -241,6 +243,7 @@ model::PlantReport SumoPlantBase::Report() const {
 void SumoPlantBase::WriteOutputs(const std::string& dir) const {
   WriteBagsCsv(ledger_.records(), scenario_, demand_, dir + "/bags.csv");
   sumo_bridge::WriteTraversalsCsv(traversals(), dir + "/traversals.csv");
+  core::WriteFileAtomically(dir + "/fleet.csv", sumo_bridge::FleetCsv(fleet().initial_stays()));
 }
 
 std::string SumoVersion() { return sumo_bridge::SumoVersion(); }

@@ -34,7 +34,7 @@ struct SumoPlantOptions {
   bool verify_fleet_state = false;
   /// SUMO's own outputs written into work_dir (sumo_bridge/sumo_outputs.h): "tripinfo", "fcd", "summary",
   /// "stops", "detectors"; none by default. They do not change how the carts drive.
-  std::vector<std::string> sumo_outputs;
+  std::vector<std::string> sumo_outputs = {};
   double detector_period_s = 60.0;  ///< the detectors' aggregation interval
 
   /// "" when valid, else the first rule broken, with the value.

@@ -8,8 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/process.h"
-#include "tests/common/test_util.h"
+#include "tests/apps/cli_run.h"
 
 namespace bagflow {
 namespace {
@@ -17,21 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-// bagflow with `args`, run in `dir` (so that relative paths are taken from there).
-CliRun CliIn(const std::string& dir, const std::vector<std::string>& args) {
-  core::ProcessOptions options;
-  options.argv = {BAGFLOW_CLI};
-  options.argv.insert(options.argv.end(), args.begin(), args.end());
-  options.output_path = dir + "/cli.log";
-  options.working_dir = dir;
-  const core::ProcessResult r = core::RunProcess(options);
-  return {r.exit_code, test::ReadFile(options.output_path)};
-}
+using test::CliIn;
+using test::CliRun;
 
 std::size_t LineCount(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
 

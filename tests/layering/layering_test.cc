@@ -29,7 +29,8 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"sumo_plant", {"sumo_plant", "model", "sumo_bridge", "network", "core"}},
     {"co_sim", {"co_sim", "mpc", "model", "sumo_plant", "solvers", "network", "core"}},
     {"studies",
-     {"studies", "co_sim", "mpc", "model", "positive", "solvers", "sumo_plant", "network", "core"}},
+     {"studies", "co_sim", "mpc", "model", "positive", "solvers", "sumo_plant", "sumo_bridge", "network",
+      "core"}},
 };
 
 struct Include {

@@ -83,7 +83,9 @@ TEST(ScenarioOverrides, FleetFactorKeepsTheFleetWholeAndWithinTheStacks) {
   EXPECT_EQ(s.carts.initial_by_station.at("U2"), 39);
   for (const Station& st : s.stations) {
     const auto it = s.carts.initial_by_station.find(st.id);
-    if (it != s.carts.initial_by_station.end()) EXPECT_LE(it->second, st.capacity_carts) << st.id;
+    if (it != s.carts.initial_by_station.end()) {
+      EXPECT_LE(it->second, st.capacity_carts) << st.id;
+    }
   }
 }
 

@@ -294,10 +294,10 @@ TEST(TravelTimeCsvIo, ReadsWhatTheBridgeWrites) {
   const std::string header =
       "cart,track,entry_s,exit_s,travel_s,carts_on_track,halting_on_track,from_parking,to_parking,held\n";
   try {
-    ParseTraversalsCsv(header + "cart0,2-3,1,2,x,0,0,0,0,0\n", "t.csv");
+    ParseTraversalsCsv(header + "cart0,2-3,1,x,1,0,0,0,0,0\n", "t.csv");
     ADD_FAILURE() << "no throw";
   } catch (const core::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("t.csv: line 2: travel_s 'x' is not a number"));
+    EXPECT_THAT(e.what(), HasSubstr("t.csv: line 2: exit_s 'x' is not a number"));
   }
   EXPECT_THROW(ParseTraversalsCsv(header + "cart0,2-3,1,2,1,0,0,2,0,0\n", "t.csv"), core::InputError);
 }
