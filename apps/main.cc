@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   apps::RegisterTravelTimeCommand(app, result);
   apps::RegisterStressCommand(app, result);
   apps::RegisterCalibrateCommand(app, result);
+  apps::RegisterReplayCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {
