@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -20,6 +21,7 @@ namespace bagflow::apps {
 void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
   struct Args {
+    std::optional<std::string> calibration;
     std::string scenario = "scenarios/ch2-integrated.yaml";
     co_sim::RunRequest request;
     std::vector<std::string> settings;
@@ -52,6 +54,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
                   "PATH=VALUE: set any scenario field before validation, e.g. demand.poisson=true "
                   "(repeatable; docs/scenario-format.md)")
       ->allow_extra_args(false);
+  AddCalibrationOption(cmd, &args->calibration);
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
     co_sim::RunRequest request = args->request;
@@ -59,7 +62,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
     request.progress = isatty(fileno(stderr)) != 0;
     std::vector<network::ScenarioSetting> settings;
     for (const std::string& text : args->settings) settings.push_back(network::ParseSetting(text, "--set"));
-    const network::Scenario scenario = network::LoadScenario(args->scenario, settings);
+    const network::Scenario scenario = network::LoadScenario(args->scenario, args->calibration, settings);
     std::string dir;
     const InterruptGuard guard;
     request.interrupted = &InterruptGuard::Interrupted;

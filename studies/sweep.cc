@@ -230,7 +230,8 @@ struct LoadedScenarios {
     std::string key = file;
     for (const network::ScenarioSetting& s : settings) key += '\x1f' + s.Text();
     auto it = by_key.find(key);
-    if (it == by_key.end()) it = by_key.emplace(key, network::LoadScenario(file, settings)).first;
+    if (it == by_key.end())
+      it = by_key.emplace(key, network::LoadScenario(file, std::nullopt, settings)).first;
     return it->second;
   }
 };

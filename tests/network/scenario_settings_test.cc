@@ -22,7 +22,7 @@ std::vector<ScenarioSetting> Settings(const std::vector<std::string>& texts) {
 
 std::string Error(const std::vector<std::string>& texts) {
   try {
-    LoadScenario(test::ScenarioPath("ch4-robust"), Settings(texts));
+    LoadScenario(test::ScenarioPath("ch4-robust"), std::nullopt, Settings(texts));
   } catch (const core::InputError& e) {
     return e.what();
   }
@@ -32,7 +32,7 @@ std::string Error(const std::vector<std::string>& texts) {
 TEST(ScenarioSettings, SetAFieldByKeyByIdAndByIndex) {
   const Scenario plain = LoadScenario(test::ScenarioPath("ch4-robust"));
   ASSERT_FALSE(plain.demand.poisson);
-  const Scenario s = LoadScenario(test::ScenarioPath("ch4-robust"),
+  const Scenario s = LoadScenario(test::ScenarioPath("ch4-robust"), std::nullopt,
                                   Settings({"demand.poisson=true", "tracks.2.capacity_carts=7",
                                             "stations.0.capacity_carts=33", "controller.horizon_steps=5"}));
   EXPECT_TRUE(s.demand.poisson);  // a key the file lacks, added
@@ -44,7 +44,7 @@ TEST(ScenarioSettings, SetAFieldByKeyByIdAndByIndex) {
   EXPECT_EQ(s.settings[0].Text(), "demand.poisson=true");
   EXPECT_EQ(s.source_files.front().sha256, plain.source_files.front().sha256);  // the file's hash
   // A later setting of the same path wins.
-  EXPECT_EQ(LoadScenario(test::ScenarioPath("ch4-robust"),
+  EXPECT_EQ(LoadScenario(test::ScenarioPath("ch4-robust"), std::nullopt,
                          Settings({"controller.horizon_steps=5", "controller.horizon_steps=6"}))
                 .controller.horizon_steps,
             6);
