@@ -26,6 +26,11 @@ COMPARES = [
     ("ch4-robust-flow", "ch4-robust (link view), flow plant, nominal demand and disturbances I–VII"),
     ("ch4-robust-sumo", "ch4-robust (link view), SUMO plant, nominal demand"),
     ("ch3-single-od-flow", "ch3-single-od (vertical view), flow plant"),
+    ("ch2-integrated-calibrated-flow", "ch2-integrated-calibrated (calibrated from SUMO, docs/calibration.md), "
+     "flow plant"),
+    ("ch2-integrated-calibrated-sumo", "ch2-integrated-calibrated, SUMO plant"),
+    ("ch4-robust-calibrated-flow", "ch4-robust-calibrated, flow plant, nominal demand"),
+    ("ch4-robust-calibrated-sumo", "ch4-robust-calibrated, SUMO plant, nominal demand"),
 ]
 
 
@@ -274,6 +279,35 @@ def ch4_stress_section(results):
         "[`ch4-stress/rule.txt`](ch4-stress/rule.txt)).", ""] + parts)
 
 
+def calibration_section(results):
+    files = sorted(glob.glob(os.path.join(results, "calibration-*.txt")))
+    if not files:
+        return ""
+    parts = ["## Calibration from SUMO (`bagflow calibrate`, written by `scripts/calibrate.sh`)", "",
+             "Model (the scenario's own parameters) against what SUMO measures on its layout; the calibrated "
+             "variants' closed loops are the `*-calibrated` tables above (docs/calibration.md).", ""]
+    for path in files:
+        base = os.path.basename(path)
+        parts.append(f"- [`{base}`]({base})")
+    return "\n".join(parts) + "\n"
+
+
+def monte_carlo_section(results):
+    dirs = sorted(d for d in glob.glob(os.path.join(results, "ch4-monte-carlo*")) if os.path.isdir(d))
+    parts = []
+    for d in dirs:
+        name = os.path.basename(d)
+        text_path = os.path.join(d, "aggregate.txt")
+        if not os.path.exists(text_path):
+            continue
+        with open(text_path) as f:
+            text = f.read().rstrip()
+        parts += [f"## Monte-Carlo sweep `{name}` (`bagflow sweep`, docs/sweeps.md)", "",
+                  f"How it was made: [`{name}/README.md`]({name}/README.md); per run: "
+                  f"[`{name}/sweep.csv`]({name}/sweep.csv).", "", "```", text, "```", ""]
+    return "\n".join(parts)
+
+
 def physics_section(results):
     body = []
     for path in sorted(glob.glob(os.path.join(results, "physics", "*.json"))):
@@ -386,7 +420,7 @@ def readme(results):
     for name, title in COMPARES:
         out.append(compare_section(results, name, title))
     for section in (two_level_section, travel_time_section, jam_travel_time_section, stress_section,
-                    ch4_stress_section, physics_section, synth_feedback_section, l2_section,
+                    ch4_stress_section, calibration_section, monte_carlo_section, physics_section, synth_feedback_section, l2_section,
                     bench_section):
         text = section(results)
         if text:

@@ -19,4 +19,4 @@ study() {  # name scenario plant controllers demand-factors [fleet-factors]
 study ch2-flow ch2-integrated flow static,soa,lp,ilp 0.5:2.0:0.1 0.2:1.2:0.1
 study ch2-sumo ch2-integrated sumo static,soa,lp,ilp 0.5:2.0:0.25 0.25:1.25:0.25
 study ch4-flow ch4-robust flow static,soa,mpc,tb-mpc,tb-mpc-opt 0.5:2.0:0.25 0.25:1.25:0.25
-study ch4-sumo ch4-robust sumo static,soa,mpc,tb-mpc,tb-mpc-opt 0.5,1,1.5,2
+study ch4-sumo ch4-robust sumo static,soa,mpc,tb-mpc,tb-mpc-opt 0.5,1,1.5,2 0.25,0.5,0.75,1
