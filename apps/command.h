@@ -25,5 +25,6 @@ void RegisterTwoLevelStudyCommand(CLI::App& app, CommandResult& result);
 void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result);
 void RegisterStressCommand(CLI::App& app, CommandResult& result);
 void RegisterCalibrateCommand(CLI::App& app, CommandResult& result);
+void RegisterDiagnoseCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   apps::RegisterExportSumoCommand(app, result);
   apps::RegisterReachCommand(app, result);
   apps::RegisterReportCommand(app, result);
+  apps::RegisterDiagnoseCommand(app, result);
   apps::RegisterCompareCommand(app, result);
   apps::RegisterSynthFeedbackCommand(app, result);
   apps::RegisterSynthL2Command(app, result);

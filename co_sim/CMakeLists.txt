@@ -1,7 +1,7 @@
 add_library(bagflow_co_sim
   run_result.cc outputs.cc plots.cc provenance.cc
   # engine sources (lead)
-  engine.cc run.cc
+  engine.cc run.cc predictions.cc
   assemble_node.cc assemble_link.cc assemble_vertical.cc
 )
 bagflow_target_defaults(bagflow_co_sim)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <list>
+#include <optional>
 
 #include <unistd.h>
 
@@ -239,8 +241,10 @@ class Engine {
   // Plans; the supervisor falls back (docs/engine.md) when the controller fails or exceeds a
   // controller-budget fault.
   void Control(int k) {
-    const ControlStep& step = supervisor_.Step(p_.plant->Observe(), MakeForecast(k), budget_s_);
+    const model::Observation observed = p_.plant->Observe();
+    const ControlStep& step = supervisor_.Step(observed, MakeForecast(k), budget_s_);
     const model::SolveInfo& info = step.plan.info;
+    if (p_.predictions != nullptr) Predict(k, observed, step.plan);
     if (!step.failure.empty()) {
       core::Log(core::LogLevel::kWarning, "step {}: controller {} failed ({}); falling back", k,
                 p_.controller->name(), step.failure);
@@ -251,6 +255,30 @@ class Engine {
     result_.controller_log.push_back(
         {k, k * dt_, step.solve_ms, status, info.objective, info.iterations, info.fallback});
     plan_offset_ = 0;
+  }
+
+  // What the plan applied from step k predicts for the next step (k = 1) and the horizon's last (k = N),
+  // kept until the plant has realised that step (docs/diagnostics.md).
+  void Predict(int k, const model::Observation& observed, const model::ControlPlan& plan) {
+    std::vector<int> aheads = {1};
+    if (o_.horizon_steps > 1) aheads.push_back(o_.horizon_steps);
+    for (int ahead : aheads)
+      pending_.push_back({k, ahead, p_.predictions->Predict(observed, plan, ahead - 1)});
+  }
+
+  // The records of the predictions for step k, after the plant's step `s`; `after` observed after it.
+  void Realise(int k, const model::Observation& after, const model::PlantStep& s) {
+    std::optional<Eigen::VectorXd> realised;
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->step + it->ahead - 1 != k) {
+        ++it;
+        continue;
+      }
+      if (!realised) realised = p_.predictions->Realised(after, s);
+      for (int i = 0; i < realised->size(); ++i)
+        result_.predictions.push_back({it->step, it->ahead, i, it->values[i], (*realised)[i]});
+      it = pending_.erase(it);
+    }
   }
 
   Eigen::VectorXd Demand(int k) const {
@@ -272,9 +300,13 @@ class Engine {
     const model::PlantSnapshot after = p_.plant->Snapshot();
     kpis_.Step(k, s, after);
     double stage = std::numeric_limits<double>::quiet_NaN();
-    if (p_.cost != nullptr) {
-      stage = p_.cost->Cost(k, p_.plant->Observe(), s.realised_inputs);
-      cost_ += stage;
+    if (p_.cost != nullptr || p_.predictions != nullptr) {
+      const model::Observation observed = p_.plant->Observe();
+      if (p_.cost != nullptr) {
+        stage = p_.cost->Cost(k, observed, s.realised_inputs);
+        cost_ += stage;
+      }
+      if (p_.predictions != nullptr) Realise(k, observed, s);
     }
     // The row of step k: the state at its start and the flows during it.
     pending_row_ = {double(k), k * dt_};
@@ -355,6 +387,7 @@ class Engine {
                std::numeric_limits<double>::quiet_NaN());  // no flows after the end
     result_.timeseries.rows.push_back(std::move(row));
     result_.seed = o_.seed;
+    if (p_.predictions != nullptr) result_.prediction_series = p_.predictions->series();
   }
 
   // The run so far, after a failure: the rows recorded and the KPIs as far as they can be had.
@@ -388,8 +421,14 @@ class Engine {
   double cost_ = 0.0;
   int fallbacks_ = 0;
   std::vector<double> pending_row_;
-  int still_steps_ = 0;  ///< steps the network has stood still while blocked
-  int idle_steps_ = 0;   ///< steps it has stood still with nothing to deliver
+  struct Pending {
+    int step = 0;   ///< the plan's step
+    int ahead = 1;  ///< k
+    Eigen::VectorXd values;
+  };
+  std::list<Pending> pending_;  ///< predictions not yet realised
+  int still_steps_ = 0;         ///< steps the network has stood still while blocked
+  int idle_steps_ = 0;          ///< steps it has stood still with nothing to deliver
   bool idle_said_ = false;
   bool stopped_ = false;
   bool finishing_ = false;

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "co_sim/predictions.h"
 #include "co_sim/run_result.h"
 #include "model/controller.h"
 #include "model/demand.h"
@@ -53,6 +54,8 @@ struct EngineParts {
   model::Controller* controller = nullptr;
   model::Controller* fallback = nullptr;  ///< the view's baseline (SOA; vertical: zero flows)
   const StageCost* cost = nullptr;        ///< null: closed_loop_cost is null
+  /// Null: no predictions are recorded (a controller without a plan, docs/diagnostics.md).
+  const PredictionModel* predictions = nullptr;
 };
 
 /// Runs the scenario's duration (or until gridlock, or until `options.interrupted`) and returns the result;

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "co_sim/predictions.h"
 #include "core/error.h"
 #include "core/files.h"
 
@@ -368,6 +369,47 @@ ControllerRecord ParseControllerRecord(const std::vector<std::string>& f, const 
 
 // ---- public: CSV -----------------------------------------------------------------------------------------
 
+std::string PredictionsCsv(const std::vector<PredictionSeries>& series,
+                           const std::vector<PredictionRecord>& records, double dt_s) {
+  std::string text = "step,t_s,k,target_step,quantity,source,entity,destination,predicted,realised\n";
+  for (const PredictionRecord& r : records) {
+    const PredictionSeries& s = series.at(r.series);
+    text +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", r.step, core::CsvNumber(r.step * dt_s), r.k,
+                    r.step + r.k - 1, s.quantity, core::CsvField(s.source), core::CsvField(s.entity),
+                    core::CsvField(s.destination), core::CsvNumber(r.predicted), core::CsvNumber(r.realised));
+  }
+  return text;
+}
+
+
+std::vector<PredictionRow> ParsePredictionsCsv(const std::string& text, const std::string& where) {
+  const std::vector<std::vector<std::string>> records = ParseTable(text, where);
+  const std::vector<std::string> header = {"step",   "t_s",    "k",           "target_step", "quantity",
+                                           "source", "entity", "destination", "predicted",   "realised"};
+  if (records[0] != header) {
+    throw core::InputError(where, fmt::format("line 1: the header must be '{}'", fmt::join(header, ",")));
+  }
+  std::vector<PredictionRow> rows;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const std::vector<std::string>& f = records[i];
+    PredictionRow r;
+    r.step = ParseInteger(f[0], where, i + 1, "step");
+    r.t_s = ParseNumber(f[1], where, i + 1, "t_s");
+    r.k = ParseInteger(f[2], where, i + 1, "k");
+    r.target_step = ParseInteger(f[3], where, i + 1, "target_step");
+    if (r.k < 1) throw core::InputError(where, fmt::format("line {}: column 'k': {} must be >= 1", i + 1, r.k));
+    r.quantity = f[4];
+    r.source = f[5];
+    r.entity = f[6];
+    r.destination = f[7];
+    r.predicted = ParseNumber(f[8], where, i + 1, "predicted");
+    r.realised = ParseNumber(f[9], where, i + 1, "realised");
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 std::vector<std::vector<std::string>> ParseCsv(std::string_view text, const std::string& where) {
   std::vector<std::vector<std::string>> records;
   std::vector<std::string> record;
@@ -531,6 +573,10 @@ void WriteRunDirectory(const RunResult& result, const std::string& dir) {
   // The CSVs first: should the summary hit a bug (a NaN KPI), the recorded run is still on disk.
   WriteTextFile(root / kTimeSeriesFile, TimeSeriesCsv(result.timeseries));
   WriteTextFile(root / kControllerFile, ControllerCsv(result.controller_log));
+  if (!result.prediction_series.empty()) {
+    WriteTextFile(root / kPredictionsFile,
+                  PredictionsCsv(result.prediction_series, result.predictions, result.options.dt_s));
+  }
   WriteTextFile(root / kSummaryFile, SummaryJson(result));
 }
 

@@ -47,6 +47,24 @@ TimeSeries ParseTimeSeriesCsv(const std::string& text, const std::string& where)
 std::string ControllerCsv(const std::vector<ControllerRecord>& log);
 std::vector<ControllerRecord> ParseControllerCsv(const std::string& text, const std::string& where);
 
+/// One row of predictions.csv as read back (docs/outputs.md).
+struct PredictionRow {
+  int step = 0;  ///< the plan's step
+  double t_s = 0.0;
+  int k = 1;            ///< steps ahead
+  int target_step = 0;  ///< step + k − 1
+  std::string quantity, source, entity, destination;
+  double predicted = 0.0, realised = 0.0;
+};
+
+/// The text of predictions.csv: "step,t_s,k,target_step,quantity,source,entity,destination,predicted,realised",
+/// one row per record, t_s = step · `dt_s`.
+std::string PredictionsCsv(const std::vector<PredictionSeries>& series,
+                           const std::vector<PredictionRecord>& records, double dt_s);
+/// Parses predictions.csv; throws core::InputError naming `where`, the line and the column on a wrong header,
+/// a malformed number, or a k < 1.
+std::vector<PredictionRow> ParsePredictionsCsv(const std::string& text, const std::string& where);
+
 /// A number and a field as bagflow's CSV files write them (core/csv.h).
 using core::CsvField;
 using core::CsvNumber;

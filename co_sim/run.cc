@@ -123,6 +123,7 @@ void WriteFailedRun(const RunResult& partial, const model::Plant& plant, const s
 void RemoveStaleSummary(const std::string& dir) {
   std::error_code ignored;
   std::filesystem::remove(std::filesystem::path(dir) / kSummaryFile, ignored);
+  std::filesystem::remove(std::filesystem::path(dir) / kPredictionsFile, ignored);  // a run without a plan
 }
 
 std::string DefaultRunDir(const network::Scenario& s, const std::string& plant, const std::string& controller,
@@ -237,13 +238,19 @@ RunResult RunScenario(const network::Scenario& file_scenario, const RunRequest& 
   options.interrupted = request.interrupted;
   const int num_steps = core::CeilSteps(scenario.time.duration_s, scenario.time.dt_s, 0).steps;
   options.disturbance = model::MakeDisturbance(scenario, demand, request.disturbance, num_steps);
+  // Predictions of the MPCs' plans (docs/diagnostics.md); the heuristics and sumo-reroute have none.
+  std::unique_ptr<PredictionModel> predictions;
+  if (a.control.horizon && !reroute && a.node_model) predictions = MakeNodePredictions(*a.node_model);
+  if (a.control.horizon && !reroute && a.link_model) predictions = MakeLinkPredictions(*a.link_model);
+  if (a.control.horizon && a.vertical_model) predictions = MakeVerticalPredictions(*a.vertical_model);
   EngineParts parts{&scenario,
                     &graph,
                     &demand,
                     a.plant.get(),
                     a.control.controller.get(),
                     a.control.fallback.get(),
-                    a.control.cost.get()};
+                    a.control.cost.get(),
+                    predictions.get()};
   // The run's names, options and provenance, which the engine leaves to its caller.
   auto describe = [&](RunResult* r) {
     r->scenario = scenario.name;

@@ -86,6 +86,23 @@ struct TimeSeries {
   std::vector<std::vector<double>> rows;
 };
 
+/// One predicted quantity.
+struct PredictionSeries {
+  std::string quantity;  ///< "delivery", "release", "outflow" (carts in the step) or "occupancy" (at its end)
+  std::string source;    ///< where its error is attributed: "station:<id>", "track:<id>" or "merge:<node>"
+  std::string entity;    ///< the station or track id
+  std::string destination;  ///< the destination id; "" for occupancy
+};
+
+/// One row of predictions.csv.
+struct PredictionRecord {
+  int step = 0;    ///< the step the plan was made at
+  int k = 1;       ///< steps ahead: the record is of step `step + k − 1` (flows) and its end (occupancy)
+  int series = 0;  ///< index into the series
+  double predicted = 0.0;
+  double realised = 0.0;
+};
+
 /// One line of controller.csv.
 struct ControllerRecord {
   int step = 0;
@@ -131,6 +148,9 @@ struct RunResult {
   std::vector<DestinationKpi> per_destination;  ///< in scenario order
   TimeSeries timeseries;
   std::vector<ControllerRecord> controller_log;
+  /// predictions.csv (docs/diagnostics.md): empty series when the run recorded none.
+  std::vector<PredictionSeries> prediction_series;
+  std::vector<PredictionRecord> predictions;
   RunStatus status = RunStatus::kCompleted;
   Provenance provenance;
 };

@@ -7,6 +7,7 @@
 
 #include "core/process.h"
 #include "tests/common/test_util.h"
+#include "tests/common/tiny_node.h"
 
 namespace bagflow {
 namespace {
@@ -184,6 +185,29 @@ TEST(Cli, ValidateRefusesADuplicateKeyWithExitCode2) {
   const CliRun r = Cli({"validate", path});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("twice.yaml: line 2: time.dt_s: the key is given twice in one map"));
+}
+
+TEST(Cli, DiagnoseOfARunWithoutPredictionsExits2NamingTheFile) {
+  const std::string scenario = WriteFile("tiny.yaml", test::kTinyNode);
+  const std::string out = TestDir() + "/static";
+  ASSERT_EQ(Cli({"run", scenario, "--plant", "flow", "--controller", "static", "--no-plots", "--out", out})
+                .exit_code,
+            0);
+  const CliRun r = Cli({"diagnose", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(out + "/predictions.csv: missing"));
+}
+
+TEST(Cli, DiagnoseOfAnMpcRunPrintsItsTable) {
+  const std::string scenario = WriteFile("tiny.yaml", test::kTinyNode);
+  const std::string out = TestDir() + "/lp";
+  ASSERT_EQ(
+      Cli({"run", scenario, "--plant", "flow", "--controller", "lp", "--no-plots", "--out", out}).exit_code,
+      0);
+  const CliRun r = Cli({"diagnose", out, "--gnuplot", ""});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("prediction error, k = 1"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(out + "/diagnose.csv"));
 }
 
 }  // namespace
