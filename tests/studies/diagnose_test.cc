@@ -111,7 +111,7 @@ TEST(Predictions, LinkMpcOnTheFlowPlantPredictsItsNextStepExactly) {
     if (row.quantity == "delivery") delivered += row.realised;
   }
   EXPECT_NEAR(delivered, r.kpi.bags_delivered, 1e-9);
-  EXPECT_NEAR(delivered, 10.0, 1e-6);
+  EXPECT_NEAR(delivered, 10.0, 1e-4);  // every bag, to the LP's tolerance
   ExpectTotalsAddUp(rows, Diagnose(rows));
 }
 
