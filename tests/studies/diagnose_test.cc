@@ -63,6 +63,18 @@ void ExpectTotalsAddUp(const std::vector<PredictionRow>& rows, const Diagnosis& 
   }
 }
 
+// The model is the plant: every k = 1 record is as planned, to the LP's tolerance. Returns the bags the k = 1
+// records deliver.
+double ExpectNextStepAsPlanned(const std::vector<PredictionRow>& rows) {
+  double delivered = 0.0;
+  for (const PredictionRow& row : rows) {
+    if (row.k != 1) continue;
+    EXPECT_NEAR(row.realised, row.predicted, 1e-6) << row.step << " " << row.quantity << " " << row.entity;
+    if (row.quantity == "delivery") delivered += row.realised;
+  }
+  return delivered;
+}
+
 TEST(Predictions, NodeLpOnTheFlowPlantPredictsItsNextStepExactly) {
   const std::string dir = test::FreshTempDir();
   const co_sim::RunResult r = RunText(test::kTinyNode, "lp", dir);
@@ -82,13 +94,7 @@ TEST(Predictions, NodeLpOnTheFlowPlantPredictsItsNextStepExactly) {
   const int series = per_k[1] / steps;
   EXPECT_EQ(per_k[1], series * steps);
   EXPECT_EQ(per_k[n], series * (steps - n + 1));
-  // The model is the plant: the next step is as planned, to the LP's tolerance.
-  double delivered = 0.0;
-  for (const PredictionRow& row : rows) {
-    if (row.k != 1) continue;
-    EXPECT_NEAR(row.realised, row.predicted, 1e-6) << row.step << " " << row.quantity << " " << row.entity;
-    if (row.quantity == "delivery") delivered += row.realised;
-  }
+  const double delivered = ExpectNextStepAsPlanned(rows);
   // The k = 1 deliveries are every bag the run delivered.
   EXPECT_NEAR(delivered, r.kpi.bags_delivered, 1e-9);
   EXPECT_GT(delivered, 0.0);
@@ -104,14 +110,27 @@ TEST(Predictions, LinkMpcOnTheFlowPlantPredictsItsNextStepExactly) {
   const co_sim::RunResult r = RunText(test::kTinyLink, "mpc", dir);
   const std::vector<PredictionRow> rows = ReadPredictions(dir);
   ASSERT_FALSE(rows.empty());
-  double delivered = 0.0;
-  for (const PredictionRow& row : rows) {
-    if (row.k != 1) continue;
-    EXPECT_NEAR(row.realised, row.predicted, 1e-6) << row.step << " " << row.quantity << " " << row.entity;
-    if (row.quantity == "delivery") delivered += row.realised;
-  }
+  const double delivered = ExpectNextStepAsPlanned(rows);
   EXPECT_NEAR(delivered, r.kpi.bags_delivered, 1e-9);
   EXPECT_NEAR(delivered, 10.0, 1e-4);  // every bag, to the LP's tolerance
+  ExpectTotalsAddUp(rows, Diagnose(rows));
+}
+
+TEST(Predictions, VerticalLpOnTheFlowPlantPredictsItsNextStepExactly) {
+  const std::string dir = test::FreshTempDir();
+  const network::Scenario s =
+      network::LoadScenario(std::string(BAGFLOW_SOURCE_DIR) + "/scenarios/ch3-single-od.yaml");
+  co_sim::RunRequest request;
+  request.plant = "flow";
+  request.controller = "vlp";
+  request.out_dir = dir;
+  request.plots = false;
+  const co_sim::RunResult r = co_sim::RunScenario(s, request, nullptr);
+  const std::vector<PredictionRow> rows = ReadPredictions(dir);
+  ASSERT_FALSE(rows.empty());
+  const double delivered = ExpectNextStepAsPlanned(rows);
+  EXPECT_NEAR(delivered, r.kpi.bags_delivered, 1e-9);
+  EXPECT_GT(delivered, 0.0);
   ExpectTotalsAddUp(rows, Diagnose(rows));
 }
 
@@ -185,6 +204,19 @@ TEST(Diagnose, SplitsRateOrderTravelTimeAndCapacity) {
 
 TEST(Diagnose, UnknownQuantityIsRefused) {
   EXPECT_THROW(Diagnose({Row(0, 1, "teleports", "T", "", 1.0, 0.0)}), core::InputError);
+}
+
+// docs/outputs.md gives every header as the code writes it.
+TEST(Diagnose, OutputsDocumentTheHeaders) {
+  const std::string docs = test::ReadFile(std::string(BAGFLOW_SOURCE_DIR) + "/docs/outputs.md");
+  const auto header = [](const std::string& text) { return text.substr(0, text.find('\n')); };
+  const Diagnosis empty;
+  for (const std::string& h : {header(co_sim::PredictionsCsv({}, {}, 1.0)), header(DiagnosisCsv(empty)),
+                               header(DiagnosisTotalsCsv(empty)), header(DiagnosisTimeCsv(empty, 1.0))}) {
+    EXPECT_THAT(docs, testing::HasSubstr("`" + h + "`"));
+  }
+  EXPECT_THAT(docs, testing::HasSubstr("## predictions.csv"));
+  EXPECT_THAT(docs, testing::HasSubstr("## bagflow diagnose RUN_DIR"));
 }
 
 }  // namespace
