@@ -382,7 +382,6 @@ std::string PredictionsCsv(const std::vector<PredictionSeries>& series,
   return text;
 }
 
-
 std::vector<PredictionRow> ParsePredictionsCsv(const std::string& text, const std::string& where) {
   const std::vector<std::vector<std::string>> records = ParseTable(text, where);
   const std::vector<std::string> header = {"step",   "t_s",    "k",           "target_step", "quantity",
@@ -398,7 +397,8 @@ std::vector<PredictionRow> ParsePredictionsCsv(const std::string& text, const st
     r.t_s = ParseNumber(f[1], where, i + 1, "t_s");
     r.k = ParseInteger(f[2], where, i + 1, "k");
     r.target_step = ParseInteger(f[3], where, i + 1, "target_step");
-    if (r.k < 1) throw core::InputError(where, fmt::format("line {}: column 'k': {} must be >= 1", i + 1, r.k));
+    if (r.k < 1)
+      throw core::InputError(where, fmt::format("line {}: column 'k': {} must be >= 1", i + 1, r.k));
     r.quantity = f[4];
     r.source = f[5];
     r.entity = f[6];

@@ -57,8 +57,9 @@ struct PredictionRow {
   double predicted = 0.0, realised = 0.0;
 };
 
-/// The text of predictions.csv: "step,t_s,k,target_step,quantity,source,entity,destination,predicted,realised",
-/// one row per record, t_s = step · `dt_s`.
+/// The text of predictions.csv:
+/// "step,t_s,k,target_step,quantity,source,entity,destination,predicted,realised", one row per record, t_s =
+/// step · `dt_s`.
 std::string PredictionsCsv(const std::vector<PredictionSeries>& series,
                            const std::vector<PredictionRecord>& records, double dt_s);
 /// Parses predictions.csv; throws core::InputError naming `where`, the line and the column on a wrong header,
