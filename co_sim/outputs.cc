@@ -84,6 +84,7 @@ Json OptionsJson(const RunOptionsEcho& o) {
       overrides[name] = Finite(factor, "options.scenario_overrides");
     j["scenario_overrides"] = overrides;
   }
+  if (!o.scenario_settings.empty()) j["scenario_settings"] = o.scenario_settings;
   return j;
 }
 
@@ -232,6 +233,15 @@ RunOptionsEcho ReadOptions(const ObjectReader& r) {
     const ObjectReader overrides = r.Object("scenario_overrides");
     for (const auto& [name, value] : r.Get("scenario_overrides").items())
       o.scenario_overrides.emplace_back(name, overrides.Number(name.c_str()));
+  }
+  if (r.Find("scenario_settings") != nullptr) {
+    const Json& settings = r.Get("scenario_settings");
+    for (std::size_t i = 0; settings.is_array() && i < settings.size(); ++i) {
+      if (!settings[i].is_string()) break;
+      o.scenario_settings.push_back(settings[i].get<std::string>());
+    }
+    if (!settings.is_array() || o.scenario_settings.size() != settings.size())
+      r.Fail("scenario_settings", "must be a list of strings");
   }
   return o;
 }
@@ -408,54 +418,6 @@ std::vector<PredictionRow> ParsePredictionsCsv(const std::string& text, const st
     rows.push_back(std::move(r));
   }
   return rows;
-}
-
-std::vector<std::vector<std::string>> ParseCsv(std::string_view text, const std::string& where) {
-  std::vector<std::vector<std::string>> records;
-  std::vector<std::string> record;
-  std::string field;
-  std::size_t line = 1, quote_line = 0;
-  bool in_quotes = false, was_quoted = false;
-  auto end_field = [&] {
-    record.push_back(std::move(field));
-    field.clear();
-    was_quoted = false;
-  };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_quotes) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        in_quotes = false;
-      } else {
-        if (c == '\n') ++line;
-        field += c;
-      }
-    } else if (c == '"' && field.empty() && !was_quoted) {
-      in_quotes = was_quoted = true;
-      quote_line = line;
-    } else if (c == ',') {
-      end_field();
-    } else if (c == '\n' || (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) {
-      if (c == '\r') ++i;
-      end_field();
-      records.push_back(std::move(record));
-      record.clear();
-      ++line;
-    } else if (was_quoted) {
-      throw core::InputError(where, fmt::format("line {}: text after a closing quote", line));
-    } else {
-      field += c;
-    }
-  }
-  if (in_quotes) throw core::InputError(where, fmt::format("line {}: unterminated quote", quote_line));
-  if (!field.empty() || was_quoted || !record.empty()) {
-    end_field();
-    records.push_back(std::move(record));
-  }
-  return records;
 }
 
 // ---- public: timeseries.csv / controller.csv -------------------------------------------------------------

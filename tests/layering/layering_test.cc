@@ -29,7 +29,8 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"sumo_plant", {"sumo_plant", "model", "sumo_bridge", "network", "core"}},
     {"co_sim", {"co_sim", "mpc", "model", "sumo_plant", "solvers", "network", "core"}},
     {"studies",
-     {"studies", "co_sim", "mpc", "model", "positive", "solvers", "sumo_plant", "network", "core"}},
+     {"studies", "co_sim", "mpc", "model", "positive", "solvers", "sumo_plant", "sumo_bridge", "network",
+      "core"}},
 };
 
 struct Include {
@@ -82,7 +83,8 @@ TEST(Layering, VendorHeadersStopAtTheirLayersSourceFiles) {
   const std::vector<Rule> rules = {{std::regex("^libsumo/"), "sumo_bridge"},
                                    {std::regex("^(coin/|Clp|Ipopt|Ip[A-Z]|sdpa|dsdp)"), "solvers"},
                                    {std::regex("^boost/graph"), "network"},
-                                   {std::regex("^yaml-cpp/"), "network"}};
+                                   {std::regex("^yaml-cpp/"), "network"},
+                                   {std::regex("^mpi\\.h$"), "apps"}};
   std::vector<std::string> layers = {"apps", "fuzz", "bench", "tests"};
   for (const auto& [layer, allowed] : kAllowed) layers.push_back(layer);
   for (const std::string& layer : layers) {
