@@ -25,6 +25,7 @@ void RegisterTwoLevelStudyCommand(CLI::App& app, CommandResult& result);
 void RegisterTravelTimeCommand(CLI::App& app, CommandResult& result);
 void RegisterStressCommand(CLI::App& app, CommandResult& result);
 void RegisterCalibrateCommand(CLI::App& app, CommandResult& result);
+void RegisterDiagnoseCommand(CLI::App& app, CommandResult& result);
 void RegisterReplayCommand(CLI::App& app, CommandResult& result);
 void RegisterSweepCommand(CLI::App& app, CommandResult& result);
 
