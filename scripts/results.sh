@@ -10,6 +10,7 @@
 #       ch4-robust-calibrated       flow: static, soa, mpc                      SUMO: static, soa, mpc
 #     keeping results/<scenario>-<plant>/compare.csv (run_dir rewritten to runs/<run>), each run's
 #     summary.json under runs/, the printed table (compare.txt) and, for ch4 on the flow plant, Fig. 4.65;
+#   - bagflow diagnose on the SUMO runs of ILP (ch2) and MPC (ch4) and the flow run of MPC (ch4), nominal;
 #   - bagflow two-level-study, travel-time --experiment ramp (both physical scenarios), the jam experiment
 #     (scripts/travel-time.sh, results/travel-time/), export-sumo --json (the physics report),
 #     synth-feedback (ch4-robust, Y2 = 0, terminal set) and synth-l2 (the 4x4 example's trade-off sweep);
@@ -82,6 +83,15 @@ step ch2-integrated-calibrated-sumo compare ch2-integrated-calibrated-sumo ch2-i
   static,soa,ilp
 step ch4-robust-calibrated-flow compare ch4-robust-calibrated-flow ch4-robust-calibrated flow static,soa,mpc
 step ch4-robust-calibrated-sumo compare ch4-robust-calibrated-sumo ch4-robust-calibrated sumo static,soa,mpc
+
+# diagnose NAME RUN: bagflow diagnose on one of the compares' runs ($work/RUN): its table and files in NAME/.
+diagnose() {
+  mkdir -p "$out/$1"
+  "$bagflow" diagnose "$work/$2" --out "$out/$1" >"$out/$1/diagnose.txt"
+}
+step diagnose-ch2-sumo-ilp diagnose diagnose-ch2-sumo-ilp ch2-integrated-sumo/runs/ilp-np8-it3
+step diagnose-ch4-sumo-mpc diagnose diagnose-ch4-sumo-mpc ch4-robust-sumo/runs/mpc-np25
+step diagnose-ch4-flow-mpc diagnose diagnose-ch4-flow-mpc ch4-robust-flow/runs/mpc-np25
 
 two_level_study() {
   mkdir -p "$out/ch3-single-od-two-level-study"

@@ -279,6 +279,21 @@ def ch4_stress_section(results):
         "[`ch4-stress/rule.txt`](ch4-stress/rule.txt)).", ""] + parts)
 
 
+def diagnose_section(results):
+    parts = []
+    for d in sorted(glob.glob(os.path.join(results, "diagnose-*"))):
+        name = os.path.basename(d)
+        path = os.path.join(d, "diagnose.txt")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            text = f.read().rstrip()
+        parts += [f"### {name}", "", f"Files: [`{name}/`]({name}/).", "", "```", text, "```", ""]
+    if not parts:
+        return ""
+    return "\n".join(["## Prediction diagnostics (`bagflow diagnose`, docs/diagnostics.md)", ""] + parts)
+
+
 def calibration_section(results):
     files = sorted(glob.glob(os.path.join(results, "calibration-*.txt")))
     if not files:
@@ -420,7 +435,7 @@ def readme(results):
     for name, title in COMPARES:
         out.append(compare_section(results, name, title))
     for section in (two_level_section, travel_time_section, jam_travel_time_section, stress_section,
-                    ch4_stress_section, calibration_section, monte_carlo_section, physics_section, synth_feedback_section, l2_section,
+                    ch4_stress_section, diagnose_section, calibration_section, monte_carlo_section, physics_section, synth_feedback_section, l2_section,
                     bench_section):
         text = section(results)
         if text:
