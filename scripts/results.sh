@@ -89,9 +89,9 @@ diagnose() {
   mkdir -p "$out/$1"
   "$bagflow" diagnose "$work/$2" --out "$out/$1" >"$out/$1/diagnose.txt"
 }
-step diagnose-ch2-sumo-ilp diagnose diagnose-ch2-sumo-ilp ch2-integrated-sumo/runs/ilp-np8-it3
-step diagnose-ch4-sumo-mpc diagnose diagnose-ch4-sumo-mpc ch4-robust-sumo/runs/mpc-np25
-step diagnose-ch4-flow-mpc diagnose diagnose-ch4-flow-mpc ch4-robust-flow/runs/mpc-np25
+step diagnose-ch2-sumo-ilp diagnose diagnose-ch2-sumo-ilp ch2-integrated-sumo/ilp-np8-it3
+step diagnose-ch4-sumo-mpc diagnose diagnose-ch4-sumo-mpc ch4-robust-sumo/mpc-np25
+step diagnose-ch4-flow-mpc diagnose diagnose-ch4-flow-mpc ch4-robust-flow/mpc-np25
 
 two_level_study() {
   mkdir -p "$out/ch3-single-od-two-level-study"
