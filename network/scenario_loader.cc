@@ -630,7 +630,7 @@ YamlValue ToValue(const YAML::Node& node) {
     for (const YAML::Node& item : node) v.items.push_back(ToValue(item));
   } else if (node.IsMap()) {
     v.kind = YamlValue::Kind::kMap;
-    for (const auto& kv : node) v.entries.emplace_back(kv.first.Scalar(), ToValue(kv.second));
+    for (const auto& kv : node) v.entries.push_back({kv.first.Scalar(), ToValue(kv.second)});
   }
   return v;
 }
