@@ -279,15 +279,20 @@ def ch4_stress_section(results):
         "[`ch4-stress/rule.txt`](ch4-stress/rule.txt)).", ""] + parts)
 
 
+def text_blocks(results, pattern, text_file):
+    """(name, text) of every directory of results/ matching `pattern` that holds `text_file`, by name."""
+    blocks = []
+    for d in sorted(glob.glob(os.path.join(results, pattern))):
+        path = os.path.join(d, text_file)
+        if os.path.isdir(d) and os.path.exists(path):
+            with open(path) as f:
+                blocks.append((os.path.basename(d), f.read().rstrip()))
+    return blocks
+
+
 def diagnose_section(results):
     parts = []
-    for d in sorted(glob.glob(os.path.join(results, "diagnose-*"))):
-        name = os.path.basename(d)
-        path = os.path.join(d, "diagnose.txt")
-        if not os.path.exists(path):
-            continue
-        with open(path) as f:
-            text = f.read().rstrip()
+    for name, text in text_blocks(results, "diagnose-*", "diagnose.txt"):
         parts += [f"### {name}", "", f"Files: [`{name}/`]({name}/).", "", "```", text, "```", ""]
     if not parts:
         return ""
@@ -308,15 +313,8 @@ def calibration_section(results):
 
 
 def monte_carlo_section(results):
-    dirs = sorted(d for d in glob.glob(os.path.join(results, "ch4-monte-carlo*")) if os.path.isdir(d))
     parts = []
-    for d in dirs:
-        name = os.path.basename(d)
-        text_path = os.path.join(d, "aggregate.txt")
-        if not os.path.exists(text_path):
-            continue
-        with open(text_path) as f:
-            text = f.read().rstrip()
+    for name, text in text_blocks(results, "ch4-monte-carlo*", "aggregate.txt"):
         parts += [f"## Monte-Carlo sweep `{name}` (`bagflow sweep`, docs/sweeps.md)", "",
                   f"How it was made: [`{name}/README.md`]({name}/README.md); per run: "
                   f"[`{name}/sweep.csv`]({name}/sweep.csv).", "", "```", text, "```", ""]
