@@ -18,6 +18,9 @@
 
 namespace bagflow::studies {
 
+/// The key prefix of an axis that sets a scenario field by path (`set:` in the sweep file, `--set` of a run).
+inline constexpr char kSweepSetPrefix[] = "set:";
+
 /// One swept entry and its values, as the text `bagflow run` is given.
 struct SweepAxis {
   /// "scenario", "plant", "disturbance", "controller", "demand_factor", "fleet_factor", "capacity_factor",
