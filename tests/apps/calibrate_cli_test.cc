@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/process.h"
+#include "tests/apps/cli_run.h"
 #include "tests/common/test_util.h"
 #include "tests/common/tiny_node.h"
 
@@ -16,19 +16,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CalibrateCliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using CalibrateCliRun = test::CliRun;
 
 CalibrateCliRun Bagflow(const std::string& dir, const std::vector<std::string>& args) {
   static int run = 0;
-  core::ProcessOptions options;
-  options.argv = {BAGFLOW_CLI};
-  options.argv.insert(options.argv.end(), args.begin(), args.end());
-  options.output_path = dir + "/cli-" + std::to_string(++run) + ".log";
-  const core::ProcessResult r = core::RunProcess(options);
-  return {r.exit_code, test::ReadFile(options.output_path)};
+  return test::Bagflow(args, dir + "/cli-" + std::to_string(++run) + ".log");
 }
 
 // The tiny loop with stacks of 6, so that every rate is measured over a few carts.

@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/process.h"
+#include "tests/apps/cli_run.h"
 #include "tests/common/test_util.h"
 #include "tests/common/tiny_node.h"
 
@@ -14,10 +14,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using test::CliRun;
 
 // The directory of the running test, made fresh by the first call of the test.
 const std::string& TestDir() {
@@ -34,12 +31,7 @@ const std::string& TestDir() {
 CliRun Cli(std::vector<std::string> args) {
   static int run = 0;
   const std::string log = TestDir() + "/cli-" + std::to_string(++run) + ".log";
-  core::ProcessOptions options;
-  options.argv = {BAGFLOW_CLI};
-  options.argv.insert(options.argv.end(), args.begin(), args.end());
-  options.output_path = log;
-  const core::ProcessResult r = core::RunProcess(options);
-  return {r.exit_code, test::ReadFile(log)};
+  return test::Bagflow(args, log);
 }
 
 std::string WriteFile(const std::string& name, const std::string& text) {

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "core/process.h"
+#include "tests/apps/cli_run.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow {
@@ -24,19 +25,11 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct SweepCliRun {
-  int exit_code = -1;
-  std::string output;
-};
+using SweepCliRun = test::CliRun;
 
-SweepCliRun Sweep(const std::string& dir, const std::vector<std::string>& args) {
-  core::ProcessOptions options;
-  options.argv = {BAGFLOW_CLI, "sweep"};
-  options.argv.insert(options.argv.end(), args.begin(), args.end());
-  options.output_path = dir + "/sweep.log";
-  options.working_dir = dir;
-  const core::ProcessResult r = core::RunProcess(options);
-  return {r.exit_code, test::ReadFile(options.output_path)};
+SweepCliRun Sweep(const std::string& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), "sweep");
+  return test::Bagflow(args, dir + "/sweep.log", dir);
 }
 
 std::string WriteSweep(const std::string& dir, const std::string& name, const std::string& body) {

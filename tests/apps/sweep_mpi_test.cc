@@ -11,7 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/process.h"
+#include "tests/apps/cli_run.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow {
@@ -19,10 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
+using test::CliRun;
 
 CliRun In(const std::string& dir, std::vector<std::string> argv, const std::string& log) {
   core::ProcessOptions options;
@@ -30,8 +27,7 @@ CliRun In(const std::string& dir, std::vector<std::string> argv, const std::stri
   options.output_path = dir + "/" + log;
   options.working_dir = dir;
   options.environment = {{"OMPI_ALLOW_RUN_AS_ROOT", "1"}, {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"}};
-  const core::ProcessResult r = core::RunProcess(options);
-  return {r.exit_code, test::ReadFile(options.output_path)};
+  return test::RunLogged(options);
 }
 
 // The CSV without the columns whose names start with `prefix` (no quoted commas in these files).

@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/process.h"
+#include "tests/apps/cli_run.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow {
@@ -13,20 +13,13 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct TravelTimeCliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using TravelTimeCliRun = test::CliRun;
 
-TravelTimeCliRun TravelTimeCli(const std::vector<std::string>& args) {
+TravelTimeCliRun TravelTimeCli(std::vector<std::string> args) {
   const std::string dir = test::FreshTempDir();
-  core::ProcessOptions options;
-  options.argv = {BAGFLOW_CLI, "travel-time"};
-  options.argv.insert(options.argv.end(), args.begin(), args.end());
-  options.argv.insert(options.argv.end(), {"--out", dir + "/out"});
-  options.output_path = dir + "/cli.log";
-  const core::ProcessResult r = core::RunProcess(options);
-  return {r.exit_code, test::ReadFile(options.output_path)};
+  args.insert(args.begin(), "travel-time");
+  args.insert(args.end(), {"--out", dir + "/out"});
+  return test::Bagflow(args, dir + "/cli.log");
 }
 
 TEST(TravelTimeCli, MissingScenarioArgumentIsBadInput) {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/process.h"
+#include "tests/apps/cli_run.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow {
@@ -16,10 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
+using test::CliRun;
 
 class L2Cli : public ::testing::Test {
  protected:
@@ -37,13 +34,7 @@ class L2Cli : public ::testing::Test {
     return path;
   }
   CliRun Cli(std::vector<std::string> args) {
-    const std::string log = dir_ + "/cli-" + std::to_string(++runs_) + ".log";
-    core::ProcessOptions o;
-    o.argv = {BAGFLOW_CLI};
-    o.argv.insert(o.argv.end(), args.begin(), args.end());
-    o.output_path = log;
-    const core::ProcessResult r = core::RunProcess(o);
-    return {r.exit_code, test::ReadFile(log)};
+    return test::Bagflow(args, dir_ + "/cli-" + std::to_string(++runs_) + ".log");
   }
   std::string dir_, a_, b1_, b2_;
   int runs_ = 0;
