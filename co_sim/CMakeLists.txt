@@ -1,5 +1,5 @@
 add_library(bagflow_co_sim
-  run_result.cc outputs.cc plots.cc provenance.cc
+  run_result.cc cumulative_curves.cc outputs.cc plots.cc provenance.cc
   # engine sources (lead)
   engine.cc run.cc predictions.cc
   assemble_node.cc assemble_link.cc assemble_vertical.cc
