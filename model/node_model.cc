@@ -28,9 +28,26 @@ class NodeModelBuilder {
     AddInputs();
     for (const network::Link& l : g_.links())
       m_.max_delay_steps_ = std::max(m_.max_delay_steps_, l.delay_steps);
+    AddAcceptance();
   }
 
  private:
+  // docs/design.md, "Early unloading": with `early_unloading: refuse` a route into an unloading station's own
+  // in-link carries nothing before the station's window opens.
+  void AddAcceptance() {
+    m_.accepts_from_step_.assign(m_.inputs_.size(), 0);
+    if (s_.early_unloading != network::EarlyUnloading::kRefuse) return;
+    for (std::size_t i = 0; i < m_.inputs_.size(); ++i) {
+      const NodeInput& in = m_.inputs_[i];
+      if (in.kind != NodeInputKind::kRoute) continue;
+      const network::Link& to = g_.links()[in.to_link];
+      const network::Destination& dest = g_.destinations()[in.destination];
+      if (to.kind == LinkKind::kStationIn && dest.cart_class == network::CartClass::kLoaded &&
+          to.station == dest.station)
+        m_.accepts_from_step_[i] = std::max(0, dest.open_step);
+    }
+  }
+
   const std::string& StationId(int s) const { return s_.stations[s].id; }
   const std::string& DestId(int z) const { return g_.destinations()[z].id; }
 
@@ -183,6 +200,29 @@ NodeModel NodeModel::Build(const network::Scenario& scenario, const network::Net
   NodeModel model;
   NodeModelBuilder(&model, scenario, graph).Run();
   return model;
+}
+
+int NodeModel::DueStep(int destination) const {
+  const network::Destination& d = graph_->destinations()[destination];
+  if (scenario_->early_unloading != network::EarlyUnloading::kRefuse || d.terminal_links.empty())
+    return d.open_step;
+  return d.open_step + graph_->links()[d.terminal_links.front()].delay_steps;
+}
+
+int EarlyDetour(const NodeModel& model, const std::vector<int>& candidates) {
+  const network::NetworkGraph& g = model.graph();
+  int best = -1, best_steps = 0;
+  for (int i : candidates) {
+    const NodeInput& in = model.inputs()[i];
+    const network::Link& to = g.links()[in.to_link];
+    if (to.kind == LinkKind::kStationIn &&
+        model.scenario().stations[to.station].kind == StationKind::kStorage)
+      return i;  // the EBS stores the cart until it is due
+    const int steps = g.NominalStepsFromLink(in.to_link, in.destination);
+    if (steps == network::kUnreachable) continue;
+    if (best < 0 || steps < best_steps) best = i, best_steps = steps;
+  }
+  return best;
 }
 
 int NodeModel::TravelSteps(int link, double queue_carts) const {

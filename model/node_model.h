@@ -105,6 +105,17 @@ class NodeModel {
   /// carts queued; the fixed delay for a virtual link.
   int TravelSteps(int link, double queue_carts) const;
 
+  /// The first step at which input `input` may carry flow: with `early_unloading: refuse`, k_d^open for a
+  /// route into unloading station d's own in-link (docs/design.md, "Early unloading"); 0 for every other
+  /// input.
+  int AcceptsFromStep(int input) const { return accepts_from_step_[input]; }
+  /// True when `input` refuses flow at step `step` (step < AcceptsFromStep(input)).
+  bool Refuses(int input, int step) const { return step < accepts_from_step_[input]; }
+  /// The step from which a loaded cart for unloading destination z can be delivered in its window: k_z^open,
+  /// or with `early_unloading: refuse` k_z^open plus the in-link's delay (the in-link takes it from k_z^open
+  /// on). What the heuristics aim at and hold early carts for (docs/design.md, "Early unloading").
+  int DueStep(int destination) const;
+
  private:
   const network::Scenario* scenario_ = nullptr;
   const network::NetworkGraph* graph_ = nullptr;
@@ -117,9 +128,16 @@ class NodeModel {
   std::vector<int> stack_of_;
   std::vector<std::vector<int>> leaving_, entering_, dispatches_from_;
   std::vector<int> receiving_state_;
+  std::vector<int> accepts_from_step_;  ///< per input
   int max_delay_steps_ = 1;
 
   friend class NodeModelBuilder;
 };
+
+/// docs/design.md, "Early unloading": where a cart for a station that refuses it goes instead — among
+/// `candidates` (inputs leaving one LinkDest that have room and do not refuse), the EBS's in-link when one is
+/// there, else the successor with the shortest nominal route back to the destination; -1 when `candidates`
+/// is empty.
+int EarlyDetour(const NodeModel& model, const std::vector<int>& candidates);
 
 }  // namespace bagflow::model

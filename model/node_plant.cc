@@ -145,6 +145,16 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
     r[i] = std::clamp(u[i], 0.0, u_max) * dt;
     report->unavailable_carts += std::max(0.0, u[i] - u_max) * dt;
   }
+  // docs/design.md, "Early unloading": a refusing station's in-link takes none of its carts before the
+  // window opens; they wait at the track's end (what an out-link's end cannot pass on returns to its stack).
+  const auto refuse_early = [&] {
+    for (int i = 0; i < r.size(); ++i) {
+      if (!model_.Refuses(i, step_)) continue;
+      report->unavailable_carts += r[i];
+      r[i] = 0.0;
+    }
+  };
+  refuse_early();
   // Dispatches: a loading station's per destination are bounded by its bags (2.4); all of a stack's or EBS
   // queue's by its carts ((2.3), (2.8), (2.12)).
   for (int i = 0; i < r.size(); ++i) {
@@ -180,6 +190,7 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
       }
     }
   }
+  refuse_early();  // the shortest route of an out-link's arrivals may be the refusing in-link
   // Each track's end within its discharge limit (u_max; with a calibration its saturation flow), and the
   // calibration's groups within theirs (model/node_limits.h): what a group cuts from an out-link's end
   // returns to its stack in Apply, as blocked flow there does.

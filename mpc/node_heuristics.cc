@@ -60,8 +60,7 @@ void LoadingAndEbsDispatches(const NodeModel& m, const Observation& obs, const m
       bags_at[in.station] += wanted[i];
     } else if (kind == StationKind::kStorage) {
       const int steps = m.graph().NominalStepsFromNode(NodeOfStation(m, in.station), in.destination);
-      if (obs.step + steps >= m.graph().destinations()[in.destination].open_step)
-        (*u)[i] = x[in.from_state] / dt;
+      if (obs.step + steps >= m.DueStep(in.destination)) (*u)[i] = x[in.from_state] / dt;
     }
   }
   for (int i = 0; i < static_cast<int>(inputs.size()); ++i) {
@@ -122,9 +121,10 @@ std::vector<double> NodeSoaController::SharesWith(const Observation& obs,
   for (std::size_t c = 0; c < leaving.size(); ++c) {
     const int p = model_.inputs()[leaving[c]].to_link;
     if (occupancy.Room(p) <= 1e-12) continue;  // admission control: nothing into a link without room
+    if (model_.Refuses(leaving[c], obs.step)) continue;  // docs/design.md, "Early unloading"
     const double t_lpz = ClearanceTime(obs, p) + model_.graph().NominalStepsFromLink(p, z) * dt;
     const double deviation =
-        dest.cart_class == CartClass::kLoaded ? std::abs(t + t_lpz - dest.open_step * dt) : t_lpz;
+        dest.cart_class == CartClass::kLoaded ? std::abs(t + t_lpz - model_.DueStep(z) * dt) : t_lpz;
     shares[c] = 1.0 / std::max(deviation, dt / 2.0);
     sum += shares[c];
   }
@@ -205,7 +205,7 @@ model::ControlPlan NodeStaticController::Plan(const Observation& obs, const mode
     if (route.size() < 2) continue;
     int chosen = InputInto(model_, leaving, route[1]);
     if (dest.cart_class == CartClass::kLoaded &&
-        obs.step + graph.NominalStepsFromLink(route[1], ld.destination) < dest.open_step) {
+        obs.step + graph.NominalStepsFromLink(route[1], ld.destination) < model_.DueStep(ld.destination)) {
       for (int i : leaving) {
         const network::Link& to = graph.links()[model_.inputs()[i].to_link];
         if (to.kind == LinkKind::kStationIn &&
@@ -213,6 +213,15 @@ model::ControlPlan NodeStaticController::Plan(const Observation& obs, const mode
           chosen = i;
         }
       }
+    }
+    if (chosen >= 0 && model_.Refuses(chosen, obs.step)) {
+      // docs/design.md, "Early unloading": the station refuses the cart; the EBS, else round again.
+      std::vector<int> candidates;
+      for (int i : leaving) {
+        if (!model_.Refuses(i, obs.step) && occupancy.Room(model_.inputs()[i].to_link) > 1e-12)
+          candidates.push_back(i);
+      }
+      chosen = model::EarlyDetour(model_, candidates);
     }
     if (chosen >= 0 && occupancy.Room(model_.inputs()[chosen].to_link) > 1e-12) {
       u[chosen] = model_.u_max_carts_per_s();

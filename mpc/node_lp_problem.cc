@@ -277,6 +277,16 @@ void NodeLpProblem::SetStep(const model::Observation& observation, const model::
     backend_->SetColumnBounds(C(u, 0), carts, carts);
     lp_.col_lower[C(u, 0)] = lp_.col_upper[C(u, 0)] = carts;
   }
+  // docs/design.md, "Early unloading": a refusing station's in-link takes nothing before k^open, so the plan
+  // holds nothing the plant would refuse.
+  for (int i = 0; i < num_inputs_; ++i) {
+    if (model_.AcceptsFromStep(i) == 0) continue;  // (columns are per horizon step: set them every step)
+    for (int j = 0; j < horizon_; ++j) {
+      const double upper = model_.Refuses(i, observation.step + j) ? 0.0 : model_.u_max_carts_per_s();
+      backend_->SetColumnBounds(U(i, j), 0.0, upper);
+      lp_.col_upper[U(i, j)] = upper;
+    }
+  }
   // Equality right-hand sides: carts already in transit arriving at k + j, and Δt·Q(k + j) for bag queues.
   Eigen::VectorXd lower = row_lower_, upper = row_upper_;
   for (int p = 0; p < static_cast<int>(arrival_row_.size()); ++p) {

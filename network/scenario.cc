@@ -39,6 +39,8 @@ const char* ToString(StationKind kind) {
   return "?";
 }
 
+const char* ToString(EarlyUnloading mode) { return mode == EarlyUnloading::kRefuse ? "refuse" : "accept"; }
+
 const char* ToString(FaultKind kind) {
   switch (kind) {
     case FaultKind::kTrackClosure:

@@ -196,6 +196,20 @@ struct PlantSpec {
   double gridlock_s = 60.0;
 };
 
+/// What an unloading station does with its own loaded carts before its window opens (docs/design.md,
+/// "Early unloading"): accept them, or refuse them until the window opens (make-up laterals open at their
+/// window). Node view only.
+enum class EarlyUnloading { kAccept, kRefuse };
+const char* ToString(EarlyUnloading mode);
+
+/// The KPI section (docs/outputs.md, "KPIs after the warm-up"): deliveries before `warmup_s` are left out of
+/// the after-warm-up KPIs; throughput is counted per period of `period_s`.
+struct KpiSpec {
+  double warmup_s = 0.0;
+  double period_s = 3600.0;
+  bool given = false;  ///< the file (or a setting) has a `kpi` section: summary.json then reports it
+};
+
 enum class FaultKind { kTrackClosure, kCapacityDrop, kStationOutage, kDemandSurge, kControllerBudget };
 const char* ToString(FaultKind kind);
 
@@ -242,6 +256,8 @@ struct Scenario {
   ControllerSpec controller;
   PlantSpec plant;
   std::vector<FaultSpec> faults;
+  EarlyUnloading early_unloading = EarlyUnloading::kAccept;
+  KpiSpec kpi;
   /// The calibration file as resolved (`calibration:` relative to the scenario file, or `--calibration`);
   /// "" for none.
   std::string calibration_path;

@@ -51,6 +51,8 @@ const std::vector<Bound>& ScenarioBounds() {
       {"controller.weights", 0, 1e6, ""},
       {"controller.weights.c_gamma", 1e-6, 1e6, ""},
       {"plant.gridlock_s", 1e-3, 1e6, "s"},
+      {"kpi.warmup_s", 0, 1e6, "s"},
+      {"kpi.period_s", 1e-3, 1e6, "s"},
       {"faults.time_s", 0, 1e6, "s"},
       {"faults.factor.capacity_drop", 0, 1, ""},
       {"faults.factor.demand_surge", 0, 1000, ""},

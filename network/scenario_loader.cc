@@ -435,6 +435,25 @@ void ParsePlantAndFaults(const Section& root, Scenario* s) {
   });
 }
 
+void ParseEarlyUnloadingAndKpi(const Section& root, Scenario* s) {
+  const std::string mode = root.Get<std::string>("early_unloading", "accept");
+  if (mode != "accept" && mode != "refuse") {
+    root.Fail("early_unloading", fmt::format("{} is not a mode; expected accept or refuse", Echo(mode)));
+  }
+  s->early_unloading = mode == "refuse" ? EarlyUnloading::kRefuse : EarlyUnloading::kAccept;
+  // Only the node view's plants and controllers implement the refusal (docs/design.md, "Early unloading").
+  if (s->early_unloading == EarlyUnloading::kRefuse && s->view != View::kNode) {
+    root.Fail("early_unloading", fmt::format("refuse is implemented in the node view only (this scenario's "
+                                             "view is {}); use accept",
+                                             ToString(s->view)));
+  }
+  const Section k = root.Child("kpi");
+  k.AllowOnly({"warmup_s", "period_s"});
+  s->kpi.given = root.Has("kpi");
+  s->kpi.warmup_s = k.Get<double>("warmup_s", s->kpi.warmup_s);
+  s->kpi.period_s = k.Get<double>("period_s", s->kpi.period_s);
+}
+
 // Where each document of a YAML stream starts; the events themselves are not needed.
 class DocumentStarts : public YAML::EventHandler {
  public:
@@ -590,7 +609,7 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   if (!doc.IsDefined() || !doc.IsMap()) throw core::InputError(source, "a scenario file must be a YAML map");
   const Section root(doc, "", source);
   root.AllowOnly({"name", "description", "view", "time", "carts", "sumo", "junctions", "tracks", "stations",
-                  "demand", "controller", "plant", "faults", "calibration"});
+                  "demand", "controller", "plant", "faults", "calibration", "early_unloading", "kpi"});
   Scenario s;
   s.source_path = source;
   const std::string stem = std::filesystem::path(source).stem().string();
@@ -603,6 +622,7 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   ParseDemand(root, &s);
   ParseController(root, &s);
   ParsePlantAndFaults(root, &s);
+  ParseEarlyUnloadingAndKpi(root, &s);
   if (root.Has("calibration"))
     s.calibration_path = Resolved(s.source_path, root.Require<std::string>("calibration"));
   // Default capacity: the carts a track holds queued, ⌊length / (cart length + gap)⌋ (snapped like steps).

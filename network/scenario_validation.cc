@@ -412,6 +412,13 @@ class Checker {
     }
     // 0 is `gridlock_s: none`, the stop switched off.
     if (s_.plant.gridlock_s != 0.0) Bounded(s_.plant.gridlock_s, "plant.gridlock_s", "plant: gridlock_s");
+    Bounded(s_.kpi.warmup_s, "kpi.warmup_s", "kpi: warmup_s");
+    Bounded(s_.kpi.period_s, "kpi.period_s", "kpi: period_s");
+    // A period holds at least one step, so that a run has no more periods than steps.
+    if (s_.kpi.period_s < s_.time.dt_s) {
+      Fail(fmt::format("kpi: period_s {} s must be at least time.dt_s {} s", FormatNumber(s_.kpi.period_s),
+                       FormatNumber(s_.time.dt_s)));
+    }
     for (const FaultSpec& f : s_.faults) Fault(f);
   }
 

@@ -298,7 +298,10 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
     const int link = cs.track;
     if (link < 0) continue;
     if (cart.phase == Phase::kDeparting && link != spurs_[cart.station].in) cart.phase = Phase::kMoving;
-    if (options().sumo_reroute) continue;  // SUMO routes the carts
+    if (options().sumo_reroute) {  // SUMO routes the carts, apart from early ones
+      KeepOutOfRefusingStation(c, step);
+      continue;
+    }
     // A cart sent past a full station re-decides while it still stands on the link, once the station has
     // room.
     bool retry = false;
@@ -361,6 +364,49 @@ void SumoNodePlant::RouteDecisions(model::PlantStep* step) {
   }
 }
 
+// sumo-reroute (docs/sumo-plant.md, "Early unloading"): SUMO's rerouting would take a cart into its
+// station's in-spur before the window opens. Within the decision zone of a link that leads into the refusing
+// in-spur the cart is parked at the EBS instead when the EBS admits it (SUMO then routes it there), else it
+// holds at the link's end until the window opens.
+void SumoNodePlant::KeepOutOfRefusingStation(int c, model::PlantStep* step) {
+  Cart& cart = carts_[c];
+  const sumo_bridge::CartState& cs = fleet().cart(c);
+  if (cart.to_ebs || cart.dest < 0) return;
+  const int pair = model_.PairIndex(cs.track, cart.dest);
+  bool refused = false;
+  for (int i : pair >= 0 ? model_.InputsLeaving(pair) : std::vector<int>{})
+    refused = refused || model_.Refuses(i, step_index());
+  if (!refused) {
+    if (!cart.held || pair < 0) return;
+    // The window opened: a route into the in-spur drops the hold.
+    for (int i : model_.InputsLeaving(pair)) {
+      const network::Link& to = graph().links()[model_.inputs()[i].to_link];
+      if (to.kind != LinkKind::kStationIn || to.station != graph().destinations()[cart.dest].station)
+        continue;
+      const sumo_bridge::CommandResult r = mutable_fleet().SetNextTrack(c, model_.inputs()[i].to_link);
+      CountRefusal(r);
+      cart.held = !r.ok();
+    }
+    return;
+  }
+  if (cart.held || EdgeLengthM(cs.track) - cs.position_m >
+                       DecisionZoneM(cs.speed_mps, scenario().carts.decel_mps2, model_.dt_s()))
+    return;
+  for (int e : scenario().StationsOfKind(StationKind::kStorage)) {
+    if (!Admits(e)) continue;
+    const sumo_bridge::CommandResult park = mutable_fleet().Park(c, e);
+    CountRefusal(park);
+    if (!park.ok()) continue;
+    cart.to_ebs = true;
+    ++station_load_[e];
+    return;
+  }
+  const sumo_bridge::CommandResult hold = mutable_fleet().Hold(c);
+  CountRefusal(hold);
+  cart.held = hold.ok();
+  if (cart.held) step->blocked_carts += 1.0;
+}
+
 // The successor of `link` for the pair's destination: smooth weighted round robin over the open successors
 // with the current inputs' relative sizes as weights (the realised shares follow them without drift); with
 // no flow commanded, the shortest route. The in-spur of a station without room is no candidate (admission).
@@ -371,11 +417,16 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, model::PlantStep* step, b
   double total = 0.0;
   bool wanted_full = false;  // a full station's in-spur with flow commanded into it
   int full_input = -1;
+  bool refused = false;  // the destination's in-spur, refusing before its window (docs/design.md)
   for (int i : model_.InputsLeaving(pair)) {
     const network::Link& to = graph().links()[inputs[i].to_link];
     if (!inputs_[i].connected || closed(inputs[i].to_link) ||
         (to.kind == LinkKind::kStationIn && station_out(to.station)))
       continue;
+    if (model_.Refuses(i, step_index())) {
+      refused = true;
+      continue;
+    }
     if (!RoomOn(inputs[i].to_link)) {  // admission (docs/sumo-plant.md)
       full_input = i;
       wanted_full = wanted_full || plan_inputs()[i] > kEps;
@@ -389,9 +440,13 @@ int SumoNodePlant::ChooseSuccessor(int pair, int link, model::PlantStep* step, b
     const std::vector<int> route = graph().ShortestRoute(link, model_.link_dests()[pair].destination);
     wanted_full = route.size() > 1 && route[1] == inputs[full_input].to_link;
   }
-  *full = wanted_full || (full_input >= 0 && open.empty());
+  // Nowhere to go but a refusing station: the cart waits at the end of its link, as at a full one.
+  *full = wanted_full || ((full_input >= 0 || refused) && open.empty());
   if (open.empty()) return -1;
   int pick = RoundRobin(open, &inputs_);
+  // Early for a refusing station with no other flow planned: what the model does (the EBS, else round again;
+  // docs/sumo-plant.md, "Early unloading").
+  if (pick < 0 && refused) pick = model::EarlyDetour(model_, open);
   if (pick < 0) {
     pick = open.front();
     const std::vector<int> route = graph().ShortestRoute(link, model_.link_dests()[pair].destination);

@@ -76,6 +76,8 @@ class SumoNodePlant : public SumoPlantBase {
   /// `*full`: a station's in-spur was left out for lack of room while flow was commanded into it (or it was
   /// the only way).
   int ChooseSuccessor(int pair, int link, model::PlantStep* step, bool* full);
+  /// sumo-reroute: keeps a cart out of its station's in-spur before the window opens (EBS, else a hold).
+  void KeepOutOfRefusingStation(int cart, model::PlantStep* step);
   void RefreshStationLoad();
   bool Admits(int station) const;
   bool RoomOn(int link) const;

@@ -124,7 +124,35 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"surge_target", "name: tiny",
                 "name: tiny\nfaults: [{kind: demand_surge, target: U, start_s: 1, end_s: 2, factor: 2}]",
                 "target must be a loading station"},
-        BadCase{"missing_time", "time: {dt_s: 0.5, duration_s: 10}", "", "time: is required"}));
+        BadCase{"missing_time", "time: {dt_s: 0.5, duration_s: 10}", "", "time: is required"},
+        BadCase{"early_unloading_mode", "name: tiny", "name: tiny\nearly_unloading: later",
+                "early_unloading: 'later' is not a mode; expected accept or refuse"},
+        BadCase{"kpi_warmup_negative", "name: tiny", "name: tiny\nkpi: {warmup_s: -1}",
+                "kpi: warmup_s -1 s must be in [0, 1000000] s"},
+        BadCase{"kpi_period_zero", "name: tiny", "name: tiny\nkpi: {period_s: 0}",
+                "kpi: period_s 0 s must be in [0.001, 1000000] s"},
+        BadCase{"kpi_period_below_step", "name: tiny", "name: tiny\nkpi: {period_s: 0.25}",
+                "kpi: period_s 0.25 s must be at least time.dt_s 0.5 s"},
+        BadCase{"kpi_unknown_key", "name: tiny", "name: tiny\nkpi: {warm_up_s: 10}",
+                "kpi.warm_up_s: unknown key; expected one of: warmup_s, period_s"}));
+
+// The refusal is implemented in the node view only: elsewhere the option is refused, naming the view.
+TEST(Validation, EarlyUnloadingRefuseNeedsTheNodeView) {
+  for (const char* name : {"ch3-single-od", "ch4-robust"}) {
+    const std::string text = "early_unloading: refuse\n" + test::ReadFile(test::ScenarioPath(name));
+    EXPECT_THAT(ErrorOf(text), HasSubstr("early_unloading: refuse is implemented in the node view only"))
+        << name;
+    EXPECT_NO_THROW(LoadScenarioFromString(
+        "early_unloading: accept\n" + test::ReadFile(test::ScenarioPath(name)), test::ScenarioPath(name)))
+        << name;
+  }
+  const Scenario refuse =
+      LoadScenarioFromString("early_unloading: refuse\n" + std::string(kBase), "tiny.yaml");
+  EXPECT_EQ(refuse.early_unloading, EarlyUnloading::kRefuse);
+  EXPECT_EQ(LoadScenarioFromString(kBase, "tiny.yaml").early_unloading, EarlyUnloading::kAccept);
+  EXPECT_DOUBLE_EQ(LoadScenarioFromString(kBase, "tiny.yaml").kpi.warmup_s, 0.0);
+  EXPECT_DOUBLE_EQ(LoadScenarioFromString(kBase, "tiny.yaml").kpi.period_s, 3600.0);
+}
 
 TEST(Validation, InitialCartsOverStackCapacity) {
   const std::string yaml = Replace(Replace(kBase, "initial: {L: 2, U: 1}", "initial: {L: 0, U: 3}"),

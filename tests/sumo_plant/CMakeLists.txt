@@ -2,6 +2,7 @@
 # co_sim's RunScenario.
 bagflow_add_test(sumo_plant_test
   SOURCES sumo_node_plant_test.cc sumo_node_plant_stations_test.cc sumo_link_plant_test.cc
+    early_unloading_sumo_test.cc
   LIBS bagflow_sumo_plant bagflow_mpc)
 bagflow_add_test(sumo_plant_parts_test SOURCES bag_release_test.cc sumo_plant_parts_test.cc LIBS bagflow_sumo_plant)
 bagflow_add_test(sumo_plant_run_test
