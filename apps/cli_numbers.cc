@@ -56,6 +56,11 @@ IntRange IntRangeOf(std::string_view scenario_entry) {
   return {static_cast<int>(b.min), static_cast<int>(b.max)};
 }
 
+NumberRange NumberRangeOf(std::string_view scenario_entry) {
+  const network::Bound& b = network::BoundOf(scenario_entry);
+  return {b.min, b.max};
+}
+
 int ParseIntOption(std::string_view text, std::string_view command, std::string_view option, IntRange range) {
   double value = 0.0;
   if (!ParseWhole(text, &value) || !std::isfinite(value) || value != std::floor(value)) {
@@ -113,6 +118,16 @@ CLI::Option* AddNumberOption(CLI::App* cmd, const std::string& name, double* val
           name, [=](const std::string& text) { *value = ParseNumberOption(text, command, name, range); },
           fmt::format("{} (in [{}, {}]; default {})", help, Limit(range.min), Limit(range.max),
                       core::FormatNumber(*value)))
+      ->type_name("NUMBER");
+}
+
+CLI::Option* AddNumberOption(CLI::App* cmd, const std::string& name, std::optional<double>* value,
+                             NumberRange range, const std::string& help) {
+  const std::string command = cmd->get_name();
+  return cmd
+      ->add_option_function<std::string>(
+          name, [=](const std::string& text) { *value = ParseNumberOption(text, command, name, range); },
+          fmt::format("{} (in [{}, {}])", help, Limit(range.min), Limit(range.max)))
       ->type_name("NUMBER");
 }
 

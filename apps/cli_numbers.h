@@ -30,6 +30,7 @@ inline constexpr IntRange kSeedRange{0, 2147483647};
 
 /// The range of a scenario entry (network/scenario_bounds.h), for an option that overrides it.
 IntRange IntRangeOf(std::string_view scenario_entry);
+NumberRange NumberRangeOf(std::string_view scenario_entry);
 
 /// `text` as an int within `range`. Throws core::InputError("bagflow <command>", "<option> '<text>' is not
 /// an integer" or "<option> <value> must be in [min, max]").
@@ -47,6 +48,8 @@ CLI::Option* AddIntOption(CLI::App* cmd, const std::string& name, std::optional<
                           const std::string& help);
 CLI::Option* AddNumberOption(CLI::App* cmd, const std::string& name, double* value, NumberRange range,
                              const std::string& help);
+CLI::Option* AddNumberOption(CLI::App* cmd, const std::string& name, std::optional<double>* value,
+                             NumberRange range, const std::string& help);
 /// A comma-separated list of ints ("2,4,8"); an empty item is refused like a non-number.
 CLI::Option* AddIntListOption(CLI::App* cmd, const std::string& name, std::vector<int>* values,
                               IntRange range, const std::string& help);

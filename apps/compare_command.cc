@@ -3,7 +3,9 @@
 // view with several disturbances prints Table 4.61's layout instead of Table 2.2's.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -24,6 +26,7 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
     std::optional<std::string> calibration;
     std::string scenario;
     studies::CompareRequest request;
+    std::optional<double> warmup_s;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENARIO", args->scenario, "scenario YAML file")->required();
@@ -42,10 +45,14 @@ void RegisterCompareCommand(CLI::App& app, CommandResult& result) {
   AddIntOption(cmd, "--seed", &args->request.seed, kSeedRange, "seed of every run");
   AddTextOption(cmd, "--out", &args->request.out_dir, "output directory: compare.csv and one run per row")
       ->required();
+  AddNumberOption(cmd, "--warmup-s", &args->warmup_s, NumberRangeOf("kpi.warmup_s"),
+                  "KPI warm-up of every run (sets kpi.warmup_s; docs/outputs.md)");
   AddCalibrationOption(cmd, &args->calibration);
   cmd->add_flag("--plots", args->request.plots, "draw each run's plots");
   cmd->callback([args, &result] {
-    const network::Scenario scenario = network::LoadScenario(args->scenario, args->calibration);
+    std::vector<network::ScenarioSetting> settings;
+    if (args->warmup_s) settings.push_back({"kpi.warmup_s", fmt::format("{}", *args->warmup_s)});
+    const network::Scenario scenario = network::LoadScenario(args->scenario, args->calibration, settings);
     studies::CompareRequest request = args->request;
     const InterruptGuard guard;
     request.interrupted = &InterruptGuard::Interrupted;

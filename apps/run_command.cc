@@ -25,6 +25,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
     std::string scenario = "scenarios/ch2-integrated.yaml";
     co_sim::RunRequest request;
     std::vector<std::string> settings;
+    std::optional<double> warmup_s;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
@@ -54,6 +55,10 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
                   "PATH=VALUE: set any scenario field before validation, e.g. demand.poisson=true "
                   "(repeatable; docs/scenario-format.md)")
       ->allow_extra_args(false);
+  AddNumberOption(
+      cmd, "--warmup-s", &args->warmup_s, NumberRangeOf("kpi.warmup_s"),
+      "KPI warm-up: the after-warm-up KPIs count deliveries from this time on (sets kpi.warmup_s; "
+      "docs/outputs.md)");
   AddCalibrationOption(cmd, &args->calibration);
   cmd->add_flag("--no-plots", args->no_plots, "do not draw the plots");
   cmd->callback([args, &result] {
@@ -62,6 +67,7 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
     request.progress = isatty(fileno(stderr)) != 0;
     std::vector<network::ScenarioSetting> settings;
     for (const std::string& text : args->settings) settings.push_back(network::ParseSetting(text, "--set"));
+    if (args->warmup_s) settings.push_back({"kpi.warmup_s", fmt::format("{}", *args->warmup_s)});
     const network::Scenario scenario = network::LoadScenario(args->scenario, args->calibration, settings);
     std::string dir;
     const InterruptGuard guard;

@@ -42,15 +42,22 @@ class KpiAccount {
   }
 
   // A bag is on time when it reaches its station's stack within [open, close) (docs/outputs.md): steps
-  // [k_open, k_close).
+  // [k_open, k_close). After the warm-up only deliveries at steps k ≥ ⌈W / Δt⌉ count (docs/outputs.md,
+  // "KPIs after the warm-up"), like window edges.
   void Step(int k, const model::PlantStep& s, const model::PlantSnapshot& snap) {
     const auto& dests = p_.graph->destinations();
+    const int warmup_step = core::CeilSteps(p_.scenario->kpi.warmup_s, p_.scenario->time.dt_s, 0).steps;
     for (int z = 0; z < s.delivered_bags.size(); ++z) {
       if (dests[z].cart_class != network::CartClass::kLoaded || s.delivered_bags[z] == 0.0) continue;
       DestinationBags& b = bags_[z];
-      (k < dests[z].open_step    ? b.early
-       : k < dests[z].close_step ? b.on_time
-                                 : b.late) += s.delivered_bags[z];
+      const double bags = s.delivered_bags[z];
+      (k < dests[z].open_step ? b.early : k < dests[z].close_step ? b.on_time : b.late) += bags;
+      if (k >= warmup_step)
+        (k < dests[z].open_step    ? after_.early
+         : k < dests[z].close_step ? after_.on_time
+                                   : after_.late) += bags;
+      if (static_cast<int>(delivered_by_step_.size()) <= k) delivered_by_step_.resize(k + 1, 0.0);
+      delivered_by_step_[k] += bags;
     }
     kpi.blocked_flow += s.blocked_carts;
     kpi.cart_km_loaded += s.cart_m_loaded / 1000.0;
@@ -117,13 +124,43 @@ class KpiAccount {
                          ? std::clamp((kpi.bags_late + kpi.bags_undelivered) / kpi.bags_total, 0.0, 1.0)
                          : 0.0;
     kpi.throughput_bags_per_h = duration_s > 0.0 ? kpi.bags_delivered / (duration_s / 3600.0) : 0.0;
+    FinishByTime(duration_s);
   }
 
   Kpi kpi;
 
  private:
+  // The after-warm-up KPIs and the throughput per period [iP, (i+1)P): the deliveries of steps
+  // [⌈iP / Δt⌉, ⌈(i+1)P / Δt⌉), the last period ending with the run.
+  void FinishByTime(double duration_s) {
+    const double dt = p_.scenario->time.dt_s;
+    WarmupKpi& w = kpi.by_time;
+    w.warmup_s = p_.scenario->kpi.warmup_s;
+    w.period_s = p_.scenario->kpi.period_s;
+    w.bags_on_time = after_.on_time;
+    w.bags_early = after_.early;
+    w.bags_late = after_.late;
+    w.bags_undelivered = kpi.bags_undelivered;
+    w.bags_total = w.bags_on_time + w.bags_early + w.bags_late + w.bags_undelivered;
+    w.on_time_share = w.bags_total > 0.0 ? std::min(1.0, w.bags_on_time / w.bags_total) : 0.0;
+    for (int i = 0; i * w.period_s < duration_s; ++i) {
+      PeriodThroughput period;
+      period.start_s = i * w.period_s;
+      period.end_s = std::min((i + 1) * w.period_s, duration_s);
+      const int first = core::CeilSteps(period.start_s, dt, 0).steps;
+      const int end = core::CeilSteps((i + 1) * w.period_s, dt, 0).steps;
+      for (int k = first; k < end && k < static_cast<int>(delivered_by_step_.size()); ++k)
+        period.bags_delivered += delivered_by_step_[k];
+      period.bags_per_h = period.bags_delivered / ((period.end_s - period.start_s) / 3600.0);
+      w.throughput_by_period.push_back(period);
+    }
+    kpi.by_time_written = p_.scenario->kpi.given;
+  }
+
   const EngineParts& p_;
   std::vector<DestinationBags> bags_;  // per NetworkGraph destination
+  DestinationBags after_;              // all destinations, deliveries after the warm-up
+  std::vector<double> delivered_by_step_;
 };
 
 int StepOf(double t_s, double dt_s) { return core::CeilSteps(t_s, dt_s, 0).steps; }

@@ -116,6 +116,28 @@ Json KpiJson(const Kpi& k) {
   j["gridlock"] = k.gridlock;
   j["gridlock_t_s"] = OrNull(k.gridlock_t_s, "kpi.gridlock_t_s");
   j["gridlock_where"] = OrNull(k.gridlock_where);
+  if (k.by_time_written) {  // docs/outputs.md, "KPIs after the warm-up"
+    const WarmupKpi& w = k.by_time;
+    j["warmup_s"] = Finite(w.warmup_s, "kpi.warmup_s");
+    j["period_s"] = Finite(w.period_s, "kpi.period_s");
+    Json after = Json::object();
+    after["bags_total"] = Finite(w.bags_total, "kpi.after_warmup.bags_total");
+    after["bags_on_time"] = Finite(w.bags_on_time, "kpi.after_warmup.bags_on_time");
+    after["bags_early"] = Finite(w.bags_early, "kpi.after_warmup.bags_early");
+    after["bags_late"] = Finite(w.bags_late, "kpi.after_warmup.bags_late");
+    after["bags_undelivered"] = Finite(w.bags_undelivered, "kpi.after_warmup.bags_undelivered");
+    after["on_time_share"] = Finite(w.on_time_share, "kpi.after_warmup.on_time_share");
+    j["after_warmup"] = after;
+    Json periods = Json::array();
+    for (const PeriodThroughput& p : w.throughput_by_period) {
+      periods.push_back(
+          {{"start_s", Finite(p.start_s, "kpi.throughput_by_period.start_s")},
+           {"end_s", Finite(p.end_s, "kpi.throughput_by_period.end_s")},
+           {"bags_delivered", Finite(p.bags_delivered, "kpi.throughput_by_period.bags_delivered")},
+           {"bags_per_h", Finite(p.bags_per_h, "kpi.throughput_by_period.bags_per_h")}});
+    }
+    j["throughput_by_period"] = periods;
+  }
   return j;
 }
 
@@ -193,6 +215,10 @@ class ObjectReader {
     return IsNull(key) ? std::nullopt : std::optional<std::string>(String(key));
   }
   ObjectReader Object(const char* key) const { return ObjectReader(Get(key), where_, Path(key)); }
+  /// An item of the array under `key`.
+  ObjectReader Item(const char* key, const Json& item) const {
+    return ObjectReader(item, where_, Path(key) + "[]");
+  }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& rule) const {
     const std::string path = key.empty() ? path_ : Path(key);
@@ -274,6 +300,34 @@ Kpi ReadKpi(const ObjectReader& r) {
   k.gridlock = r.Bool("gridlock");
   k.gridlock_t_s = r.OptionalNumber("gridlock_t_s");
   k.gridlock_where = r.OptionalString("gridlock_where");
+  k.by_time_written = r.Find("after_warmup") != nullptr;
+  if (k.by_time_written) {
+    WarmupKpi& w = k.by_time;
+    w.warmup_s = r.Number("warmup_s");
+    w.period_s = r.Number("period_s");
+    const ObjectReader after = r.Object("after_warmup");
+    w.bags_total = after.Number("bags_total");
+    w.bags_on_time = after.Number("bags_on_time");
+    w.bags_early = after.Number("bags_early");
+    w.bags_late = after.Number("bags_late");
+    w.bags_undelivered = after.Number("bags_undelivered");
+    w.on_time_share = after.Number("on_time_share");
+    const Json& periods = r.Get("throughput_by_period");
+    if (!periods.is_array()) r.Fail("throughput_by_period", "must be an array");
+    for (const Json& item : periods) {
+      const ObjectReader p = r.Item("throughput_by_period", item);
+      w.throughput_by_period.push_back(
+          {p.Number("start_s"), p.Number("end_s"), p.Number("bags_delivered"), p.Number("bags_per_h")});
+    }
+  } else {  // a summary without the section: no warm-up, so the totals are the after-warm-up figures
+    k.by_time = WarmupKpi{};
+    k.by_time.bags_total = k.bags_total;
+    k.by_time.bags_on_time = k.bags_on_time;
+    k.by_time.bags_early = k.bags_early;
+    k.by_time.bags_late = k.bags_late;
+    k.by_time.bags_undelivered = k.bags_undelivered;
+    k.by_time.on_time_share = k.on_time_share;
+  }
   return k;
 }
 

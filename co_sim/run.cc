@@ -334,6 +334,18 @@ std::string KpiTable(const RunResult& r) {
                                       k.system_time_s->p95, k.system_time_s->max));
   }
   line("gridlock", k.gridlock ? fmt::format("yes, at {} s: {}", *k.gridlock_t_s, *k.gridlock_where) : "no");
+  const WarmupKpi& w = k.by_time;
+  if (k.by_time_written && (w.warmup_s > 0.0 || w.throughput_by_period.size() > 1)) {
+    line("after warm-up",
+         fmt::format("from {} s: total {}, on time {} ({:.1f} %), early {}, late {}, "
+                     "undelivered {}",
+                     num(w.warmup_s), num(w.bags_total), num(w.bags_on_time), 100.0 * w.on_time_share,
+                     num(w.bags_early), num(w.bags_late), num(w.bags_undelivered)));
+    for (const PeriodThroughput& p : w.throughput_by_period) {
+      line(fmt::format("throughput [{}, {}) s", num(p.start_s), num(p.end_s)).c_str(),
+           fmt::format("{} bags, {} bags/h", num(p.bags_delivered), num(p.bags_per_h)));
+    }
+  }
   t += "  per destination            total   on time   early    late  undelivered  on-time share\n";
   for (const DestinationKpi& d : r.per_destination) {
     t += fmt::format("    {:<22} {:>7.4g} {:>9.4g} {:>7.4g} {:>7.4g} {:>12.4g} {:>10.1f} %\n", d.id,

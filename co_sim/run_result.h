@@ -32,6 +32,29 @@ struct DestinationKpi {
   double window_close_s = 0.0;
 };
 
+/// One period of kpi.throughput_by_period: the bags delivered at t in [start_s, end_s) (the last period ends
+/// with the run).
+struct PeriodThroughput {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double bags_delivered = 0.0;
+  double bags_per_h = 0.0;  ///< bags_delivered / (end_s − start_s) in hours
+};
+
+/// The KPIs after the warm-up (docs/outputs.md, "KPIs after the warm-up"): only the bags delivered at
+/// t ≥ warmup_s count as on time, early or late; undelivered are those left at the end of the run.
+struct WarmupKpi {
+  double warmup_s = 0.0;
+  double period_s = 3600.0;
+  double bags_total = 0.0;  ///< on time + early + late after the warm-up + undelivered
+  double bags_on_time = 0.0;
+  double bags_early = 0.0;
+  double bags_late = 0.0;
+  double bags_undelivered = 0.0;
+  double on_time_share = 0.0;  ///< of bags_total; 0 when no bags
+  std::vector<PeriodThroughput> throughput_by_period;
+};
+
 /// The `kpi` object of summary.json. Keys that do not apply are null (nullopt), never absent.
 struct Kpi {
   double bags_total = 0.0;
@@ -60,6 +83,11 @@ struct Kpi {
   bool gridlock = false;
   std::optional<double> gridlock_t_s;
   std::optional<std::string> gridlock_where;
+  /// Always computed; summary.json carries it (kpi.warmup_s, kpi.period_s, kpi.after_warmup,
+  /// kpi.throughput_by_period) when the run has a KPI section (`kpi:` in the scenario, or `--warmup-s`), so
+  /// that the summary of a run without one is what it always was.
+  WarmupKpi by_time;
+  bool by_time_written = false;
 };
 
 /// The `options` object of summary.json.

@@ -79,6 +79,8 @@ std::vector<std::string> CompareCsvRecord(const CompareRow& row,
   }
   f.push_back(Optional(row.normalised_demand));
   f.push_back(Optional(row.cost_normalised));
+  f.push_back(CsvNumber(r.kpi.by_time.warmup_s));
+  f.push_back(CsvNumber(r.kpi.by_time.on_time_share));
   return f;
 }
 
@@ -344,6 +346,8 @@ std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destin
   for (const std::string& d : destinations) h.push_back("on_time_share_" + d);
   h.push_back("normalised_demand");  // extension (docs/outputs.md)
   h.push_back("closed_loop_cost_normalised");
+  h.push_back("warmup_s");  // extension: docs/outputs.md, "KPIs after the warm-up"
+  h.push_back("on_time_share_after_warmup");
   return h;
 }
 

@@ -629,6 +629,8 @@ TEST(Schema, IsStrictExceptInOptions) {
   expect_invalid("bad-status", [](Json& j) { j["status"] = "done"; });
   expect_invalid("extra-provenance", [](Json& j) { j["provenance"]["host"] = "x"; });
   expect_invalid("short-sha256", [](Json& j) { j["provenance"]["files"]["a.yaml"] = "abc"; });
+  // docs/outputs.md, "KPIs after the warm-up": its four keys come together or not at all.
+  expect_invalid("warmup-alone", [](Json& j) { j["kpi"]["warmup_s"] = 60.0; });
 }
 
 // The fenced ```json block under "## JSON Schema of summary.json" in docs/outputs.md.

@@ -59,7 +59,9 @@ TEST(Compare, CsvHeaderIsExactlySpecSection9) {
                                              "on_time_share_U1",
                                              "on_time_share_U2",
                                              "normalised_demand",
-                                             "closed_loop_cost_normalised"};
+                                             "closed_loop_cost_normalised",
+                                             "warmup_s",
+                                             "on_time_share_after_warmup"};
   EXPECT_EQ(csv[0], expected);
   EXPECT_EQ(csv[1][2], "soa");
   EXPECT_EQ(csv[1][3], "");  // no horizon
@@ -75,6 +77,9 @@ TEST(Compare, CsvHeaderIsExactlySpecSection9) {
   EXPECT_EQ(csv[1][20], "1");
   EXPECT_EQ(csv[2][20],
             CsvNumber(*rows[1].result.kpi.closed_loop_cost / *rows[0].result.kpi.closed_loop_cost));
+  // No warm-up: the after-warm-up share is the on-time share.
+  EXPECT_EQ(csv[1][21], "0");
+  EXPECT_EQ(csv[1][22], csv[1][8]);
 }
 
 // `compare` takes vlp as an MPC: one row per horizon, no iterations.
