@@ -49,6 +49,18 @@ std::vector<std::string> SplitItems(const std::vector<std::string>& values) {
   return items;
 }
 
+// An option whose text is parsed by ParseNumberOption into `*value` (a double or an optional one).
+template <typename T>
+CLI::Option* NumberOption(CLI::App* cmd, const std::string& name, T* value, NumberRange range,
+                          const std::string& description) {
+  const std::string command = cmd->get_name();
+  return cmd
+      ->add_option_function<std::string>(
+          name, [=](const std::string& text) { *value = ParseNumberOption(text, command, name, range); },
+          description)
+      ->type_name("NUMBER");
+}
+
 }  // namespace
 
 IntRange IntRangeOf(std::string_view scenario_entry) {
@@ -112,23 +124,15 @@ CLI::Option* AddIntOption(CLI::App* cmd, const std::string& name, std::optional<
 
 CLI::Option* AddNumberOption(CLI::App* cmd, const std::string& name, double* value, NumberRange range,
                              const std::string& help) {
-  const std::string command = cmd->get_name();
-  return cmd
-      ->add_option_function<std::string>(
-          name, [=](const std::string& text) { *value = ParseNumberOption(text, command, name, range); },
-          fmt::format("{} (in [{}, {}]; default {})", help, Limit(range.min), Limit(range.max),
-                      core::FormatNumber(*value)))
-      ->type_name("NUMBER");
+  return NumberOption(cmd, name, value, range,
+                      fmt::format("{} (in [{}, {}]; default {})", help, Limit(range.min), Limit(range.max),
+                                  core::FormatNumber(*value)));
 }
 
 CLI::Option* AddNumberOption(CLI::App* cmd, const std::string& name, std::optional<double>* value,
                              NumberRange range, const std::string& help) {
-  const std::string command = cmd->get_name();
-  return cmd
-      ->add_option_function<std::string>(
-          name, [=](const std::string& text) { *value = ParseNumberOption(text, command, name, range); },
-          fmt::format("{} (in [{}, {}])", help, Limit(range.min), Limit(range.max)))
-      ->type_name("NUMBER");
+  return NumberOption(cmd, name, value, range,
+                      fmt::format("{} (in [{}, {}])", help, Limit(range.min), Limit(range.max)));
 }
 
 CLI::Option* AddIntListOption(CLI::App* cmd, const std::string& name, std::vector<int>* values,

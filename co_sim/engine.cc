@@ -137,12 +137,15 @@ class KpiAccount {
     WarmupKpi& w = kpi.by_time;
     w.warmup_s = p_.scenario->kpi.warmup_s;
     w.period_s = p_.scenario->kpi.period_s;
-    w.bags_on_time = after_.on_time;
-    w.bags_early = after_.early;
-    w.bags_late = after_.late;
-    w.bags_undelivered = kpi.bags_undelivered;
-    w.bags_total = w.bags_on_time + w.bags_early + w.bags_late + w.bags_undelivered;
-    w.on_time_share = w.bags_total > 0.0 ? std::min(1.0, w.bags_on_time / w.bags_total) : 0.0;
+    DestinationKpi& a = w.after;
+    a.id = "after_warmup";
+    a.window_open_s = a.window_close_s = std::numeric_limits<double>::quiet_NaN();  // no window of its own
+    a.bags_on_time = after_.on_time;
+    a.bags_early = after_.early;
+    a.bags_late = after_.late;
+    a.bags_undelivered = kpi.bags_undelivered;
+    a.bags_total = a.bags_on_time + a.bags_early + a.bags_late + a.bags_undelivered;
+    a.on_time_share = a.bags_total > 0.0 ? std::min(1.0, a.bags_on_time / a.bags_total) : 0.0;
     for (int i = 0; i * w.period_s < duration_s; ++i) {
       PeriodThroughput period;
       period.start_s = i * w.period_s;

@@ -88,6 +88,10 @@ Json OptionsJson(const RunOptionsEcho& o) {
   return j;
 }
 
+Json DestinationJson(const DestinationKpi& d);
+class ObjectReader;
+DestinationKpi ReadDestination(const ObjectReader& r, const std::string& id);
+
 Json KpiJson(const Kpi& k) {
   Json j = Json::object();
   j["bags_total"] = Finite(k.bags_total, "kpi.bags_total");
@@ -120,14 +124,7 @@ Json KpiJson(const Kpi& k) {
     const WarmupKpi& w = k.by_time;
     j["warmup_s"] = Finite(w.warmup_s, "kpi.warmup_s");
     j["period_s"] = Finite(w.period_s, "kpi.period_s");
-    Json after = Json::object();
-    after["bags_total"] = Finite(w.bags_total, "kpi.after_warmup.bags_total");
-    after["bags_on_time"] = Finite(w.bags_on_time, "kpi.after_warmup.bags_on_time");
-    after["bags_early"] = Finite(w.bags_early, "kpi.after_warmup.bags_early");
-    after["bags_late"] = Finite(w.bags_late, "kpi.after_warmup.bags_late");
-    after["bags_undelivered"] = Finite(w.bags_undelivered, "kpi.after_warmup.bags_undelivered");
-    after["on_time_share"] = Finite(w.on_time_share, "kpi.after_warmup.on_time_share");
-    j["after_warmup"] = after;
+    j["after_warmup"] = DestinationJson(w.after);  // the same six counts as a destination's
     Json periods = Json::array();
     for (const PeriodThroughput& p : w.throughput_by_period) {
       periods.push_back(
@@ -305,13 +302,7 @@ Kpi ReadKpi(const ObjectReader& r) {
     WarmupKpi& w = k.by_time;
     w.warmup_s = r.Number("warmup_s");
     w.period_s = r.Number("period_s");
-    const ObjectReader after = r.Object("after_warmup");
-    w.bags_total = after.Number("bags_total");
-    w.bags_on_time = after.Number("bags_on_time");
-    w.bags_early = after.Number("bags_early");
-    w.bags_late = after.Number("bags_late");
-    w.bags_undelivered = after.Number("bags_undelivered");
-    w.on_time_share = after.Number("on_time_share");
+    w.after = ReadDestination(r.Object("after_warmup"), "after_warmup");
     const Json& periods = r.Get("throughput_by_period");
     if (!periods.is_array()) r.Fail("throughput_by_period", "must be an array");
     for (const Json& item : periods) {
@@ -320,13 +311,8 @@ Kpi ReadKpi(const ObjectReader& r) {
           {p.Number("start_s"), p.Number("end_s"), p.Number("bags_delivered"), p.Number("bags_per_h")});
     }
   } else {  // a summary without the section: no warm-up, so the totals are the after-warm-up figures
-    k.by_time = WarmupKpi{};
-    k.by_time.bags_total = k.bags_total;
-    k.by_time.bags_on_time = k.bags_on_time;
-    k.by_time.bags_early = k.bags_early;
-    k.by_time.bags_late = k.bags_late;
-    k.by_time.bags_undelivered = k.bags_undelivered;
-    k.by_time.on_time_share = k.on_time_share;
+    k.by_time.after = {"after_warmup",     k.bags_total,    k.bags_on_time, k.bags_early, k.bags_late,
+                       k.bags_undelivered, k.on_time_share, kNaN,           kNaN};
   }
   return k;
 }

@@ -336,11 +336,11 @@ std::string KpiTable(const RunResult& r) {
   line("gridlock", k.gridlock ? fmt::format("yes, at {} s: {}", *k.gridlock_t_s, *k.gridlock_where) : "no");
   const WarmupKpi& w = k.by_time;
   if (k.by_time_written && (w.warmup_s > 0.0 || w.throughput_by_period.size() > 1)) {
-    line("after warm-up",
-         fmt::format("from {} s: total {}, on time {} ({:.1f} %), early {}, late {}, "
-                     "undelivered {}",
-                     num(w.warmup_s), num(w.bags_total), num(w.bags_on_time), 100.0 * w.on_time_share,
-                     num(w.bags_early), num(w.bags_late), num(w.bags_undelivered)));
+    line("after warm-up", fmt::format("from {} s: total {}, on time {} ({:.1f} %), early {}, late {}, "
+                                      "undelivered {}",
+                                      num(w.warmup_s), num(w.after.bags_total), num(w.after.bags_on_time),
+                                      100.0 * w.after.on_time_share, num(w.after.bags_early),
+                                      num(w.after.bags_late), num(w.after.bags_undelivered)));
     for (const PeriodThroughput& p : w.throughput_by_period) {
       line(fmt::format("throughput [{}, {}) s", num(p.start_s), num(p.end_s)).c_str(),
            fmt::format("{} bags, {} bags/h", num(p.bags_delivered), num(p.bags_per_h)));

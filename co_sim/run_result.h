@@ -46,12 +46,9 @@ struct PeriodThroughput {
 struct WarmupKpi {
   double warmup_s = 0.0;
   double period_s = 3600.0;
-  double bags_total = 0.0;  ///< on time + early + late after the warm-up + undelivered
-  double bags_on_time = 0.0;
-  double bags_early = 0.0;
-  double bags_late = 0.0;
-  double bags_undelivered = 0.0;
-  double on_time_share = 0.0;  ///< of bags_total; 0 when no bags
+  /// Counts as a destination's (id "after_warmup", no window): bags_total = on time + early + late after the
+  /// warm-up + undelivered; on_time_share of it, 0 when no bags.
+  DestinationKpi after;
   std::vector<PeriodThroughput> throughput_by_period;
 };
 

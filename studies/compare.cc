@@ -80,7 +80,7 @@ std::vector<std::string> CompareCsvRecord(const CompareRow& row,
   f.push_back(Optional(row.normalised_demand));
   f.push_back(Optional(row.cost_normalised));
   f.push_back(CsvNumber(r.kpi.by_time.warmup_s));
-  f.push_back(CsvNumber(r.kpi.by_time.on_time_share));
+  f.push_back(CsvNumber(r.kpi.by_time.after.on_time_share));
   return f;
 }
 

@@ -17,6 +17,7 @@
 #include "network/scenario_loader.h"
 #include "tests/co_sim/schema_check.h"
 #include "tests/common/test_util.h"
+#include "tests/common/tiny_refuse.h"
 
 namespace bagflow::co_sim {
 namespace {
@@ -233,47 +234,39 @@ TEST(Engine, ReferenceRunsWriteSummariesThatValidate) {
   }
 }
 
-// docs/outputs.md, "KPIs after the warm-up", by hand. A ring A→B→C→D→A of 20 m tracks (2 steps each at
-// Δt = 1 s), L at A, U at C, station times 1 s. One bag a second arrives on [0, 6) s; static loads it in the
-// step it arrives (k = 0 … 5) and it is delivered 6 steps later (L.out 1, AB 2, BC 2, U.in 1): at steps
-// 6, 7, 8, 9, 10, 11. Window [9, 11): early 6, 7, 8; on time 9, 10; late 11. Warm-up 7.5 s counts steps
-// ≥ ⌈7.5⌉ = 8: early 1, on time 2, late 1, undelivered 0, share 2/4. Periods of 9 s in a 15 s run:
-// [0, 9) holds steps 6–8 (3 bags, 3 / (9/3600) = 1200 bags/h), [9, 15) steps 9–11 (3 bags, 1800 bags/h).
-const char* kWarmupRing = R"(
-name: warmup-ring
-view: node
-time: {dt_s: 1, duration_s: 15}
-kpi: {warmup_s: 7.5, period_s: 9}
-carts: {fleet: 6, initial: {L: 6}, length_m: 1.5, gap_m: 0.5, max_speed_mps: 10}
-junctions: [{id: A}, {id: B}, {id: C}, {id: D}]
-tracks:
-  - {id: AB, from: A, to: B, length_m: 20}
-  - {id: BC, from: B, to: C, length_m: 20}
-  - {id: CD, from: C, to: D, length_m: 20}
-  - {id: DA, from: D, to: A, length_m: 20}
-stations:
-  - {id: L, kind: loading, junction: A, capacity_carts: 10, load_time_s: 1, store_empty_time_s: 1}
-  - {id: U, kind: unloading, junction: C, capacity_carts: 10, unload_time_s: 1, release_time_s: 1,
-     window_s: [9, 11]}
-demand:
-  rates: [{from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 6}]
-)";
+// docs/outputs.md, "KPIs after the warm-up", by hand. tests/common/tiny_refuse.h's ring A→B→C→D→A of 20 m
+// tracks (2 steps each at Δt = 1 s), L at A, U at C, station times 1 s, without its EBS, 6 carts at L. One
+// bag a second arrives on [0, 6) s; static loads it in the step it arrives (k = 0 … 5) and it is delivered
+// 6 steps later (L.out 1, AB 2, BC 2, U.in 1): at steps 6, 7, 8, 9, 10, 11. Window [9, 11): early 6, 7, 8;
+// on time 9, 10; late 11. Warm-up 7.5 s counts steps ≥ ⌈7.5⌉ = 8: early 1, on time 2, late 1, undelivered
+// 0, share 2/4. Periods of 9 s in a 15 s run: [0, 9) holds steps 6–8 (3 bags, 3 / (9/3600) = 1200 bags/h),
+// [9, 15) steps 9–11 (3 bags, 1800 bags/h).
+std::string WarmupRing() {
+  std::string text =
+      test::Replace(test::kRefuseRing, "early_unloading: refuse\ntime: {dt_s: 1, duration_s: 80}",
+                    "time: {dt_s: 1, duration_s: 15}\nkpi: {warmup_s: 7.5, period_s: 9}");
+  text = test::Replace(text, "fleet: 3, initial: {L: 3}", "fleet: 6, initial: {L: 6}");
+  text = test::Replace(text, "window_s: [20, 60]", "window_s: [9, 11]");
+  text = test::Replace(text, test::kRefuseRingEbs, "");
+  return test::Replace(text, "initial_bags: [{from: L, to: U, bags: 2}]",
+                       "rates: [{from: L, to: U, bags_per_s: 1, start_s: 0, end_s: 6}]");
+}
 
 TEST(Engine, KpisAfterTheWarmupAndThroughputPerPeriodByHand) {
   const std::string dir = test::FreshTempDir();
-  const RunResult r = RunText(kWarmupRing, "static", dir + "/run");
+  const RunResult r = RunText(WarmupRing(), "static", dir + "/run");
   EXPECT_NEAR(r.kpi.bags_early, 3.0, 1e-9);  // the totals count every delivery
   EXPECT_NEAR(r.kpi.bags_on_time, 2.0, 1e-9);
   EXPECT_NEAR(r.kpi.bags_late, 1.0, 1e-9);
   const WarmupKpi& w = r.kpi.by_time;
   EXPECT_TRUE(r.kpi.by_time_written);
   EXPECT_DOUBLE_EQ(w.warmup_s, 7.5);
-  EXPECT_NEAR(w.bags_early, 1.0, 1e-9);
-  EXPECT_NEAR(w.bags_on_time, 2.0, 1e-9);
-  EXPECT_NEAR(w.bags_late, 1.0, 1e-9);
-  EXPECT_NEAR(w.bags_undelivered, 0.0, 1e-9);
-  EXPECT_NEAR(w.bags_total, 4.0, 1e-9);
-  EXPECT_NEAR(w.on_time_share, 0.5, 1e-9);
+  EXPECT_NEAR(w.after.bags_early, 1.0, 1e-9);
+  EXPECT_NEAR(w.after.bags_on_time, 2.0, 1e-9);
+  EXPECT_NEAR(w.after.bags_late, 1.0, 1e-9);
+  EXPECT_NEAR(w.after.bags_undelivered, 0.0, 1e-9);
+  EXPECT_NEAR(w.after.bags_total, 4.0, 1e-9);
+  EXPECT_NEAR(w.after.on_time_share, 0.5, 1e-9);
   ASSERT_EQ(w.throughput_by_period.size(), 2u);
   EXPECT_DOUBLE_EQ(w.throughput_by_period[0].start_s, 0.0);
   EXPECT_DOUBLE_EQ(w.throughput_by_period[0].end_s, 9.0);
@@ -288,7 +281,7 @@ TEST(Engine, KpisAfterTheWarmupAndThroughputPerPeriodByHand) {
   EXPECT_EQ(v.exit_code, 0) << v.output;
   const RunResult back = ReadRunDirectory(dir + "/run");
   EXPECT_TRUE(back.kpi.by_time_written);
-  EXPECT_NEAR(back.kpi.by_time.on_time_share, 0.5, 1e-12);
+  EXPECT_NEAR(back.kpi.by_time.after.on_time_share, 0.5, 1e-12);
   ASSERT_EQ(back.kpi.by_time.throughput_by_period.size(), 2u);
   EXPECT_NEAR(back.kpi.by_time.throughput_by_period[1].bags_per_h, 1800.0, 1e-6);
   EXPECT_THAT(KpiTable(r), ::testing::HasSubstr("after warm-up"));
@@ -299,11 +292,11 @@ TEST(Engine, KpisAfterTheWarmupAndThroughputPerPeriodByHand) {
 // figures are the totals.
 TEST(Engine, NoKpiSectionWritesNoWarmupKeys) {
   const std::string dir = test::FreshTempDir();
-  const std::string text = test::Replace(kWarmupRing, "kpi: {warmup_s: 7.5, period_s: 9}\n", "");
+  const std::string text = test::Replace(WarmupRing(), "kpi: {warmup_s: 7.5, period_s: 9}\n", "");
   const RunResult r = RunText(text, "static", dir + "/run");
   EXPECT_FALSE(r.kpi.by_time_written);
-  EXPECT_NEAR(r.kpi.by_time.on_time_share, r.kpi.on_time_share, 1e-12);
-  EXPECT_NEAR(r.kpi.by_time.bags_total, r.kpi.bags_total, 1e-12);
+  EXPECT_NEAR(r.kpi.by_time.after.on_time_share, r.kpi.on_time_share, 1e-12);
+  EXPECT_NEAR(r.kpi.by_time.after.bags_total, r.kpi.bags_total, 1e-12);
   const std::string summary = test::ReadFile(dir + "/run/summary.json");
   EXPECT_THAT(summary, ::testing::Not(::testing::HasSubstr("after_warmup")));
   EXPECT_THAT(summary, ::testing::Not(::testing::HasSubstr("warmup_s")));

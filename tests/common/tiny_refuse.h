@@ -32,4 +32,8 @@ demand:
 )";
 ;
 
+/// The EBS's line of kRefuseRing, for the variants without it.
+inline constexpr const char* kRefuseRingEbs =
+    "  - {id: EBS, kind: storage, junction: C, capacity_carts: 10, store_time_s: 1, release_time_s: 1}\n";
+
 }  // namespace bagflow::test

@@ -10,6 +10,7 @@
 #include "mpc/node_nlp_mpc.h"
 #include "network/scenario_loader.h"
 #include "tests/common/insistent_controller.h"
+#include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
 #include "tests/common/tiny_refuse.h"
 
@@ -18,19 +19,14 @@ namespace {
 
 using test::kRefuseRing;
 
-struct Ring {
-  explicit Ring(const std::string& yaml)
-      : scenario(network::LoadScenarioFromString(yaml, "ring.yaml")),
-        graph(network::NetworkGraph::Build(scenario)),
-        model(model::NodeModel::Build(scenario, graph)) {}
+// The ring of tests/common/tiny_refuse.h, loaded in the node view.
+struct Ring : test::LoadedScenario<model::NodeModel> {
+  explicit Ring(const std::string& text) : LoadedScenario("refuse-ring", text) {}
   int Input(const std::string& name) const {
     const int i = model.input_names().Find(name);
     EXPECT_GE(i, 0) << "no input " << name;
     return i;
   }
-  network::Scenario scenario;
-  network::NetworkGraph graph;
-  model::NodeModel model;
 };
 
 // What a run did: per step the bags delivered at U, and the largest planned flow into a refusing input.

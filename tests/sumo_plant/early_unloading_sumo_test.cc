@@ -19,18 +19,10 @@ namespace {
 
 using test::kRefuseRing;
 
-struct Ring {
-  explicit Ring(const std::string& yaml)
-      : scenario(network::LoadScenarioFromString(yaml, "ring.yaml")),
-        graph(network::NetworkGraph::Build(scenario)),
-        model(model::NodeModel::Build(scenario, graph)) {}
-  network::Scenario scenario;
-  network::NetworkGraph graph;
-  model::NodeModel model;
+// The ring of tests/common/tiny_refuse.h, loaded in the node view.
+struct Ring : test::LoadedScenario<model::NodeModel> {
+  explicit Ring(const std::string& text) : LoadedScenario("refuse-ring", text) {}
 };
-
-const char* kEbsLine =
-    "  - {id: EBS, kind: storage, junction: C, capacity_carts: 10, store_time_s: 1, release_time_s: 1}\n";
 
 // Runs `controller` for 60 s and returns the bags' records; every step the fleet is all observed.
 std::vector<BagRecord> RunRing(const Ring& ring, model::Controller& controller, bool reroute) {
@@ -70,7 +62,7 @@ TEST(SumoEarlyUnloading, AnEarlyCartGoesToTheEbsAndIsDeliveredAfterTheWindowOpen
 }
 
 TEST(SumoEarlyUnloading, WithoutAnEbsTheEarlyCartGoesRoundTheRing) {
-  const Ring ring(test::Replace(kRefuseRing, kEbsLine, ""));
+  const Ring ring(test::Replace(kRefuseRing, test::kRefuseRingEbs, ""));
   test::InsistentController insistent(ring.model, 0);
   ExpectDeliveredInTheWindow(RunRing(ring, insistent, false), false, "no EBS");
 }
