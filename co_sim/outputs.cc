@@ -88,6 +88,10 @@ Json OptionsJson(const RunOptionsEcho& o) {
   return j;
 }
 
+Json DestinationJson(const DestinationKpi& d);
+class ObjectReader;
+DestinationKpi ReadDestination(const ObjectReader& r, const std::string& id);
+
 Json KpiJson(const Kpi& k) {
   Json j = Json::object();
   j["bags_total"] = Finite(k.bags_total, "kpi.bags_total");
@@ -116,6 +120,21 @@ Json KpiJson(const Kpi& k) {
   j["gridlock"] = k.gridlock;
   j["gridlock_t_s"] = OrNull(k.gridlock_t_s, "kpi.gridlock_t_s");
   j["gridlock_where"] = OrNull(k.gridlock_where);
+  if (k.by_time_written) {  // docs/outputs.md, "KPIs after the warm-up"
+    const WarmupKpi& w = k.by_time;
+    j["warmup_s"] = Finite(w.warmup_s, "kpi.warmup_s");
+    j["period_s"] = Finite(w.period_s, "kpi.period_s");
+    j["after_warmup"] = DestinationJson(w.after);  // the same six counts as a destination's
+    Json periods = Json::array();
+    for (const PeriodThroughput& p : w.throughput_by_period) {
+      periods.push_back(
+          {{"start_s", Finite(p.start_s, "kpi.throughput_by_period.start_s")},
+           {"end_s", Finite(p.end_s, "kpi.throughput_by_period.end_s")},
+           {"bags_delivered", Finite(p.bags_delivered, "kpi.throughput_by_period.bags_delivered")},
+           {"bags_per_h", Finite(p.bags_per_h, "kpi.throughput_by_period.bags_per_h")}});
+    }
+    j["throughput_by_period"] = periods;
+  }
   return j;
 }
 
@@ -193,6 +212,10 @@ class ObjectReader {
     return IsNull(key) ? std::nullopt : std::optional<std::string>(String(key));
   }
   ObjectReader Object(const char* key) const { return ObjectReader(Get(key), where_, Path(key)); }
+  /// An item of the array under `key`.
+  ObjectReader Item(const char* key, const Json& item) const {
+    return ObjectReader(item, where_, Path(key) + "[]");
+  }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& rule) const {
     const std::string path = key.empty() ? path_ : Path(key);
@@ -274,6 +297,23 @@ Kpi ReadKpi(const ObjectReader& r) {
   k.gridlock = r.Bool("gridlock");
   k.gridlock_t_s = r.OptionalNumber("gridlock_t_s");
   k.gridlock_where = r.OptionalString("gridlock_where");
+  k.by_time_written = r.Find("after_warmup") != nullptr;
+  if (k.by_time_written) {
+    WarmupKpi& w = k.by_time;
+    w.warmup_s = r.Number("warmup_s");
+    w.period_s = r.Number("period_s");
+    w.after = ReadDestination(r.Object("after_warmup"), "after_warmup");
+    const Json& periods = r.Get("throughput_by_period");
+    if (!periods.is_array()) r.Fail("throughput_by_period", "must be an array");
+    for (const Json& item : periods) {
+      const ObjectReader p = r.Item("throughput_by_period", item);
+      w.throughput_by_period.push_back(
+          {p.Number("start_s"), p.Number("end_s"), p.Number("bags_delivered"), p.Number("bags_per_h")});
+    }
+  } else {  // a summary without the section: no warm-up, so the totals are the after-warm-up figures
+    k.by_time.after = {"after_warmup",     k.bags_total,    k.bags_on_time, k.bags_early, k.bags_late,
+                       k.bags_undelivered, k.on_time_share, kNaN,           kNaN};
+  }
   return k;
 }
 
