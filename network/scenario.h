@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bagflow::network {
@@ -129,6 +130,41 @@ struct ManifestBag {
   std::string destination;
 };
 
+/// When a flight's make-up station accepts its bags, relative to the departure: [departure − open_before_s,
+/// departure − close_before_s).
+struct MakeupRules {
+  double open_before_s = 0.0;
+  double close_before_s = 0.0;
+};
+
+/// When a flight's bags arrive at check-in: a triangular density on [departure − open_before_s,
+/// departure − close_before_s] with its mode at departure − peak_before_s; and which loading stations take
+/// them, by weight (a station's share of the bags is its weight over the sum), in the order given.
+struct CheckinRules {
+  double open_before_s = 0.0;
+  double peak_before_s = 0.0;
+  double close_before_s = 0.0;
+  std::vector<std::pair<std::string, double>> shares;  ///< (loading station id, weight ≥ 0)
+};
+
+/// One departing flight: its make-up (unloading) station, departure time and bag count; `shares`, when not
+/// empty, replaces the check-in rules' shares for this flight.
+struct Flight {
+  std::string id;
+  std::string station;
+  double departure_s = 0.0;
+  int bags = 0;
+  std::vector<std::pair<std::string, double>> shares;
+};
+
+/// A departure schedule (`demand.flights`): the rules every flight follows and the flights; turned into
+/// windows and manifest bags by network/flight_schedule.h.
+struct FlightSchedule {
+  MakeupRules makeup;
+  CheckinRules checkin;
+  std::vector<Flight> flights;
+};
+
 /// Bags already waiting at a loading station at t = 0.
 struct InitialBags {
   std::string origin;
@@ -153,7 +189,10 @@ struct DisturbanceSpec {
 struct DemandSpec {
   std::vector<OdDemand> nominal;      ///< rate profiles
   std::string manifest_path;          ///< a bag manifest CSV (resolved relative to the scenario file), or ""
-  std::vector<ManifestBag> manifest;  ///< sorted by arrival time
+  std::vector<ManifestBag> manifest;  ///< sorted by arrival time; a schedule's bags included
+  /// `demand.flights`: a departure schedule, whose windows and bags the loader has put into the stations'
+  /// windows and `manifest`; empty when the file has none.
+  FlightSchedule flights;
   std::vector<InitialBags> initial_bags;
   bool poisson = false;  ///< SUMO plant: Poisson arrivals instead of the deterministic release
   DisturbanceSpec disturbance;

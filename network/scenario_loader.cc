@@ -17,6 +17,8 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/sha256.h"
+#include "core/steps.h"
+#include "network/flight_schedule.h"
 #include "network/scenario_bounds.h"
 #include "network/yaml_value.h"
 
@@ -333,9 +335,43 @@ void ParseDisturbance(const Section& d, DisturbanceSpec* dist) {
   dist->perturbation_seed = p.Get<int>("seed", 1);
 }
 
+// A map of loading station ids to weights, in the file's order (the round robin's tie order).
+std::vector<std::pair<std::string, double>> ParseShares(const Section& parent) {
+  std::vector<std::pair<std::string, double>> shares;
+  if (!parent.Has("shares")) return shares;
+  const Section map = parent.Child("shares");
+  for (const auto& kv : map.node()) {
+    const std::string station = kv.first.Scalar();
+    shares.emplace_back(station, map.Require<double>(station));
+  }
+  return shares;
+}
+
+void ParseFlights(const Section& f, FlightSchedule* schedule) {
+  f.AllowOnly({"makeup", "checkin", "list"});
+  for (const char* key : {"makeup", "checkin", "list"}) {
+    if (!f.Has(key)) f.Fail(f.Path(key), "is required");
+  }
+  const Section m = f.Child("makeup");
+  m.AllowOnly({"open_before_s", "close_before_s"});
+  schedule->makeup = {m.Require<double>("open_before_s"), m.Require<double>("close_before_s")};
+  const Section c = f.Child("checkin");
+  c.AllowOnly({"open_before_s", "peak_before_s", "close_before_s", "shares"});
+  schedule->checkin = {c.Require<double>("open_before_s"), c.Require<double>("peak_before_s"),
+                       c.Require<double>("close_before_s"), ParseShares(c)};
+  ForEachItem(f, "list", [&](const Section& fl) {
+    fl.AllowOnly({"id", "station", "departure_s", "bags", "shares"});
+    schedule->flights.push_back({fl.Require<std::string>("id"), fl.Require<std::string>("station"),
+                                 fl.Require<double>("departure_s"), fl.Require<int>("bags"),
+                                 ParseShares(fl)});
+  });
+}
+
 void ParseDemand(const Section& root, Scenario* s) {
   const Section d = root.Child("demand");
-  d.AllowOnly({"rates", "manifest", "initial_bags", "poisson", "disturbance"});
+  d.AllowOnly({"rates", "manifest", "flights", "initial_bags", "poisson", "disturbance"});
+  if (d.Has("flights") && d.Has("manifest"))
+    d.Fail(d.Path("flights"), "give either a manifest or flights, not both (each is the list of bags)");
   ForEachItem(d, "rates", [&](const Section& r) {
     r.AllowOnly({"from", "to", "segments", "start_s", "end_s", "bags_per_s", "bags_per_min"});
     OdDemand od{r.Require<std::string>("from"), r.Require<std::string>("to"), {}};
@@ -369,6 +405,56 @@ void ParseDemand(const Section& root, Scenario* s) {
     s->source_files.push_back({s->demand.manifest_path, core::Sha256OfFile(s->demand.manifest_path)});
   }
   if (d.Has("disturbance")) ParseDisturbance(d.Child("disturbance"), &s->demand.disturbance);
+  if (d.Has("flights")) ParseFlights(d.Child("flights"), &s->demand.flights);
+}
+
+// A schedule's windows and bags (network/flight_schedule.h) into the stations and the manifest, after the
+// schedule's own rules and its references to the scenario's stations are checked.
+void ApplyFlights(Scenario* s) {
+  const FlightSchedule& schedule = s->demand.flights;
+  if (schedule.flights.empty()) return;
+  auto fail = [&](const std::string& rule) {
+    throw core::InputError(s->source_path, "demand: flights: " + rule);
+  };
+  if (const std::string rule = CheckSchedule(schedule); !rule.empty()) fail(rule);
+  auto check_shares = [&](const std::vector<std::pair<std::string, double>>& shares,
+                          const std::string& entry) {
+    for (const auto& share : shares) {
+      const int st = s->StationIndex(share.first);
+      if (st < 0 || s->stations[st].kind != StationKind::kLoading)
+        fail(fmt::format("{}: {} is not a loading station", entry, Echo(share.first)));
+    }
+  };
+  check_shares(schedule.checkin.shares, "checkin: shares");
+  std::map<std::string, std::string> flight_of_station;
+  for (const Flight& f : schedule.flights) {
+    const std::string entry = fmt::format("list: flight '{}'", f.id);
+    check_shares(f.shares, entry + ": shares");
+    const int st = s->StationIndex(f.station);
+    if (st < 0 || s->stations[st].kind != StationKind::kUnloading)
+      fail(fmt::format("{}: station {} is not an unloading station", entry, Echo(f.station)));
+    if (const auto [it, inserted] = flight_of_station.emplace(f.station, f.id); !inserted) {
+      fail(
+          fmt::format("{}: station '{}' already makes up flight '{}'; a station has one window, so one "
+                      "flight",
+                      entry, f.station, it->second));
+    }
+    const TimeWindow window = MakeupWindow(f, schedule.makeup);
+    Station& station = s->stations[st];
+    if (station.window &&
+        (station.window->open_s != window.open_s || station.window->close_s != window.close_s)) {
+      fail(
+          fmt::format("{}: station '{}' gives window_s [{}, {}) s, but the flight's make-up window is "
+                      "[{}, {}) s; leave window_s out",
+                      entry, f.station, core::FormatNumber(station.window->open_s),
+                      core::FormatNumber(station.window->close_s), core::FormatNumber(window.open_s),
+                      core::FormatNumber(window.close_s)));
+    }
+    station.window = window;
+    for (ManifestBag& bag : FlightBags(f, schedule.checkin)) s->demand.manifest.push_back(std::move(bag));
+  }
+  std::stable_sort(s->demand.manifest.begin(), s->demand.manifest.end(),
+                   [](const ManifestBag& a, const ManifestBag& b) { return a.arrival_s < b.arrival_s; });
 }
 
 void ParseController(const Section& root, Scenario* s) {
@@ -713,6 +799,7 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
   for (const ScenarioSetting& setting : settings) ApplySetting(doc, setting, source_name);
   CheckDocument(doc, source_name);
   Scenario scenario = ParseScenario(doc, source_name);
+  ApplyFlights(&scenario);
   scenario.source_files.insert(scenario.source_files.begin(), {source_name, core::Sha256Hex(yaml_text)});
   scenario.settings = settings;
   ValidateScenario(scenario);

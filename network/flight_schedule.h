@@ -1,0 +1,45 @@
+#pragma once
+/// \file
+/// A departure schedule (FlightSchedule, network/scenario.h) turned into make-up windows and a bag manifest
+/// (docs/scenario-format.md,
+/// "`demand.flights`"). Pure functions on plain data, deterministic and without randomness: bag i of a
+/// flight of n bags arrives at the quantile (i + ½) / n of the flight's check-in curve, and takes the loading
+/// station a smooth weighted round robin of the shares picks. A scenario section (`demand.flights`) and the
+/// airport generator both build on it.
+
+#include <string>
+#include <vector>
+
+#include "network/scenario.h"
+
+namespace bagflow::network {
+
+/// A flight's make-up window: [departure − open_before, departure − close_before), its opening clamped to
+/// t = 0 (a make-up that opened before the run is open from its start).
+TimeWindow MakeupWindow(const Flight& flight, const MakeupRules& rules);
+
+/// The quantile p ∈ [0, 1] of the triangular distribution on [lo, hi] with mode `mode` (lo ≤ mode ≤ hi,
+/// lo < hi): lo + √(p (hi − lo)(mode − lo)) below the mode's mass (mode − lo) / (hi − lo), else
+/// hi − √((1 − p)(hi − lo)(hi − mode)).
+double TriangularQuantile(double p, double lo, double mode, double hi);
+
+/// The index into `weights` each of `n` items takes, by smooth weighted round robin: before each item every
+/// entry gains its weight over the sum, the largest credit takes the item (ties: the first) and loses 1.
+/// Every prefix of the result is within one item of its exact shares. Precondition: the weights are ≥ 0 with
+/// a positive sum.
+std::vector<int> SmoothRoundRobin(const std::vector<double>& weights, int n);
+
+/// A flight's bags: bag i (0-based) with id "<flight>-<i + 1>" arrives at departure − close_before plus the
+/// triangular quantile (i + ½) / n, clamped to t = 0 (bags checked in before the run wait at their loading
+/// station when it starts), at the loading station the round robin of the flight's shares picks; its
+/// destination is the flight's station. In arrival order.
+std::vector<ManifestBag> FlightBags(const Flight& flight, const CheckinRules& rules);
+
+/// The rule a schedule breaks on its own (not against a scenario), "" when none: offsets within their
+/// bounds, check-in open > peak ≥ … ≥ close, make-up open > close, check-in closing before the make-up
+/// closes, flight ids unique and each flight's departure, bag count and weights within their bounds with a
+/// positive sum. The message names the entry and the value ("checkin: peak_before_s 3000 s must be within
+/// [close_before_s 600 s, open_before_s 2400 s]").
+std::string CheckSchedule(const FlightSchedule& schedule);
+
+}  // namespace bagflow::network
