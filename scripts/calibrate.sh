@@ -3,6 +3,7 @@
 # ch4-robust, `bagflow calibrate` with SUMO seed 1 writes scenarios/<name>-calibrated.calibration.yaml, and
 # scenarios/<name>-calibrated.yaml is the thesis scenario under its own name with `calibration:` pointing at
 # it (the layout hash leaves out the name, so the calibration of the one is the calibration of the other).
+# scenarios/terminal.yaml is calibrated in place: it references scenarios/terminal.calibration.yaml itself.
 # The printed model-vs-SUMO tables go to results/calibration-<name>.txt; the experiments' SUMO files stay in
 # WORK_DIR. About a minute. Usage: scripts/calibrate.sh [BAGFLOW] [WORK_DIR]
 set -euo pipefail
@@ -26,3 +27,7 @@ for name in ch2-integrated ch4-robust; do
   "$bagflow" validate "$variant" >/dev/null
   cat "results/calibration-$name.txt"
 done
+"$bagflow" calibrate scenarios/terminal.yaml --seed 1 --work-dir "$work/terminal" \
+  --out scenarios/terminal.calibration.yaml >results/calibration-terminal.txt
+"$bagflow" validate scenarios/terminal.yaml >/dev/null
+cat results/calibration-terminal.txt
