@@ -204,5 +204,22 @@ INSTANTIATE_TEST_SUITE_P(
                 "give either a manifest or flights, not both"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
+// scenarios/terminal.yaml takes its windows and its 930 bags from its six flights (docs/design.md,
+// "terminal").
+TEST(FlightSchedule, TerminalScenarioIsItsSchedule) {
+  const Scenario s = LoadScenario(test::ScenarioPath("terminal"));
+  EXPECT_EQ(s.demand.manifest.size(), 930u);
+  const Station& m1 = s.stations[static_cast<std::size_t>(s.StationIndex("M1"))];
+  ASSERT_TRUE(m1.window);
+  EXPECT_DOUBLE_EQ(m1.window->open_s, 600);  // departure 2400 − 1800
+  EXPECT_DOUBLE_EQ(m1.window->close_s, 2100);
+  std::map<std::string, int> per_station;
+  for (const ManifestBag& bag : s.demand.manifest) ++per_station[bag.origin];
+  // Equal shares, and every flight a multiple of 5 bags: 186 at each check-in.
+  for (const auto& [station, bags] : per_station) EXPECT_EQ(bags, 186) << station;
+  EXPECT_EQ(per_station.size(), 5u);
+  EXPECT_NE(s.calibration, nullptr);
+}
+
 }  // namespace
 }  // namespace bagflow::network
