@@ -147,6 +147,16 @@ std::vector<ManifestBag> FlightBags(const Flight& flight, const CheckinRules& ru
   return bags;
 }
 
+std::vector<ManifestBag> ScheduleBags(const FlightSchedule& schedule) {
+  std::vector<ManifestBag> bags;
+  for (const Flight& f : schedule.flights) {
+    for (ManifestBag& bag : FlightBags(f, schedule.checkin)) bags.push_back(std::move(bag));
+  }
+  std::stable_sort(bags.begin(), bags.end(),
+                   [](const ManifestBag& a, const ManifestBag& b) { return a.arrival_s < b.arrival_s; });
+  return bags;
+}
+
 std::string CheckSchedule(const FlightSchedule& schedule) {
   if (std::string rule = CheckRules(schedule); !rule.empty()) return rule;
   std::set<std::string> ids;

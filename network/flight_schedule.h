@@ -35,6 +35,9 @@ std::vector<int> SmoothRoundRobin(const std::vector<double>& weights, int n);
 /// destination is the flight's station. In arrival order.
 std::vector<ManifestBag> FlightBags(const Flight& flight, const CheckinRules& rules);
 
+/// Every flight's bags (FlightBags), in arrival order (ties: the flights' order).
+std::vector<ManifestBag> ScheduleBags(const FlightSchedule& schedule);
+
 /// The rule a schedule breaks on its own (not against a scenario), "" when none: offsets within their
 /// bounds, check-in open > peak ≥ … ≥ close, make-up open > close, check-in closing before the make-up
 /// closes, flight ids unique and each flight's departure, bag count and weights within their bounds with a

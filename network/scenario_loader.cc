@@ -451,10 +451,8 @@ void ApplyFlights(Scenario* s) {
                       core::FormatNumber(window.close_s)));
     }
     station.window = window;
-    for (ManifestBag& bag : FlightBags(f, schedule.checkin)) s->demand.manifest.push_back(std::move(bag));
   }
-  std::stable_sort(s->demand.manifest.begin(), s->demand.manifest.end(),
-                   [](const ManifestBag& a, const ManifestBag& b) { return a.arrival_s < b.arrival_s; });
+  s->demand.manifest = ScheduleBags(schedule);  // `manifest` and `flights` exclude each other
 }
 
 void ParseController(const Section& root, Scenario* s) {

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/steps.h"
+#include "network/flight_schedule.h"
 #include "network/scenario_loader.h"
 
 namespace bagflow::network {
@@ -20,7 +21,19 @@ std::string Where(const Scenario& s) {
 
 void ScaleDemand(const ScenarioOverrides& o, Scenario* s) {
   if (o.demand_factor == 1.0) return;
-  if (!s->demand.manifest.empty()) {
+  FlightSchedule& schedule = s->demand.flights;
+  if (!schedule.flights.empty()) {
+    // A schedule's bags are its flights': each flight's count × the factor, rounded, drawn again.
+    for (Flight& f : schedule.flights) {
+      const double scaled = std::round(f.bags * o.demand_factor);
+      f.bags = scaled < 1e9 ? static_cast<int>(scaled) : 1000000000;  // the bound check below refuses it
+    }
+    if (const std::string rule = CheckSchedule(schedule); !rule.empty()) {
+      throw core::InputError(Where(*s), fmt::format("demand factor {}: demand: flights: {}",
+                                                    core::FormatNumber(o.demand_factor), rule));
+    }
+    s->demand.manifest = ScheduleBags(schedule);
+  } else if (!s->demand.manifest.empty()) {
     throw core::InputError(Where(*s), fmt::format("demand factor {}: a bag manifest cannot be scaled (only "
                                                   "rates and initial bags are)",
                                                   core::FormatNumber(o.demand_factor)));

@@ -23,7 +23,8 @@ namespace bagflow::network {
 ScenarioSetting ParseSetting(const std::string& text, const std::string& entry);
 
 struct ScenarioOverrides {
-  /// Every nominal demand rate and every initial bag count × this. A bag manifest cannot be scaled.
+  /// Every nominal demand rate, every initial bag count and every flight's bags (`demand.flights`, rounded)
+  /// × this. A bag manifest file cannot be scaled.
   double demand_factor = 1.0;
   /// The fleet × this, rounded to whole carts, shared over the stations' initial carts in proportion
   /// (largest remainders, ties in station order) and within the stations' capacities (what does not fit
@@ -42,8 +43,8 @@ struct ScenarioOverrides {
 
 /// `scenario` with `overrides` applied, validated again (network/scenario_loader.h's ValidateScenario).
 /// Throws core::InputError naming the scenario, the factor, its value and the rule: an invalid factor, a
-/// demand factor on a scenario with a bag manifest, a fleet that would be empty or would not fit the
-/// stations' stacks.
+/// demand factor on a scenario with a bag manifest file (or that makes a flight's bags leave their bound), a
+/// fleet that would be empty or would not fit the stations' stacks.
 Scenario ApplyOverrides(const Scenario& scenario, const ScenarioOverrides& overrides);
 
 }  // namespace bagflow::network

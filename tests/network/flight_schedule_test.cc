@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "network/scenario_loader.h"
+#include "network/scenario_overrides.h"
 #include "tests/common/test_util.h"
 
 namespace bagflow::network {
@@ -203,6 +204,26 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"with_manifest", "demand:\n", "demand:\n  manifest: bags.csv\n",
                 "give either a manifest or flights, not both"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
+
+TEST(FlightSchedule, DemandFactorScalesEachFlightsBags) {
+  const Scenario base = LoadScenarioFromString(kBase, "flights.yaml");
+  ScenarioOverrides o;
+  o.demand_factor = 1.5;
+  const Scenario s = ApplyOverrides(base, o);
+  EXPECT_EQ(s.demand.flights.flights[0].bags, 6);  // 4 × 1.5
+  EXPECT_EQ(s.demand.flights.flights[1].bags, 5);  // 3 × 1.5 = 4.5, rounded half away from zero
+  ASSERT_EQ(s.demand.manifest.size(), 11u);
+  const std::vector<ManifestBag> drawn = ScheduleBags(s.demand.flights);
+  for (std::size_t i = 0; i < drawn.size(); ++i) EXPECT_EQ(s.demand.manifest[i].id, drawn[i].id);
+  o.demand_factor = 1e6;  // 4 million bags for F1: beyond the bound
+  try {
+    ApplyOverrides(base, o);
+    ADD_FAILURE() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("demand: flights: list: flight 'F1': bags"));
+    EXPECT_THAT(e.what(), HasSubstr("must be in [0, 1000000] bags"));
+  }
+}
 
 // scenarios/terminal.yaml takes its windows and its 930 bags from its six flights (docs/design.md,
 // "terminal").
