@@ -26,7 +26,8 @@
 #   50-minute run holds every window whole (the last closes at 2 850 s; the run ends 150 s later).
 # - dt = 5 s and N_p = 16 (80 s): the ILP-MPC plans a typical loaded trip ahead (8-17 steps, `bagflow validate`),
 #   which at N_p = 12 it did not (empties stayed at make-up while check-in ran dry, gridlock on the flow plant);
-#   its median step on the flow plant is about 0.15 s.
+#   its median step is 0.2-0.4 s on the flow plant and 0.18 s on SUMO (2 shared cores), a few steps at the
+#   10 s time limit falling back.
 name: terminal
 description: "A single terminal: 5 check-in, 6 make-up stations, EBS, depot, 24 tracks, 200 carts, 6 flights, 930 bags"
 view: node
