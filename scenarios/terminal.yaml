@@ -19,17 +19,18 @@
 #   (docs/sumo-export.md, "Stations: parking areas").
 # - Fleet 200: the peak keeps about 0.8 carts/s x a ~170 s round trip = 140 carts moving, plus the stacks;
 #   static delivers the same with 160 or 260 carts, and more carts only circulate.
-# - Flights (demand.flights, docs/scenario-format.md): six narrow-bodies of 130-180 bags, 930 in all, departing
-#   every 150 s from 2 400 s. Make-up opens 30 min and closes 5 min before departure; check-in runs from 40 to
-#   10 min before with its peak 25 min before, so 5.6 % of a flight's bags arrive before its make-up opens and
-#   belong in the EBS. A real make-up opens 2-3 h before departure: the schedule is compressed so that a
-#   50-minute run holds every window whole (the last closes at 2 850 s; the run ends 150 s later).
-# - dt = 5 s and N_p = 16 (80 s): the ILP-MPC plans a typical loaded trip ahead (8-17 steps, `bagflow validate`),
-#   which at N_p = 12 it did not (empties stayed at make-up while check-in ran dry, gridlock on the flow plant);
-#   its median step is 0.2-0.4 s on the flow plant and 0.18 s on SUMO (2 shared cores), a few steps at the
-#   10 s time limit falling back.
+# - Flights (demand.flights, docs/scenario-format.md): six narrow-bodies of 130-180 bags, 930 in all,
+#   departing every 150 s from 2 400 s. Make-up opens 30 min and closes 5 min before departure; check-in runs
+#   from 40 to 10 min before with its peak 25 min before, so 5.6 % of a flight's bags arrive before its
+#   make-up opens and belong in the EBS. A real make-up opens 2-3 h before departure: the schedule is
+#   compressed so that a 50-minute run holds every window whole (the last closes at 2 850 s; the run ends
+#   150 s later).
+# - dt = 5 s and N_p = 16 (80 s): the ILP-MPC plans a typical loaded trip ahead (8-17 steps, `bagflow
+#   validate`), which at N_p = 12 it did not (empties stayed at make-up while check-in ran dry, gridlock on
+#   the flow plant); its median step is 0.2-0.4 s on the flow plant and 0.18 s on SUMO (2 shared cores), a
+#   few steps at the 10 s time limit falling back.
 name: terminal
-description: "A single terminal: 5 check-in, 6 make-up stations, EBS, depot, 24 tracks, 200 carts, 6 flights, 930 bags"
+description: "A single terminal: 5 check-in, 6 make-up stations, EBS, depot, 200 carts, 6 flights, 930 bags"
 view: node
 
 time:
