@@ -12,9 +12,13 @@
 #include "network/scenario_loader.h"
 #include "network/scenario_overrides.h"
 #include "tests/common/test_util.h"
+#include "tests/network/load_errors.h"
 
 namespace bagflow::network {
 namespace {
+
+using scenario_test::BadCase;
+using scenario_test::ErrorOf;
 
 using test::Replace;
 using ::testing::HasSubstr;
@@ -105,15 +109,6 @@ demand:
       - {id: F2, station: U2, departure_s: 1100, bags: 3, shares: {L2: 1}}
 )";
 
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    LoadScenarioFromString(yaml, "bad.yaml");
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(FlightSchedule, ScenarioGetsTheWindowsAndTheBags) {
   const Scenario s = LoadScenarioFromString(kBase, "flights.yaml");
   const Station& u1 = s.stations[static_cast<std::size_t>(s.StationIndex("U1"))];
@@ -146,13 +141,6 @@ TEST(FlightSchedule, ScenarioGetsTheWindowsAndTheBags) {
               "{id: U1, kind: unloading, junction: B, capacity_carts: 5, window_s: [200, 800]}"),
       "flights.yaml"));
 }
-
-struct BadCase {
-  const char* name;
-  const char* from;
-  const char* to;
-  const char* message;
-};
 
 class RejectsBadSchedule : public ::testing::TestWithParam<BadCase> {};
 

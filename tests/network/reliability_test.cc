@@ -12,9 +12,12 @@
 #include "tests/common/test_util.h"
 #include "tests/common/tiny_link.h"
 #include "tests/common/tiny_node.h"
+#include "tests/network/load_errors.h"
 
 namespace bagflow::network {
 namespace {
+
+using scenario_test::ErrorOf;
 
 using test::Replace;
 using ::testing::HasSubstr;
@@ -40,15 +43,6 @@ demand:
   rates:
     - {from: L, to: U, bags_per_s: 0.5, start_s: 0, end_s: 10}
 )";
-
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    LoadScenarioFromString(yaml, "bad.yaml");
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(Reliability, BaseScenariosAreValid) {
   EXPECT_NO_THROW(LoadScenarioFromString(kNode, "tiny.yaml"));

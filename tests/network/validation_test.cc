@@ -9,9 +9,13 @@
 #include "core/error.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
+#include "tests/network/load_errors.h"
 
 namespace bagflow::network {
 namespace {
+
+using scenario_test::BadCase;
+using scenario_test::ErrorOf;
 
 using ::testing::HasSubstr;
 
@@ -38,23 +42,7 @@ demand:
 
 using test::Replace;
 
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    LoadScenarioFromString(yaml, "bad.yaml");
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(Validation, BaseScenarioIsValid) { EXPECT_NO_THROW(LoadScenarioFromString(kBase, "tiny.yaml")); }
-
-struct BadCase {
-  const char* name;
-  const char* from;
-  const char* to;
-  const char* message;
-};
 
 class RejectsBadInput : public ::testing::TestWithParam<BadCase> {};
 
