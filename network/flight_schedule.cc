@@ -161,10 +161,16 @@ std::string CheckSchedule(const FlightSchedule& schedule) {
   if (std::string rule = CheckRules(schedule); !rule.empty()) return rule;
   std::set<std::string> ids;
   bool every_flight_has_shares = true;
+  double bags = 0.0;
   for (const Flight& f : schedule.flights) {
     if (std::string rule = CheckFlight(f, schedule); !rule.empty()) return rule;
     if (!ids.insert(f.id).second) return fmt::format("list: flight '{}' is given twice", f.id);
     every_flight_has_shares = every_flight_has_shares && !f.shares.empty();
+    bags += f.bags;
+  }
+  if (bags > kMaxScheduleBags) {
+    return fmt::format("list: the flights hold {} bags; a schedule draws at most {}", FormatNumber(bags),
+                       FormatNumber(kMaxScheduleBags));
   }
   if (!schedule.checkin.shares.empty() || !every_flight_has_shares)
     return CheckShares(schedule.checkin.shares, "checkin: shares");

@@ -14,6 +14,9 @@
 
 namespace bagflow::network {
 
+/// Most bags a departure schedule draws (docs/scenario-format.md, "Bounds"): every bag is a manifest record.
+inline constexpr double kMaxScheduleBags = 1e7;
+
 /// A flight's make-up window: [departure − open_before, departure − close_before), its opening clamped to
 /// t = 0 (a make-up that opened before the run is open from its start).
 TimeWindow MakeupWindow(const Flight& flight, const MakeupRules& rules);

@@ -83,6 +83,15 @@ TEST(FlightSchedule, BagsArriveAtTheCurvesMidQuantiles) {
   EXPECT_EQ(early[1].origin, "B");
 }
 
+TEST(FlightSchedule, AScheduleDrawsAtMostTenMillionBags) {
+  FlightSchedule schedule{{800, 200}, {900, 600, 300, {{"A", 1}}}, {}};
+  for (int i = 0; i < 11; ++i) schedule.flights.push_back({"F" + std::to_string(i), "U", 1000, 1000000, {}});
+  EXPECT_EQ(CheckSchedule(schedule),
+            "list: the flights hold 11000000 bags; a schedule draws at most 10000000");
+  schedule.flights.pop_back();
+  EXPECT_EQ(CheckSchedule(schedule), "");
+}
+
 // Two loading stations at A, two make-up stations at B.
 const char* kBase = R"(
 name: flights
