@@ -169,8 +169,8 @@ std::string CheckSchedule(const FlightSchedule& schedule) {
     bags += f.bags;
   }
   if (bags > kMaxScheduleBags) {
-    return fmt::format("list: the flights hold {} bags; a schedule draws at most {}", FormatNumber(bags),
-                       FormatNumber(kMaxScheduleBags));
+    return fmt::format("list: the flights hold {} bags; a schedule draws at most {}",
+                       static_cast<long long>(bags), static_cast<long long>(kMaxScheduleBags));
   }
   if (!schedule.checkin.shares.empty() || !every_flight_has_shares)
     return CheckShares(schedule.checkin.shares, "checkin: shares");
