@@ -22,14 +22,14 @@ void RegisterRunCommand(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "run one closed-loop simulation and print its KPI table");
   struct Args {
     std::optional<std::string> calibration;
-    std::string scenario = "scenarios/ch2-integrated.yaml";
+    std::string scenario = "scenarios/terminal.yaml";
     co_sim::RunRequest request;
     std::vector<std::string> settings;
     std::optional<double> warmup_s;
     bool no_plots = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (default: the reference ch2-integrated)");
+  cmd->add_option("SCENARIO", args->scenario, "scenario YAML file (default: the reference terminal)");
   cmd->add_option("--plant", args->request.plant, "sumo or flow (default: the scenario's plant)");
   cmd->add_option("--controller", args->request.controller, "controller name (default: the scenario's)");
   AddTextOption(cmd, "--out", &args->request.out_dir,

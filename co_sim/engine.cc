@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "co_sim/cumulative_curves.h"
 #include "co_sim/event_queue.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -31,14 +32,19 @@ struct DestinationBags {
 // Accumulates the KPIs (docs/outputs.md) step by step.
 class KpiAccount {
  public:
-  KpiAccount(const EngineParts& parts) : p_(parts), bags_(parts.graph->destinations().size()) {
+  KpiAccount(const EngineParts& parts)
+      : p_(parts), bags_(parts.graph->destinations().size()), step_arrived_(bags_.size(), 0.0) {
     const Eigen::VectorXd initial = model::InitialBags(*parts.scenario, *parts.demand);
     for (int i = 0; i < parts.demand->size(); ++i)
       bags_[parts.demand->pairs()[i].destination].arrived += initial[i];
+    for (const DestinationBags& b : bags_) curves_.emplace_back(parts.scenario->time.dt_s, b.arrived);
   }
 
   void Demand(const Eigen::VectorXd& q, double dt) {
-    for (int i = 0; i < q.size(); ++i) bags_[p_.demand->pairs()[i].destination].arrived += q[i] * dt;
+    for (int i = 0; i < q.size(); ++i) {
+      bags_[p_.demand->pairs()[i].destination].arrived += q[i] * dt;
+      step_arrived_[p_.demand->pairs()[i].destination] += q[i] * dt;
+    }
   }
 
   // A bag is on time when it reaches its station's stack within [open, close) (docs/outputs.md): steps
@@ -58,6 +64,12 @@ class KpiAccount {
                                    : after_.late) += bags;
       if (static_cast<int>(delivered_by_step_.size()) <= k) delivered_by_step_.resize(k + 1, 0.0);
       delivered_by_step_[k] += bags;
+    }
+    for (std::size_t z = 0; z < curves_.size(); ++z) {
+      curves_[z].AddStep(step_arrived_[z], z < static_cast<std::size_t>(s.delivered_bags.size())
+                                               ? std::max(0.0, s.delivered_bags[static_cast<int>(z)])
+                                               : 0.0);
+      step_arrived_[z] = 0.0;
     }
     kpi.blocked_flow += s.blocked_carts;
     kpi.cart_km_loaded += s.cart_m_loaded / 1000.0;
@@ -87,7 +99,11 @@ class KpiAccount {
     kpi.collisions = r.collisions;
     kpi.route_changes_refused = r.route_changes_refused;
     kpi.fleet_violations = std::max(kpi.fleet_violations, r.fleet_violations);
-    if (r.bag_system_times_s) kpi.system_time_s = ComputeStats(*r.bag_system_times_s);
+    if (r.bag_system_times_s) {
+      kpi.system_time_s = ComputeStats(*r.bag_system_times_s);
+    } else {
+      kpi.system_time_s = ComputeStats(FluidSystemTimes());
+    }
     if (kpi.gridlock && !r.gridlock_detail.empty())
       kpi.gridlock_where = fmt::format("{}; {}", kpi.gridlock_where.value_or(""), r.gridlock_detail);
     result->options.sumo_step_s = r.sumo_step_s;
@@ -130,6 +146,20 @@ class KpiAccount {
   Kpi kpi;
 
  private:
+  // The flow plants' bags have no identity: their system times are the FIFO quantiles of each loaded
+  // destination's cumulative curves (co_sim/cumulative_curves.h), ten per bag delivered.
+  std::vector<double> FluidSystemTimes() const {
+    std::vector<double> times;
+    const auto& dests = p_.graph->destinations();
+    for (std::size_t z = 0; z < curves_.size(); ++z) {
+      if (dests[z].cart_class != network::CartClass::kLoaded || curves_[z].delivered() <= 0.0) continue;
+      const int samples = static_cast<int>(std::clamp(std::ceil(10.0 * curves_[z].delivered()), 1.0, 1e5));
+      const std::vector<double> t = curves_[z].SystemTimesS(samples);
+      times.insert(times.end(), t.begin(), t.end());
+    }
+    return times;
+  }
+
   // The after-warm-up KPIs and the throughput per period [iP, (i+1)P): the deliveries of steps
   // [⌈iP / Δt⌉, ⌈(i+1)P / Δt⌉), the last period ending with the run.
   void FinishByTime(double duration_s) {
@@ -161,8 +191,10 @@ class KpiAccount {
   }
 
   const EngineParts& p_;
-  std::vector<DestinationBags> bags_;  // per NetworkGraph destination
-  DestinationBags after_;              // all destinations, deliveries after the warm-up
+  std::vector<DestinationBags> bags_;     // per NetworkGraph destination
+  std::vector<CumulativeCurves> curves_;  // per NetworkGraph destination: arrivals and deliveries
+  std::vector<double> step_arrived_;      // this step's arrivals, per destination
+  DestinationBags after_;                 // all destinations, deliveries after the warm-up
   std::vector<double> delivered_by_step_;
 };
 

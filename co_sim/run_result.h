@@ -75,7 +75,7 @@ struct Kpi {
   std::optional<int> route_changes_refused;
   int fallbacks = 0;
   double throughput_bags_per_h = 0.0;
-  std::optional<Stats> system_time_s;  ///< SUMO plant only
+  std::optional<Stats> system_time_s;  ///< per delivered bag; flow plants: FIFO on cumulative curves
   std::optional<Stats> controller_ms;
   bool gridlock = false;
   std::optional<double> gridlock_t_s;

@@ -29,9 +29,18 @@
 #   validate`), which at N_p = 12 it did not (empties stayed at make-up while check-in ran dry, gridlock on
 #   the flow plant); its median step is 0.2-0.4 s on the flow plant and 0.18 s on SUMO (2 shared cores), a
 #   few steps at the 10 s time limit falling back.
+# - early_unloading: refuse: a make-up lateral opens at its window, so an early cart is stored in the EBS,
+#   waits or circulates (docs/design.md, "Early unloading").
+# - kpi: the warm-up ends when the first make-up opens (600 s): before it the loop only fills. Throughput per
+#   quarter of an hour.
 name: terminal
 description: "A single terminal: 5 check-in, 6 make-up stations, EBS, depot, 200 carts, 6 flights, 930 bags"
 view: node
+early_unloading: refuse
+
+kpi:
+  warmup_s: 600
+  period_s: 900
 
 time:
   dt_s: 5

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds bagflow and runs the main job: a SUMO co-simulation of the default reference
-# scenario (ch2-integrated, ILP-MPC, `bagflow run` with no arguments), printing its KPI table. The run
-# directory is runs/ch2-integrated-sumo-ilp/.
+# scenario (terminal, ILP-MPC, `bagflow run` with no arguments), printing its KPI table. The run directory is
+# runs/terminal-sumo-ilp/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

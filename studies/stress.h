@@ -55,7 +55,7 @@ struct StressPoint {
   /// Mean wait of a bag at its loading station before a cart takes it, by Little's law: ∫ Σ_o bag[o] dt over
   /// the run / bags_total (docs/stress.md, "Delay"); the same on both plants.
   std::optional<double> delay_s;
-  std::optional<double> system_time_mean_s;  ///< SUMO: mean arrival → delivery of the delivered bags
+  std::optional<double> system_time_mean_s;  ///< mean arrival → delivery of the delivered bags
 };
 
 /// Per controller, from its points.
