@@ -2,6 +2,7 @@
 # Regenerates results/ from scratch: the current figures that README.md and docs/ link to instead of copying.
 # Builds what is missing (as scripts/run.sh does), wipes results/, then runs
 #   - bagflow compare on the reference scenarios, both plants:
+#       terminal (node view)        flow: static, soa, ilp                      SUMO: static, soa, sumo-reroute, ilp
 #       ch2-integrated (node view)  flow: static, soa, lp, ilp, nlp            SUMO: static, soa, ilp, sumo-reroute
 #       ch4-robust (link view)      flow: static, soa, mpc, tb-mpc, tb-mpc-opt under nominal and I–VII
 #                                   SUMO: static, soa, sumo-reroute, mpc, tb-mpc, tb-mpc-opt, nominal
@@ -10,7 +11,8 @@
 #       ch4-robust-calibrated       flow: static, soa, mpc                      SUMO: static, soa, mpc
 #     keeping results/<scenario>-<plant>/compare.csv (run_dir rewritten to runs/<run>), each run's
 #     summary.json under runs/, the printed table (compare.txt) and, for ch4 on the flow plant, Fig. 4.65;
-#   - bagflow diagnose on the SUMO runs of ILP (ch2) and MPC (ch4) and the flow run of MPC (ch4), nominal;
+#   - bagflow diagnose on the SUMO runs of ILP (terminal, ch2) and MPC (ch4) and the flow run of MPC (ch4),
+#     nominal;
 #   - bagflow two-level-study, travel-time --experiment ramp (both physical scenarios), the jam experiment
 #     (scripts/travel-time.sh, results/travel-time/), export-sumo --json (the physics report),
 #     synth-feedback (ch4-robust, Y2 = 0, terminal set) and synth-l2 (the 4x4 example's trade-off sweep);
@@ -70,6 +72,8 @@ compare() {
   python3 scripts/results_summary.py keep-compare "$work/$name" "$out/$name"
 }
 
+step terminal-flow compare terminal-flow terminal flow static,soa,ilp
+step terminal-sumo compare terminal-sumo terminal sumo static,soa,sumo-reroute,ilp
 step ch2-integrated-flow compare ch2-integrated-flow ch2-integrated flow static,soa,lp,ilp,nlp
 step ch2-integrated-sumo compare ch2-integrated-sumo ch2-integrated sumo static,soa,ilp,sumo-reroute
 step ch4-robust-flow compare ch4-robust-flow ch4-robust flow static,soa,mpc,tb-mpc,tb-mpc-opt \
@@ -89,6 +93,7 @@ diagnose() {
   mkdir -p "$out/$1"
   "$bagflow" diagnose "$work/$2" --out "$out/$1" >"$out/$1/diagnose.txt"
 }
+step diagnose-terminal-sumo-ilp diagnose diagnose-terminal-sumo-ilp terminal-sumo/ilp-np16-it3
 step diagnose-ch2-sumo-ilp diagnose diagnose-ch2-sumo-ilp ch2-integrated-sumo/ilp-np8-it3
 step diagnose-ch4-sumo-mpc diagnose diagnose-ch4-sumo-mpc ch4-robust-sumo/mpc-np25
 step diagnose-ch4-flow-mpc diagnose diagnose-ch4-flow-mpc ch4-robust-flow/mpc-np25

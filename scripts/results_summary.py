@@ -21,6 +21,8 @@ import sys
 
 # The compare runs in the order results.sh makes them, with a title each.
 COMPARES = [
+    ("terminal-flow", "terminal (node view, the default scenario; calibrated, early unloading refused), flow plant"),
+    ("terminal-sumo", "terminal, SUMO plant"),
     ("ch2-integrated-flow", "ch2-integrated (node view), flow plant"),
     ("ch2-integrated-sumo", "ch2-integrated (node view), SUMO plant"),
     ("ch4-robust-flow", "ch4-robust (link view), flow plant, nominal demand and disturbances I–VII"),
