@@ -153,12 +153,7 @@ TEST(FlightSchedule, ScenarioGetsTheWindowsAndTheBags) {
 
 class RejectsBadSchedule : public ::testing::TestWithParam<BadCase> {};
 
-TEST_P(RejectsBadSchedule, NamesFileEntryValueAndRule) {
-  const BadCase& c = GetParam();
-  const std::string message = ErrorOf(Replace(kBase, c.from, c.to));
-  EXPECT_THAT(message, HasSubstr("bad.yaml: ")) << c.name;
-  EXPECT_THAT(message, HasSubstr(c.message)) << c.name;
-}
+TEST_P(RejectsBadSchedule, NamesFileEntryValueAndRule) { ExpectRefused(kBase, GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Rules, RejectsBadSchedule,

@@ -3,8 +3,12 @@
 
 #include <string>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include "core/error.h"
 #include "network/scenario_loader.h"
+#include "tests/common/test_util.h"
 
 namespace bagflow::network::scenario_test {
 
@@ -25,5 +29,12 @@ struct BadCase {
   const char* to;
   const char* message;
 };
+
+/// Checks one rule's case on `base`: refused with a message that names the file and holds `c.message`.
+inline void ExpectRefused(const std::string& base, const BadCase& c) {
+  const std::string message = ErrorOf(test::Replace(base, c.from, c.to));
+  EXPECT_THAT(message, ::testing::HasSubstr("bad.yaml: ")) << c.name;
+  EXPECT_THAT(message, ::testing::HasSubstr(c.message)) << c.name;
+}
 
 }  // namespace bagflow::network::scenario_test

@@ -46,12 +46,7 @@ TEST(Validation, BaseScenarioIsValid) { EXPECT_NO_THROW(LoadScenarioFromString(k
 
 class RejectsBadInput : public ::testing::TestWithParam<BadCase> {};
 
-TEST_P(RejectsBadInput, NamesFileEntryValueAndRule) {
-  const BadCase& c = GetParam();
-  const std::string message = ErrorOf(Replace(kBase, c.from, c.to));
-  EXPECT_THAT(message, HasSubstr("bad.yaml: ")) << c.name;
-  EXPECT_THAT(message, HasSubstr(c.message)) << c.name;
-}
+TEST_P(RejectsBadInput, NamesFileEntryValueAndRule) { ExpectRefused(kBase, GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Rules, RejectsBadInput,
