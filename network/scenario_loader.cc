@@ -192,7 +192,7 @@ void ForEachItem(const Section& parent, const std::string& key, F&& visit) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     std::string name = fmt::format("{}[{}]", parent.Path(key), i);
     if (list[i].IsMap() && list[i]["id"] && list[i]["id"].IsScalar()) {
-      name += fmt::format(" ('{}')", list[i]["id"].Scalar());
+      name += fmt::format(" ('{}')", core::Shortened(list[i]["id"].Scalar()));
     }
     visit(Section(list[i], name, parent.file()));
   }
