@@ -22,9 +22,9 @@
 #
 #   bash scripts/results.sh            # BUILD_DIR=build by default; SKIP_DEPS=1 skips scripts/install-deps.sh
 #
-# Duration: about 9 minutes (530 s and 546 s in two runs) on the development machine, 2 cores shared with two
-# other engineers' builds while it ran (load average 3.5–6); most of it is ch4-robust on the flow plant
-# (40 runs), ch2's NLP-MPC and the benchmarks. results/timings.tsv records each step's wall time.
+# Duration: about 18 minutes (1 061 s) on the development machine, 2 cores shared with a CI build while it ran
+# (load average 4–6); most of it is terminal's ILP-MPC on both plants (about 6.5 minutes), ch2's NLP-MPC and the
+# benchmarks. results/timings.tsv records each step's wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${SKIP_DEPS:-0}" != 1 ]; then bash scripts/install-deps.sh; fi
