@@ -151,7 +151,8 @@ TEST(Reliability, LongValuesAreEchoedShortened) {
   EXPECT_LT(long_id.size(), 400u);
 }
 
-// A plain scalar with a blank line in it holds a newline; the item's label quotes it on the message's one line.
+// A plain scalar with a blank line in it holds a newline; the item's label quotes it on the message's one
+// line.
 TEST(Reliability, AnIdWithALineBreakStaysOnOneLine) {
   const std::string message = ErrorOf(Replace(kNode, "{id: AB, from: A,", "{id: A\n\n    B,"));
   EXPECT_THAT(message, HasSubstr("from: is required"));
