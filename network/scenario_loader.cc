@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
@@ -20,183 +19,20 @@
 #include "core/steps.h"
 #include "network/flight_schedule.h"
 #include "network/scenario_bounds.h"
-#include "network/yaml_value.h"
+#include "network/yaml_reading_internal.h"
 
 namespace bagflow::network {
 namespace {
 
-// A value as messages quote it: in quotes, shortened when long.
-std::string Echo(const std::string& text) { return "'" + core::Shortened(text) + "'"; }
+using yaml_reading::CheckDocument;
+using yaml_reading::Echo;
+using yaml_reading::ForEachItem;
+using yaml_reading::kMaxIntegerValue;
+using yaml_reading::LoadSingleDocument;
+using yaml_reading::Section;
 
-// Integers are read as numbers and must fit an int.
-constexpr double kMaxIntegerValue = 2147483647.0;
 // Largest bag manifest read (tens of millions of bags).
 constexpr std::size_t kMaxManifestBytes = std::size_t{1} << 30;
-
-// A YAML map with the path that leads to it, for messages such as
-// "x.yaml: line 12: tracks[3] ('T3').length_m: 'abc' is not a number".
-class Section {
- public:
-  // `node` may be absent (a section the file leaves out): then every key is absent. yaml-cpp's non-const
-  // operator[] inserts keys, so every lookup goes through the const Lookup().
-  Section(const YAML::Node& node, std::string path, const std::string& file)
-      : node_(node), present_(node.IsDefined() && !node.IsNull()), path_(std::move(path)), file_(file) {
-    if (present_ && !node_.IsMap()) Fail(path_, "must be a map of keys to values");
-  }
-  bool Has(const std::string& key) const {
-    return present_ && Lookup(key).IsDefined() && !Lookup(key).IsNull();
-  }
-  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  [[noreturn]] void Fail(const std::string& entry, const std::string& rule) const {
-    const int line = present_ ? node_.Mark().line + 1 : 0;
-    throw core::InputError(file_, line > 0 ? fmt::format("line {}: {}: {}", line, entry, rule)
-                                           : fmt::format("{}: {}", entry, rule));
-  }
-
-  // Every key must be one of `allowed`: typos are errors, not silently ignored.
-  void AllowOnly(std::initializer_list<const char*> allowed) const {
-    if (!present_) return;
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      bool ok = false;
-      std::string list;
-      for (const char* a : allowed) {
-        ok = ok || key == a;
-        list += list.empty() ? a : std::string(", ") + a;
-      }
-      if (!ok) Fail(Path(core::Shortened(key)), fmt::format("unknown key; expected one of: {}", list));
-    }
-  }
-
-  template <typename T>
-  T Get(const std::string& key, T fallback) const {
-    return Has(key) ? Convert<T>(Lookup(key), key) : fallback;
-  }
-  template <typename T>
-  T Require(const std::string& key) const {
-    if (!Has(key)) Fail(Path(key), "is required");
-    return Convert<T>(Lookup(key), key);
-  }
-  template <typename T>
-  std::optional<T> Optional(const std::string& key) const {
-    if (!Has(key)) return std::nullopt;
-    return Convert<T>(Lookup(key), key);
-  }
-
-  /// A map of names to values (`initial: {L1: 20}`), each value converted and checked as a single one.
-  template <typename T>
-  std::map<std::string, T> GetMap(const std::string& key) const {
-    std::map<std::string, T> result;
-    if (!Has(key)) return result;
-    const YAML::Node map = Lookup(key);
-    if (!map.IsMap()) Fail(Path(key), "must be a map of names to values");
-    for (const auto& kv : map) {
-      const std::string name = kv.first.Scalar();
-      result[name] = Child(key).template Convert<T>(kv.second, name);
-    }
-    return result;
-  }
-  /// A list of values (`window_s: [30, 45]`, `successors: [a, b]`), each converted as a single one.
-  template <typename T>
-  std::vector<T> GetList(const std::string& key) const {
-    std::vector<T> result;
-    if (!Has(key)) return result;
-    const YAML::Node list = Lookup(key);
-    if (!list.IsSequence()) Fail(Path(key), "must be a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      result.push_back(Convert<T>(list[i], fmt::format("{}[{}]", key, i)));
-    }
-    return result;
-  }
-
-  Section Child(const std::string& key) const { return Section(Raw(key), Path(key), file_); }
-  /// The value under `key`, or an undefined node when absent.
-  YAML::Node Raw(const std::string& key) const {
-    return Has(key) ? Lookup(key) : YAML::Node(YAML::NodeType::Undefined);
-  }
-  const YAML::Node& node() const { return node_; }
-  const std::string& file() const { return file_; }
-
-  // A value given in either of two units (e.g. bags_per_s or bags_per_min); exactly one must be present
-  // unless `required` is false, in which case `fallback` (in the first unit) is returned.
-  double EitherUnit(const std::string& key_a, const std::string& key_b, double b_to_a, bool required,
-                    double fallback = 0.0) const {
-    if (Has(key_a) && Has(key_b))
-      Fail(Path(key_b), fmt::format("give either {} or {}, not both", key_a, key_b));
-    if (Has(key_a)) return Require<double>(key_a);
-    if (Has(key_b)) return Require<double>(key_b) * b_to_a;
-    if (required) Fail(Path(key_a), fmt::format("is required (or {})", key_b));
-    return fallback;
-  }
-
- private:
-  // Numbers are finite (YAML's .inf and .nan are refused here, with the line), and integers are read as
-  // numbers first, so that a value beyond the integer range is refused before any conversion.
-  template <typename T>
-  T Convert(const YAML::Node& value, const std::string& key) const {
-    if constexpr (std::is_same_v<T, int>) {
-      const double number = Convert<double>(value, key);
-      if (number != std::floor(number))
-        Fail(Path(key), fmt::format("{} is not an integer", Echo(value.Scalar())));
-      if (std::abs(number) > kMaxIntegerValue) {
-        Fail(Path(key),
-             fmt::format("{} is outside the integer range [-2147483647, 2147483647]", Echo(value.Scalar())));
-      }
-      return static_cast<int>(number);
-    } else {
-      T converted{};
-      try {
-        converted = value.as<T>();
-      } catch (const YAML::Exception&) {
-        const std::string text = value.IsScalar() ? Echo(value.Scalar())
-                                                  : std::string("(a ") +
-                                                        (value.IsMap()        ? "map"
-                                                         : value.IsSequence() ? "list"
-                                                                              : "null") +
-                                                        ")";
-        Fail(Path(key), fmt::format("{} is not {}", text, TypeName<T>()));
-      }
-      if constexpr (std::is_same_v<T, double>) {
-        if (!std::isfinite(converted))
-          Fail(Path(key), fmt::format("{} is not a finite number", Echo(value.Scalar())));
-      }
-      return converted;
-    }
-  }
-  template <typename T>
-  static const char* TypeName() {
-    if constexpr (std::is_same_v<T, double>) return "a number";
-    if constexpr (std::is_same_v<T, int>) return "an integer";
-    if constexpr (std::is_same_v<T, bool>) return "true or false";
-    return "a string";
-  }
-
-  const YAML::Node Lookup(const std::string& key) const {
-    const YAML::Node& node = node_;
-    return node[key];
-  }
-
-  YAML::Node node_;
-  bool present_ = false;
-  std::string path_;
-  const std::string& file_;
-};
-
-// Iterates a list of maps, naming each item by its id when it has one.
-template <typename F>
-void ForEachItem(const Section& parent, const std::string& key, F&& visit) {
-  const YAML::Node list = parent.Raw(key);
-  if (!list.IsDefined()) return;
-  if (!list.IsSequence()) parent.Fail(parent.Path(key), "must be a list");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    std::string name = fmt::format("{}[{}]", parent.Path(key), i);
-    if (list[i].IsMap() && list[i]["id"] && list[i]["id"].IsScalar()) {
-      name += fmt::format(" ('{}')", core::Shortened(list[i]["id"].Scalar()));
-    }
-    visit(Section(list[i], name, parent.file()));
-  }
-}
 
 // A path a scenario names, relative to the scenario file's folder unless absolute.
 std::string Resolved(const std::string& scenario_path, const std::string& path) {
@@ -537,104 +373,6 @@ void ParseEarlyUnloadingAndKpi(const Section& root, Scenario* s) {
   s->kpi.warmup_s = k.Get<double>("warmup_s", s->kpi.warmup_s);
   s->kpi.period_s = k.Get<double>("period_s", s->kpi.period_s);
 }
-
-// Where each document of a YAML stream starts; the events themselves are not needed.
-class DocumentStarts : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-  }
-  void OnMapEnd() override {}
-  std::vector<YAML::Mark> marks;
-};
-
-// The file as one YAML document: a second document ('---') is refused, not ignored. The documents are
-// counted by a parser asked for at most two, not by YAML::LoadAll: yaml-cpp 0.7's LoadAll never returns on
-// some malformed input (a stray ',' at block level makes every further call report one more empty
-// document), growing without bound.
-YAML::Node LoadSingleDocument(const std::string& yaml_text, const std::string& source) {
-  if (yaml_text.size() > kMaxScenarioBytes) {
-    throw core::InputError(source, fmt::format("the scenario holds {} bytes, more than the {} bagflow reads",
-                                               yaml_text.size(), kMaxScenarioBytes));
-  }
-  YAML::Node doc;
-  DocumentStarts starts;
-  try {
-    doc = YAML::Load(yaml_text);
-    std::istringstream in(yaml_text);
-    YAML::Parser parser(in);
-    if (parser.HandleNextDocument(starts)) parser.HandleNextDocument(starts);
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(
-        source, fmt::format("line {}: not valid YAML: {}", e.mark.line + 1, core::Shortened(e.msg)));
-  }
-  if (starts.marks.size() > 1) {
-    const int line = starts.marks[1].line;
-    throw core::InputError(source,
-                           fmt::format("{}a second YAML document (after '---', or where the YAML stops "
-                                       "being one): a scenario file holds exactly one",
-                                       line >= 0 ? fmt::format("line {}: ", line + 1) : ""));
-  }
-  return doc;
-}
-
-// What no entry may hold, checked over the whole document before it is read: keys that are not plain names,
-// a key given twice in one map (yaml-cpp would keep the first silently), text longer than kMaxTextChars.
-// Aliases are followed; the walk stops after kMaxYamlNodes nodes, so a document of nested aliases cannot
-// make it run long.
-void CheckDocument(const YAML::Node& doc, const std::string& source) {
-  struct Item {
-    YAML::Node node;
-    std::string path;
-  };
-  std::vector<Item> stack = {{doc, ""}};
-  std::size_t visited = 0;
-  auto fail = [&](const YAML::Node& at, const std::string& path, const std::string& rule) {
-    const int line = at.Mark().line;
-    throw core::InputError(source, fmt::format("{}{}{}", line >= 0 ? fmt::format("line {}: ", line + 1) : "",
-                                               path.empty() ? "" : path + ": ", rule));
-  };
-  while (!stack.empty()) {
-    const Item item = std::move(stack.back());
-    stack.pop_back();
-    if (++visited > kMaxYamlNodes) {
-      fail(item.node, item.path,
-           fmt::format("the document has more than {} YAML nodes (aliases counted at each use)",
-                       kMaxYamlNodes));
-    }
-    if (item.node.IsScalar() && item.node.Scalar().size() > kMaxTextChars) {
-      fail(item.node, item.path,
-           fmt::format("{} is {} characters long; a value holds at most {}", Echo(item.node.Scalar()),
-                       item.node.Scalar().size(), kMaxTextChars));
-    }
-    if (item.node.IsSequence()) {
-      for (std::size_t i = 0; i < item.node.size(); ++i)
-        stack.push_back({item.node[i], fmt::format("{}[{}]", item.path, i)});
-    }
-    if (!item.node.IsMap()) continue;
-    std::map<std::string, int> first_line;
-    for (const auto& kv : item.node) {
-      if (!kv.first.IsScalar()) fail(kv.first, item.path, "a key must be a plain name, not a list or a map");
-      const std::string& key = kv.first.Scalar();
-      const std::string path = item.path.empty() ? key : item.path + "." + key;
-      if (key.size() > kMaxTextChars) fail(kv.first, item.path, fmt::format("key {} is too long", Echo(key)));
-      const auto [seen, inserted] = first_line.emplace(key, kv.first.Mark().line + 1);
-      if (!inserted) {
-        fail(kv.first, path,
-             fmt::format("the key is given twice in one map (first on line {}); give it once", seen->second));
-      }
-      stack.push_back({kv.second, path});
-    }
-  }
-}
-
 // One setting applied to the document: each part of its path steps into a map by key (added when absent,
 // a map when more parts follow) or into a list by index or by an item's id; the last part gets the value.
 void ApplySetting(YAML::Node doc, const ScenarioSetting& setting, const std::string& source) {
@@ -723,90 +461,7 @@ Scenario ParseScenario(const YAML::Node& doc, const std::string& source) {
   return s;
 }
 
-YamlValue ToValue(const YAML::Node& node) {
-  YamlValue v;
-  v.line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
-  if (node.IsScalar()) {
-    v.kind = YamlValue::Kind::kScalar;
-    v.scalar = node.Scalar();
-  } else if (node.IsSequence()) {
-    v.kind = YamlValue::Kind::kList;
-    for (const YAML::Node& item : node) v.items.push_back(ToValue(item));
-  } else if (node.IsMap()) {
-    v.kind = YamlValue::Kind::kMap;
-    for (const auto& kv : node) v.entries.push_back({kv.first.Scalar(), ToValue(kv.second)});
-  }
-  return v;
-}
-
-// A calibration file (docs/calibration.md); its rules against the scenario are network/calibration.cc's.
-Calibration ParseCalibration(const YAML::Node& doc, const std::string& source) {
-  if (!doc.IsDefined() || !doc.IsMap())
-    throw core::InputError(source, "a calibration file must be a YAML map");
-  const Section root(doc, "", source);
-  root.AllowOnly(
-      {"format", "scenario", "layout_sha256", "seed", "stations", "tracks", "merges", "travel_time"});
-  if (const std::string format = root.Require<std::string>("format"); format != kCalibrationFormat) {
-    root.Fail("format",
-              fmt::format("{} is not {}, the format this bagflow reads", Echo(format), kCalibrationFormat));
-  }
-  Calibration c;
-  c.source_path = source;
-  c.scenario_name = root.Get<std::string>("scenario", "");
-  c.layout_sha256 = root.Require<std::string>("layout_sha256");
-  c.seed = root.Get<int>("seed", c.seed);
-  ForEachItem(root, "stations", [&](const Section& st) {
-    st.AllowOnly({"id", "in_rate_carts_per_s", "out_rate_carts_per_s"});
-    c.stations.push_back({st.Require<std::string>("id"), st.Require<double>("in_rate_carts_per_s"),
-                          st.Require<double>("out_rate_carts_per_s")});
-  });
-  ForEachItem(root, "tracks", [&](const Section& t) {
-    t.AllowOnly({"id", "saturation_flow_carts_per_s", "capacity_carts", "jam_spacing_m"});
-    c.tracks.push_back({t.Require<std::string>("id"), t.Require<double>("saturation_flow_carts_per_s"),
-                        t.Require<int>("capacity_carts"), t.Require<double>("jam_spacing_m")});
-  });
-  ForEachItem(root, "merges", [&](const Section& m) {
-    m.AllowOnly({"junction", "capacity_carts_per_s", "inputs"});
-    MergeCalibration merge{m.Require<std::string>("junction"), m.Require<double>("capacity_carts_per_s"), {}};
-    if (!m.Has("inputs")) m.Fail(m.Path("inputs"), "is required");
-    ForEachItem(m, "inputs", [&](const Section& in) {
-      in.AllowOnly({"link", "capacity_carts_per_s"});
-      merge.inputs.push_back({in.Require<std::string>("link"), in.Require<double>("capacity_carts_per_s")});
-    });
-    c.merges.push_back(std::move(merge));
-  });
-  if (root.Has("travel_time")) {
-    const Section t = root.Child("travel_time");
-    t.AllowOnly({"experiment", "traversals", "jam_density_per_m", "discharge_carts_per_s",
-                 "greenshields_jam_density_per_m", "triangular_wave_speed_mps", "bpr_alpha", "bpr_beta"});
-    TravelTimeCalibration fit;
-    fit.experiment = t.Require<std::string>("experiment");
-    fit.traversals = t.Require<int>("traversals");
-    fit.jam_density_per_m = t.Require<double>("jam_density_per_m");
-    fit.discharge_carts_per_s = t.Require<double>("discharge_carts_per_s");
-    fit.greenshields_jam_density_per_m = t.Require<double>("greenshields_jam_density_per_m");
-    fit.triangular_wave_speed_mps = t.Require<double>("triangular_wave_speed_mps");
-    fit.bpr_alpha = t.Require<double>("bpr_alpha");
-    fit.bpr_beta = t.Require<double>("bpr_beta");
-    c.travel_time = fit;
-  }
-  return c;
-}
-
 }  // namespace
-
-const YamlValue* YamlValue::Find(const std::string& key) const {
-  for (const auto& [name, value] : entries) {
-    if (name == key) return &value;
-  }
-  return nullptr;
-}
-
-YamlValue LoadYamlValue(const std::string& text, const std::string& source) {
-  const YAML::Node doc = LoadSingleDocument(text, source);
-  CheckDocument(doc, source);
-  return ToValue(doc);
-}
 
 Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
                                 const CalibrationChoice& calibration,
@@ -844,20 +499,6 @@ Scenario LoadScenario(const std::string& path, const CalibrationChoice& calibrat
                       const std::vector<ScenarioSetting>& settings) {
   return LoadScenarioFromString(core::ReadRegularFile(path, "scenario file", kMaxScenarioBytes), path,
                                 calibration, settings);
-}
-
-Calibration LoadCalibration(const std::string& path, const Scenario& scenario) {
-  return LoadCalibrationFromString(core::ReadRegularFile(path, "calibration file", kMaxScenarioBytes), path,
-                                   scenario);
-}
-
-Calibration LoadCalibrationFromString(const std::string& yaml_text, const std::string& source_name,
-                                      const Scenario& scenario) {
-  const YAML::Node doc = LoadSingleDocument(yaml_text, source_name);
-  CheckDocument(doc, source_name);
-  Calibration calibration = ParseCalibration(doc, source_name);
-  ValidateCalibration(calibration, scenario);
-  return calibration;
 }
 
 std::vector<ManifestBag> LoadManifest(const std::string& path) {

@@ -75,6 +75,20 @@ TEST(Layering, EachLayerIncludesOnlyTheLayersBelowIt) {
   }
 }
 
+TEST(Layering, PrivateHeadersStayInTheirLayer) {
+  std::vector<std::string> layers = {"apps", "fuzz", "bench", "tests"};
+  for (const auto& [layer, allowed] : kAllowed) layers.push_back(layer);
+  for (const std::string& layer : layers) {
+    for (const fs::path& file : SourcesOf(layer)) {
+      for (const Include& inc : IncludesOf(file)) {
+        if (!inc.header.ends_with("_internal.h")) continue;
+        const std::string owner = inc.header.substr(0, inc.header.find('/'));
+        EXPECT_EQ(owner, layer) << inc.file << " includes " << inc.header << ", private to " << owner;
+      }
+    }
+  }
+}
+
 TEST(Layering, VendorHeadersStopAtTheirLayersSourceFiles) {
   struct Rule {
     std::regex header;
@@ -92,8 +106,12 @@ TEST(Layering, VendorHeadersStopAtTheirLayersSourceFiles) {
       for (const Include& inc : IncludesOf(file)) {
         for (const Rule& rule : rules) {
           if (!std::regex_search(inc.header, rule.header)) continue;
-          const bool ok = layer == rule.layer && file.extension() == ".cc";
-          EXPECT_TRUE(ok) << inc.file << " includes " << inc.header << ": only " << rule.layer << "/*.cc may";
+          // A layer's private header (<name>_internal.h) may hold the vendor's types: only that layer's own
+          // files include it (PrivateHeadersStayInTheirLayer).
+          const bool private_header = file.filename().string().ends_with("_internal.h");
+          const bool ok = layer == rule.layer && (file.extension() == ".cc" || private_header);
+          EXPECT_TRUE(ok) << inc.file << " includes " << inc.header << ": only " << rule.layer
+                          << "/*.cc and its *_internal.h may";
         }
       }
     }
