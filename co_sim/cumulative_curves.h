@@ -6,6 +6,7 @@
 /// t_D(q) − t_A(q). Their mean is the area between the curves over the bags delivered (Little's law); the
 /// order statistics assume FIFO per destination (docs/outputs.md, `kpi.system_time_s`).
 
+#include <algorithm>
 #include <vector>
 
 namespace bagflow::co_sim {
@@ -19,6 +20,11 @@ class CumulativeCurves {
   void AddStep(double arrived, double delivered);
   double arrived() const { return arrived_.back(); }
   double delivered() const { return delivered_.back(); }
+  /// Delivered in the first `steps` steps ([0, steps·Δt)); all of it when `steps` is beyond the last step.
+  double DeliveredBy(int steps) const {
+    return delivered_[static_cast<std::size_t>(
+        std::clamp(steps, 0, static_cast<int>(delivered_.size()) - 1))];
+  }
   /// The system times of `samples` evenly spaced quantiles (i + ½)/samples of the delivered bags, s; empty
   /// when nothing was delivered. A delivery beyond what arrived (rounding) counts as arriving at once.
   std::vector<double> SystemTimesS(int samples) const;

@@ -62,8 +62,6 @@ class KpiAccount {
         (k < dests[z].open_step    ? after_.early
          : k < dests[z].close_step ? after_.on_time
                                    : after_.late) += bags;
-      if (static_cast<int>(delivered_by_step_.size()) <= k) delivered_by_step_.resize(k + 1, 0.0);
-      delivered_by_step_[k] += bags;
     }
     for (std::size_t z = 0; z < curves_.size(); ++z) {
       curves_[z].AddStep(step_arrived_[z], z < static_cast<std::size_t>(s.delivered_bags.size())
@@ -182,8 +180,10 @@ class KpiAccount {
       period.end_s = std::min((i + 1) * w.period_s, duration_s);
       const int first = core::CeilSteps(period.start_s, dt, 0).steps;
       const int end = core::CeilSteps((i + 1) * w.period_s, dt, 0).steps;
-      for (int k = first; k < end && k < static_cast<int>(delivered_by_step_.size()); ++k)
-        period.bags_delivered += delivered_by_step_[k];
+      for (std::size_t z = 0; z < curves_.size(); ++z) {
+        if (p_.graph->destinations()[z].cart_class == network::CartClass::kLoaded)
+          period.bags_delivered += curves_[z].DeliveredBy(end) - curves_[z].DeliveredBy(first);
+      }
       period.bags_per_h = period.bags_delivered / ((period.end_s - period.start_s) / 3600.0);
       w.throughput_by_period.push_back(period);
     }
@@ -195,7 +195,6 @@ class KpiAccount {
   std::vector<CumulativeCurves> curves_;  // per NetworkGraph destination: arrivals and deliveries
   std::vector<double> step_arrived_;      // this step's arrivals, per destination
   DestinationBags after_;                 // all destinations, deliveries after the warm-up
-  std::vector<double> delivered_by_step_;
 };
 
 int StepOf(double t_s, double dt_s) { return core::CeilSteps(t_s, dt_s, 0).steps; }
