@@ -26,6 +26,8 @@ struct ControllerAssembly {
   std::unique_ptr<StageCost> cost;
   std::optional<int> horizon;         ///< N_p, for MPCs
   std::optional<int> ilp_iterations;  ///< LP solves per step, for the node view's MPCs
+  /// What the node view's MPCs minimise: "thesis" or "operator" (docs/lp-mpc.md, "Operator cost").
+  std::optional<std::string> controller_cost;
 };
 
 std::vector<std::string> NodeControllerNames();

@@ -44,6 +44,7 @@ ControllerAssembly AssembleNodeControllers(const network::Scenario& s, const mod
     }
     a.horizon = o.horizon_steps;
     a.ilp_iterations = o.ilp_iterations;
+    a.controller_cost = network::ToString(s.controller.node_cost);
   } else {
     a.controller = NodeHeuristic(controller, m);
   }

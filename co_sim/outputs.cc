@@ -78,6 +78,7 @@ Json OptionsJson(const RunOptionsEcho& o) {
   j["sumo_step_s"] = OrNull(o.sumo_step_s, "options.sumo_step_s");
   j["duration_s"] = Finite(o.duration_s, "options.duration_s");
   j["control_every_steps"] = o.control_every_steps;
+  j["controller_cost"] = o.controller_cost ? Json(*o.controller_cost) : Json(nullptr);  // extension
   if (!o.scenario_overrides.empty()) {
     Json overrides = Json::object();
     for (const auto& [name, factor] : o.scenario_overrides)
@@ -248,6 +249,7 @@ RunOptionsEcho ReadOptions(const ObjectReader& r) {
   o.dt_s = r.Number("dt_s");
   o.horizon = r.OptionalInteger("horizon");
   o.ilp_iterations = r.OptionalInteger("ilp_iterations");
+  if (r.Find("controller_cost") != nullptr) o.controller_cost = r.OptionalString("controller_cost");
   o.disturbance = r.String("disturbance");
   o.sumo_step_s = r.OptionalNumber("sumo_step_s");
   o.duration_s = r.Number("duration_s");

@@ -260,6 +260,7 @@ RunResult RunScenario(const network::Scenario& file_scenario, const RunRequest& 
     r->options.dt_s = scenario.time.dt_s;
     r->options.horizon = a.control.horizon;
     r->options.ilp_iterations = a.control.ilp_iterations;
+    r->options.controller_cost = a.control.controller_cost;
     r->options.disturbance = request.disturbance;
     r->options.duration_s = scenario.time.duration_s;
     r->options.control_every_steps = scenario.controller.control_every_steps;

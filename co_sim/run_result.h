@@ -93,6 +93,8 @@ struct RunOptionsEcho {
   double dt_s = 0.0;
   std::optional<int> horizon;         ///< null for controllers without a horizon
   std::optional<int> ilp_iterations;  ///< null unless the controller iterates LPs
+  /// "thesis" or "operator" for the node view's LP, ILP and NLP-MPC (docs/lp-mpc.md); null otherwise.
+  std::optional<std::string> controller_cost;
   std::string disturbance = "nominal";
   std::optional<double> sumo_step_s;  ///< null on the flow plant
   double duration_s = 0.0;

@@ -254,7 +254,11 @@ class NodeLpProblem::Builder {
 
 NodeLpProblem::NodeLpProblem(const model::NodeModel& model, const model::NodeCost& cost, int horizon_steps,
                              double return_penalty)
-    : model_(model), cost_(cost), horizon_(horizon_steps), return_penalty_(return_penalty) {
+    : model_(model),
+      cost_(cost),
+      horizon_(horizon_steps),
+      return_penalty_(return_penalty),
+      operator_cost_(model.scenario().controller.node_cost == network::NodeCostKind::kOperator) {
   BAGFLOW_ASSERT(horizon_steps >= 1, "horizon {} < 1", horizon_steps);
   lp_ = Builder(this).Run();
   backend_ = solvers::MakeClpBackend();
@@ -308,6 +312,8 @@ void NodeLpProblem::SetStep(const model::Observation& observation, const model::
   backend_->SetRowBounds(lower, upper);
   lp_.row_lower = lower;
   lp_.row_upper = upper;
+  step_ = observation.step;
+  if (operator_cost_) return;  // its costs depend on the delays: SetDelays sets them
   // (2.27) with normalisers 1: Σ_{j=1}^{N_p} J₁(k + j) + Σ_{j=0}^{N_p−1} [α₁J₂ + α₂Jᵉ](k + j).
   Eigen::VectorXd c = Eigen::VectorXd::Zero(num_cols());
   const int k = observation.step;
@@ -330,6 +336,9 @@ void NodeLpProblem::SetDelays(const FrozenDelays& delays) {
     backend_->SetCoefficient(tap.row, tap.col, value);
     tap.value = value;
   }
+  if (!operator_cost_) return;
+  lp_.cost = OperatorCosts(step_, delays);
+  backend_->SetCosts(lp_.cost);
 }
 
 FrozenDelays NodeLpProblem::DelaysAt(const Eigen::VectorXd& state) const {

@@ -50,7 +50,8 @@ class NodeLpProblem {
   /// Per control step: the observed state and arrivals, the forecast demand (bags/s; missing steps count as
   /// zero demand) and the weights of (2.27) at k + j.
   void SetStep(const model::Observation& observation, const model::Forecast& forecast);
-  /// Switches the delay taps to `delays` (only the coefficients that change are written).
+  /// Switches the delay taps to `delays` (only the coefficients that change are written). With the operator
+  /// cost it also sets the costs, which depend on where the frozen delays put each flow at the horizon's end.
   void SetDelays(const FrozenDelays& delays);
   /// A−LP (2.28): the travel times at the observed x(k) for every step of the horizon.
   FrozenDelays DelaysAt(const Eigen::VectorXd& state) const;
@@ -86,6 +87,11 @@ class NodeLpProblem {
   };
   class Builder;
 
+  /// docs/lp-mpc.md, "Operator cost": the weight ω_z of one undelivered bag for z at absolute step `step`.
+  double UndeliveredWeight(int destination, int step) const;
+  /// The operator cost's column costs at step k for the given frozen delays (mpc/node_lp_operator_cost.cc).
+  Eigen::VectorXd OperatorCosts(int k, const FrozenDelays& delays) const;
+
   int U(int input, int j) const { return u0_ + j * num_inputs_ + input; }
   int X(int state, int j) const { return x0_ + j * num_states_ + state; }
   int C(int unit, int j) const { return c0_ + j * num_units_ + unit; }
@@ -95,6 +101,8 @@ class NodeLpProblem {
   const model::NodeCost& cost_;
   int horizon_;
   double return_penalty_;
+  bool operator_cost_ = false;  ///< the scenario's `controller.cost` is `operator`
+  int step_ = 0;                ///< k of the last SetStep
   int num_inputs_ = 0, num_states_ = 0, num_units_ = 0, num_returns_ = 0;
   int u0_ = 0, x0_ = 0, c0_ = 0, r0_ = 0;
   std::vector<Occupancy> units_;

@@ -41,6 +41,8 @@ const char* ToString(StationKind kind) {
 
 const char* ToString(EarlyUnloading mode) { return mode == EarlyUnloading::kRefuse ? "refuse" : "accept"; }
 
+const char* ToString(NodeCostKind kind) { return kind == NodeCostKind::kOperator ? "operator" : "thesis"; }
+
 const char* ToString(FaultKind kind) {
   switch (kind) {
     case FaultKind::kTrackClosure:

@@ -206,6 +206,21 @@ struct NodeCostWeights {
   double t1 = 1.0;
 };
 
+/// What the node-view LP-MPCs minimise (docs/lp-mpc.md, "Operator cost"): the thesis' J of (2.27), or the
+/// operator's cost, which charges every bag until it is delivered.
+enum class NodeCostKind { kThesis, kOperator };
+const char* ToString(NodeCostKind kind);
+
+/// Weights of the operator cost, per bag (or cart) and step (docs/lp-mpc.md, "Operator cost").
+struct OperatorCostWeights {
+  double on_time = 1.0;   ///< an undelivered bag inside its window
+  double late = 5.0;      ///< an undelivered bag after its window closed
+  double early = 5.0;     ///< a bag delivered before its window opens, per step early
+  double waiting = 1.0;   ///< a bag still in its check-in queue
+  double moving = 0.05;   ///< a cart on a track (loaded or empty): energy and wear
+  double blocking = 0.1;  ///< an empty cart in an unloading station's stack
+};
+
 /// Cost weights of the vertical view, Table 3.1.
 struct VerticalCostWeights {
   double alpha1 = 1.0, alpha2 = 125.0, alpha3 = 1.0;
@@ -225,6 +240,8 @@ struct ControllerSpec {
   int mpc_every_steps = 1;  ///< two-level: its MPC re-solves every this many steps (the feedback every step)
   double u_max_carts_per_s = 6.0;  ///< flow bound (node view: per flow and per track; link view: per link)
   NodeCostWeights node;
+  NodeCostKind node_cost = NodeCostKind::kThesis;  ///< node view: what lp, ilp and nlp minimise
+  OperatorCostWeights operator_weights;
   VerticalCostWeights vertical;
 };
 

@@ -291,11 +291,30 @@ void ApplyFlights(Scenario* s) {
   s->demand.manifest = ScheduleBags(schedule);  // `manifest` and `flights` exclude each other
 }
 
+// docs/lp-mpc.md, "Operator cost": `cost: thesis | operator` and the operator's weights (node view only).
+void ParseOperatorCost(const Section& c, View view, ControllerSpec* spec) {
+  if (!c.Has("cost") && !c.Has("operator_weights")) return;
+  if (view != View::kNode) {
+    c.Fail(c.Path(c.Has("cost") ? "cost" : "operator_weights"),
+           "the operator cost is defined for the node view only (the node-view LP, ILP and NLP-MPC)");
+  }
+  const std::string kind = c.Get<std::string>("cost", "thesis");
+  if (kind != "thesis" && kind != "operator")
+    c.Fail(c.Path("cost"), fmt::format("{} is not a cost; expected thesis or operator", Echo(kind)));
+  spec->node_cost = kind == "operator" ? NodeCostKind::kOperator : NodeCostKind::kThesis;
+  const Section w = c.Child("operator_weights");
+  w.AllowOnly({"on_time", "late", "early", "waiting", "moving", "blocking"});
+  OperatorCostWeights& o = spec->operator_weights;
+  o.on_time = w.Get("on_time", o.on_time), o.late = w.Get("late", o.late), o.early = w.Get("early", o.early);
+  o.waiting = w.Get("waiting", o.waiting), o.moving = w.Get("moving", o.moving);
+  o.blocking = w.Get("blocking", o.blocking);
+}
+
 void ParseController(const Section& root, Scenario* s) {
   const Section c = root.Child("controller");
   c.AllowOnly({"name", "horizon_steps", "ilp_iterations", "time_limit_s", "warm_start_from_previous",
-               "control_every_steps", "mpc_every_steps", "u_max_carts_per_s", "u_max_carts_per_min",
-               "weights"});
+               "control_every_steps", "mpc_every_steps", "u_max_carts_per_s", "u_max_carts_per_min", "cost",
+               "operator_weights", "weights"});
   ControllerSpec& spec = s->controller;
   // The default is the view's own MPC (the node view's ILP-MPC is the default of docs/design.md), so that a
   // scenario that names no controller runs in every view.
@@ -327,6 +346,7 @@ void ParseController(const Section& root, Scenario* s) {
     n.s0 = w.Get("s0", n.s0), n.s1 = w.Get("s1", n.s1), n.n1 = w.Get("n1", n.n1), n.n2 = w.Get("n2", n.n2);
     n.r0 = w.Get("r0", n.r0), n.m1 = w.Get("m1", n.m1), n.m2 = w.Get("m2", n.m2), n.t1 = w.Get("t1", n.t1);
   }
+  ParseOperatorCost(c, s->view, &spec);
 }
 
 FaultKind ParseFaultKind(const Section& f) {

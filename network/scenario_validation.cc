@@ -467,6 +467,15 @@ class Checker {
              {"m2", n.m2},
              {"t1", n.t1}});
     }
+    const OperatorCostWeights& o = s_.controller.operator_weights;
+    for (const auto& [name, value] : {std::pair<const char*, double>{"on_time", o.on_time},
+                                      {"late", o.late},
+                                      {"early", o.early},
+                                      {"waiting", o.waiting},
+                                      {"moving", o.moving},
+                                      {"blocking", o.blocking}}) {
+      Bounded(value, kEntry, fmt::format("controller: operator_weights: {}", name));
+    }
   }
 
   void Fault(const FaultSpec& f) const {

@@ -81,6 +81,7 @@ std::vector<std::string> CompareCsvRecord(const CompareRow& row,
   f.push_back(Optional(row.cost_normalised));
   f.push_back(CsvNumber(r.kpi.by_time.warmup_s));
   f.push_back(CsvNumber(r.kpi.by_time.after.on_time_share));
+  f.push_back(r.options.controller_cost.value_or(""));
   return f;
 }
 
@@ -348,6 +349,7 @@ std::vector<std::string> CompareCsvHeader(const std::vector<std::string>& destin
   h.push_back("closed_loop_cost_normalised");
   h.push_back("warmup_s");  // extension: docs/outputs.md, "KPIs after the warm-up"
   h.push_back("on_time_share_after_warmup");
+  h.push_back("controller_cost");  // extension: docs/lp-mpc.md, "Operator cost"
   return h;
 }
 

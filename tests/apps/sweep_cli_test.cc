@@ -76,10 +76,11 @@ TEST(SweepCli, ASmallSweepWritesOneRowPerRunAndOnePerGroup) {
   const std::string csv = test::ReadFile(dir + "/out/sweep.csv");
   EXPECT_EQ(Lines(csv).size(), 1u + 4u) << csv;
   EXPECT_THAT(Lines(csv).at(0), HasSubstr("scenario,plant,controller,horizon,iterations,disturbance,seed,"));
-  EXPECT_THAT(Lines(csv).at(0), HasSubstr("on_time_share_U1,on_time_share_U2,normalised_demand,"
-                                          "closed_loop_cost_normalised,warmup_s,on_time_share_after_warmup,"
-                                          "run,state,status,exit_code,"
-                                          "scenario_file,demand_factor"));
+  EXPECT_THAT(Lines(csv).at(0),
+              HasSubstr("on_time_share_U1,on_time_share_U2,normalised_demand,"
+                        "closed_loop_cost_normalised,warmup_s,on_time_share_after_warmup,controller_cost,"
+                        "run,state,status,exit_code,"
+                        "scenario_file,demand_factor"));
   EXPECT_THAT(Column(csv, "run"), testing::ElementsAre("static-df0.8", "static-df1", "soa-df0.8", "soa-df1"));
   EXPECT_THAT(Column(csv, "state"), testing::Each("ran"));
   EXPECT_THAT(Column(csv, "run_dir"), testing::Contains("runs/soa-df1"));  // relative to DIR

@@ -292,7 +292,8 @@ TEST(Summary, HasEveryKeyOfSpecSection9InOrder) {
               ElementsAre("bagflow_commit", "sumo_version", "clp_version", "ipopt_version", "files"));
   EXPECT_EQ(j["status"], "completed");
   EXPECT_THAT(Keys(j["options"]), ElementsAre("view", "dt_s", "horizon", "ilp_iterations", "disturbance",
-                                              "sumo_step_s", "duration_s", "control_every_steps"));
+                                              "sumo_step_s", "duration_s", "control_every_steps",
+                                              "controller_cost"));  // the extension after §9's keys
   EXPECT_THAT(Keys(j["kpi"]), ElementsAreArray({"bags_total",
                                                 "bags_delivered",
                                                 "bags_on_time",

@@ -1,5 +1,5 @@
 bagflow_add_test(mpc_test SOURCES node_lp_mpc_test.cc node_nlp_mpc_test.cc vertical_lp_mpc_test.cc
-  early_unloading_test.cc LIBS bagflow_mpc bagflow_co_sim)
+  early_unloading_test.cc operator_cost_test.cc LIBS bagflow_mpc bagflow_co_sim)
 bagflow_add_test(l2_synthesis_test SOURCES l2_synthesis_test.cc LIBS bagflow_mpc)
 bagflow_add_test(link_mpc_test SOURCES link_mpc_test.cc tube_mpc_test.cc LIBS bagflow_co_sim bagflow_mpc bagflow_model bagflow_network)
 bagflow_add_test(two_level_test SOURCES two_level_test.cc LIBS bagflow_mpc bagflow_co_sim)

@@ -61,7 +61,8 @@ TEST(Compare, CsvHeaderIsExactlySpecSection9) {
                                              "normalised_demand",
                                              "closed_loop_cost_normalised",
                                              "warmup_s",
-                                             "on_time_share_after_warmup"};
+                                             "on_time_share_after_warmup",
+                                             "controller_cost"};
   EXPECT_EQ(csv[0], expected);
   EXPECT_EQ(csv[1][2], "soa");
   EXPECT_EQ(csv[1][3], "");  // no horizon
