@@ -87,6 +87,7 @@ Eigen::VectorXd NodeLpProblem::OperatorCosts(int k, const FrozenDelays& delays) 
     if (steps != network::kUnreachable) c[X(s, n)] += UndeliveredWeight(st.destination, k + n) * steps;
   }
   c.segment(r0_, horizon_ * num_returns_).setConstant(return_penalty_);
+  for (int o = 0; o < static_cast<int>(supplies_.size()); ++o) c[s0_ + o] = -supplies_[o].value;
   return c;
 }
 

@@ -35,6 +35,7 @@ class NodeLpProblem::Builder {
   solvers::LpProblem Run() {
     AddUnits();
     AddReturns();
+    AddSupplies();
     LayOut();
     for (int j = 0; j < p_.horizon_; ++j) {
       AddStateEntries(j);
@@ -42,14 +43,17 @@ class NodeLpProblem::Builder {
       AddUnitEntries(j);
       AddReturnEntries(j);
     }
+    AddSupplyEntries();
     solvers::LpProblem lp;
-    lp.constraints.resize(num_rows_, p_.r0_ + p_.horizon_ * p_.num_returns_);
+    lp.constraints.resize(num_rows_, p_.s0_ + static_cast<int>(p_.supplies_.size()));
     lp.constraints.setFromTriplets(triplets_.begin(), triplets_.end());  // keeps the stored zeros
     lp.row_lower = Eigen::Map<const Eigen::VectorXd>(row_lower_.data(), num_rows_);
     lp.row_upper = Eigen::Map<const Eigen::VectorXd>(row_upper_.data(), num_rows_);
     lp.col_lower = Eigen::VectorXd::Zero(lp.num_cols());
     lp.col_upper = Eigen::VectorXd::Constant(lp.num_cols(), kInfinity);
     lp.col_upper.segment(p_.u0_, p_.horizon_ * p_.num_inputs_).setConstant(m_.u_max_carts_per_s());  // (2.17)
+    for (int o = 0; o < static_cast<int>(p_.supplies_.size()); ++o)
+      lp.col_upper[p_.s0_ + o] = p_.supplies_[o].most;
     lp.cost = Eigen::VectorXd::Zero(lp.num_cols());
     p_.row_lower_ = lp.row_lower;
     p_.row_upper_ = lp.row_upper;
@@ -115,6 +119,7 @@ class NodeLpProblem::Builder {
     p_.x0_ = p_.u0_ + n * p_.num_inputs_;
     p_.c0_ = p_.x0_ + (n + 1) * p_.num_states_;
     p_.r0_ = p_.c0_ + n * p_.num_units_;
+    p_.s0_ = p_.r0_ + n * p_.num_returns_;
     const auto& pairs = m_.link_dests();
     p_.arrival_row_.assign(pairs.size(), std::vector<int>(n, -1));
     dyn_row_.assign(n, std::vector<int>(p_.num_states_));
@@ -153,6 +158,59 @@ class NodeLpProblem::Builder {
     for (int j = 0; j < n; ++j) {
       for (std::size_t g = 0; g < limits_.groups.size(); ++g)
         group_row_[j][g] = AddRow(-kInfinity, limits_.groups[g].limit_carts_per_s);
+    }
+  }
+
+  // docs/lp-mpc.md, "Operator cost": with that cost, per loading station o a column m_o of the bags at o at
+  // the horizon's end that have an empty cart to take them (m_o ≤ bags, m_o ≤ empties), each worth what it
+  // saves against waiting for the next empty, T_o steps away; at most what o loads in T_o.
+  void AddSupplies() {
+    if (!p_.operator_cost_) return;
+    const auto& stations = m_.scenario().stations;
+    const network::OperatorCostWeights& w = m_.scenario().controller.operator_weights;
+    for (int st = 0; st < static_cast<int>(stations.size()); ++st) {
+      if (stations[st].kind != StationKind::kLoading) continue;
+      const int dest = m_.graph().DestinationIndex(stations[st].id);
+      int next = network::kUnreachable;  // T_o: the nearest station that sends empties out
+      for (int from = 0; from < static_cast<int>(stations.size()); ++from) {
+        if (stations[from].kind != StationKind::kUnloading && stations[from].kind != StationKind::kDepot)
+          continue;
+        const int steps = m_.graph().NominalStepsFromStation(from, dest);
+        if (steps != network::kUnreachable && (next == network::kUnreachable || steps < next)) next = steps;
+      }
+      if (dest < 0 || next == network::kUnreachable) continue;
+      const double time_s = stations[st].out_time_s;  // the load time
+      const double rate = time_s > 0.0 ? stations[st].servers / time_s : m_.u_max_carts_per_s();
+      p_.supplies_.push_back({st, dest, -1, -1, (w.waiting + w.on_time) * next, rate * dt_ * next});
+    }
+  }
+
+  void AddSupplyEntries() {
+    const int n = p_.horizon_;
+    for (int o = 0; o < static_cast<int>(p_.supplies_.size()); ++o) {
+      NodeLpProblem::Supply& sup = p_.supplies_[o];
+      sup.bag_row = AddRow(-kInfinity, 0.0);
+      sup.empty_row = AddRow(-kInfinity, 0.0);
+      Add(sup.bag_row, p_.s0_ + o, 1.0);
+      Add(sup.empty_row, p_.s0_ + o, 1.0);
+      for (int s = 0; s < p_.num_states_; ++s) {
+        const model::NodeState& st = m_.states()[s];
+        if (st.kind == NodeStateKind::kBagQueue && st.station == sup.station)
+          Add(sup.bag_row, p_.X(s, n), -1.0);
+        const bool empties = (st.kind == NodeStateKind::kStack && st.station == sup.station) ||
+                             (st.kind == NodeStateKind::kTrackQueue && st.destination == sup.destination);
+        if (empties) Add(sup.empty_row, p_.X(s, n), -1.0);
+      }
+      // Empties still on a link at the horizon's end: switched by SetDelays like the delay taps.
+      for (int i = 0; i < p_.num_inputs_; ++i) {
+        const model::NodeInput& in = m_.inputs()[i];
+        if (in.destination != sup.destination) continue;
+        const int free_flow = TapRange(m_, in.to_link).second;
+        for (int j = std::max(0, n - free_flow); j < n; ++j) {
+          Add(sup.empty_row, p_.U(i, j), -dt_);
+          p_.supply_taps_.push_back({sup.empty_row, p_.U(i, j), in.to_link, j, -1, -dt_});
+        }
+      }
     }
   }
 
@@ -332,6 +390,12 @@ void NodeLpProblem::SetDelays(const FrozenDelays& delays) {
   const double dt = model_.dt_s();
   for (Tap& tap : taps_) {
     const double value = delays[tap.step][tap.link] == tap.delay ? -dt : 0.0;
+    if (value == tap.value) continue;
+    backend_->SetCoefficient(tap.row, tap.col, value);
+    tap.value = value;
+  }
+  for (Tap& tap : supply_taps_) {  // an empty counts for its station when it is still on the way at N
+    const double value = tap.step + delays[tap.step][tap.link] >= horizon_ ? -dt : 0.0;
     if (value == tap.value) continue;
     backend_->SetCoefficient(tap.row, tap.col, value);
     tap.value = value;

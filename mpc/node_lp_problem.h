@@ -85,6 +85,14 @@ class NodeLpProblem {
     double capacity;
     std::vector<int> in, out;  ///< inputs entering / leaving it
   };
+  /// docs/lp-mpc.md, "Operator cost": the bags at a loading station at the horizon's end that have an
+  /// empty cart to take them.
+  struct Supply {
+    int station, destination;  ///< the loading station and its (empty) destination
+    int bag_row, empty_row;    ///< m_o ≤ Σ_z x_bag[o, z](N); m_o ≤ the empties o has at N
+    double value;              ///< (waiting + on_time)·T_o per bag matched
+    double most;               ///< what o loads in T_o steps
+  };
   class Builder;
 
   /// docs/lp-mpc.md, "Operator cost": the weight ω_z of one undelivered bag for z at absolute step `step`.
@@ -104,11 +112,14 @@ class NodeLpProblem {
   bool operator_cost_ = false;  ///< the scenario's `controller.cost` is `operator`
   int step_ = 0;                ///< k of the last SetStep
   int num_inputs_ = 0, num_states_ = 0, num_units_ = 0, num_returns_ = 0;
-  int u0_ = 0, x0_ = 0, c0_ = 0, r0_ = 0;
+  int u0_ = 0, x0_ = 0, c0_ = 0, r0_ = 0, s0_ = 0;
   std::vector<Occupancy> units_;
   std::vector<int> return_pairs_;              ///< out-link LinkDest pairs with a return slack
   std::vector<std::vector<int>> arrival_row_;  ///< [pair][j]: the row its arrivals at k + j enter, or −1
   std::vector<Tap> taps_;
+  std::vector<Supply> supplies_;  ///< operator cost only
+  std::vector<Tap> supply_taps_;  ///< empties for a supply's station entering a link at `step`: −Δt when the
+                                  ///< frozen delay ends beyond the horizon, else 0 (`delay` unused)
   std::unique_ptr<solvers::LpBackend> backend_;
   solvers::LpProblem lp_;                  ///< a copy of what the backend holds, taps aside
   Eigen::VectorXd row_lower_, row_upper_;  ///< the static parts of the row bounds

@@ -92,6 +92,21 @@ TEST(OperatorCost, WhatTheHorizonCutsOffPaysItsShortestRemainingTrip) {
   EXPECT_DOUBLE_EQ(c[ring.lp.InputCol(ring.Input("q[AB → BC, U]"), 0)], 0.0);
 }
 
+// L's bags at N with an empty to take them (the last column): each saves waiting + on time (1 + 1) for the
+// T_L = 6 steps the next empty needs from U (U.out 1, CD 2, DA 2, L.in 1); at most what L loads in 6 s.
+TEST(OperatorCost, ABagMatchedWithAnEmptyAtTheHorizonsEndIsWorthTheWaitForTheNextEmpty) {
+  Ring ring;
+  const Eigen::VectorXd c = ring.CostsAt(18);
+  const int last = static_cast<int>(c.size()) - 1;
+  EXPECT_DOUBLE_EQ(c[last], -12.0);
+  EXPECT_DOUBLE_EQ(ring.lp.lp().col_upper[last], 6.0);
+  EXPECT_DOUBLE_EQ(ring.lp.lp().col_lower[last], 0.0);
+  // The thesis' cost has no such column.
+  const test::LoadedScenario<model::NodeModel> thesis("refuse-ring", test::kRefuseRing);
+  const model::NodeCost cost(thesis.model);
+  EXPECT_EQ(NodeLpProblem(thesis.model, cost, 4, 1000.0).num_cols(), ring.lp.num_cols() - 1);
+}
+
 // The closed loop on the ring: both bags delivered inside U's window [20, 60) s, every cart kept.
 TEST(OperatorCost, IlpDeliversTheRingsBagsInTheirWindow) {
   Ring ring;
