@@ -1,5 +1,6 @@
 #include "mpc/node_lp_mpc.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -33,6 +34,7 @@ std::string NodeLpMpcOptions::Validate() const {
   if (ilp_iterations < 1) return fmt::format("ilp_iterations {} must be >= 1", ilp_iterations);
   if (!(time_limit_s > 0.0)) return fmt::format("time_limit_s {} must be > 0", time_limit_s);
   if (lp_iteration_limit < 1) return fmt::format("lp_iteration_limit {} must be >= 1", lp_iteration_limit);
+  if (dual_pivot_budget < 1) return fmt::format("dual_pivot_budget {} must be >= 1", dual_pivot_budget);
   if (!(return_penalty >= 0.0) || !std::isfinite(return_penalty))
     return fmt::format("return_penalty {} must be finite and >= 0", return_penalty);
   return "";
@@ -59,6 +61,35 @@ FrozenDelays NodeLpMpc::InitialDelays(const model::Observation& observation) con
   return problem_->DelaysAlong(shifted);
 }
 
+// The dual simplex from the last basis is quick while the network changes little; where it is not (a step
+// that rearranges much of the plan, or the first solve, from the slack basis), Clp's presolve shrinks the LP
+// and a cold solve takes a fraction of the pivots (docs/lp-mpc.md, "Solving").
+solvers::SolveResult NodeLpMpc::SolveLp(double left_s) {
+  solvers::LpSolveOptions lp;
+  lp.warm_start = options_.lp_warm_start;
+  lp.time_limit_s = left_s;
+  lp.iteration_limit = options_.lp_iteration_limit;
+  if (!options_.lp_warm_start) {
+    problem_->ResetBasis();
+    return problem_->Solve(lp);
+  }
+  lp.iteration_limit = std::min(options_.lp_iteration_limit, options_.dual_pivot_budget);
+  const solvers::SolveResult attempt = problem_->Solve(lp);
+  if (!attempt.ok() || attempt.model_status != solvers::ModelStatus::kIterationLimit ||
+      options_.dual_pivot_budget >= options_.lp_iteration_limit)
+    return attempt;
+  problem_->ResetBasis();
+  lp.warm_start = false;
+  lp.algorithm = solvers::LpAlgorithm::kAutomatic;  // from scratch: Clp's initialSolve, with presolve
+  lp.iteration_limit = options_.lp_iteration_limit - attempt.iterations;
+  lp.time_limit_s = left_s - attempt.solve_time_ms / 1000.0;
+  if (lp.time_limit_s <= 0.0) return attempt;
+  solvers::SolveResult result = problem_->Solve(lp);
+  result.iterations += attempt.iterations;
+  result.solve_time_ms += attempt.solve_time_ms;
+  return result;
+}
+
 model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const model::Forecast& forecast) {
   const auto start = Clock::now();
   problem_->SetStep(observation, forecast);
@@ -73,12 +104,7 @@ model::ControlPlan NodeLpMpc::Plan(const model::Observation& observation, const 
       break;
     }
     problem_->SetDelays(delays);
-    solvers::LpSolveOptions lp;
-    lp.warm_start = options_.lp_warm_start;
-    lp.time_limit_s = left_s;
-    lp.iteration_limit = options_.lp_iteration_limit;
-    if (!options_.lp_warm_start) problem_->ResetBasis();
-    const solvers::SolveResult result = problem_->Solve(lp);
+    const solvers::SolveResult result = SolveLp(left_s);
     ++solves;
     if (!result.optimal()) {
       // Keep the last optimal iteration's plan; only a failed first solve is a failure.

@@ -27,6 +27,9 @@ struct NodeLpMpcOptions {
   int lp_iteration_limit = 100'000;            ///< simplex iterations per LP solve
   bool warm_start_from_previous_plan = false;  ///< footnote 3: first linearisation along the last prediction
   bool lp_warm_start = true;                   ///< re-solve from the previous basis (off: every solve cold)
+  /// With lp_warm_start: dual simplex pivots a solve may take before it is abandoned for a cold solve with
+  /// presolve (docs/lp-mpc.md, "Solving").
+  int dual_pivot_budget = 1'000;
   /// Cost of one cart sent back from a station out-link's end to its stack (the slack that keeps the LP
   /// feasible when the track after the station is full); far above any weight of (2.18).
   double return_penalty = 1000.0;
@@ -59,6 +62,11 @@ class NodeLpMpc : public model::Controller {
   /// the iteration before.
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
 
+ private:
+  /// One LP solve within `left_s` (docs/lp-mpc.md, "Solving").
+  solvers::SolveResult SolveLp(double left_s);
+
+ public:
   const NodeLpMpcOptions& options() const { return options_; }
   const NodeLpProblem& problem() const { return *problem_; }
   /// The prediction of the last Plan call (empty before the first successful one).

@@ -387,5 +387,27 @@ TEST(NodeLpMpc, WarmAndColdSolvesAgree) {
   }
 }
 
+// A warm dual simplex that runs out of its pivot budget is finished by a cold solve with presolve
+// (docs/lp-mpc.md, "Solving"): with a budget of 1 pivot nearly every solve takes that path, and the optima
+// are the unbudgeted ones.
+TEST(NodeLpMpc, ASolveOverItsPivotBudgetEndsColdWithTheSameOptimum) {
+  const Fixture f = Fixture::Ch2();
+  NodeLpMpcOptions tight = Options(8, 3);
+  tight.dual_pivot_budget = 1;
+  NodeLpMpc a(f.model, Options(8, 3)), b(f.model, tight);
+  model::NodePlant plant(f.model);
+  for (int k = 0; k < 30; ++k) {
+    const model::ControlPlan pa = a.Plan(plant.Observe(), f.Forecast(k, 8));
+    const model::ControlPlan pb = b.Plan(plant.Observe(), f.Forecast(k, 8));
+    ASSERT_FALSE(pa.info.fallback || pb.info.fallback) << k;  // a budget hit is not a failure
+    EXPECT_EQ(model::StatusText(pb.info), "optimal") << k;
+    EXPECT_NEAR(pa.info.objective, pb.info.objective, 1e-6 * (1.0 + std::abs(pa.info.objective))) << k;
+    plant.Step(pa.inputs[0], f.Forecast(k, 1).demand[0]);
+  }
+  NodeLpMpcOptions bad;
+  bad.dual_pivot_budget = 0;
+  EXPECT_EQ(bad.Validate(), "dual_pivot_budget 0 must be >= 1");
+}
+
 }  // namespace
 }  // namespace bagflow::mpc
