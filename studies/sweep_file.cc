@@ -121,8 +121,10 @@ void AddItemValues(const std::string& source, const YamlValue& item, const std::
   }
 }
 
+// `unique`: a value may appear once (a product would run it twice); a list's columns may repeat values, the
+// points it makes may not (checked in LoadSweepFromString).
 std::vector<std::string> Values(const std::string& source, const YamlValue& v, const std::string& entry,
-                                const std::string& axis) {
+                                const std::string& axis, bool unique = true) {
   std::vector<const YamlValue*> items;
   if (v.kind == YamlValue::Kind::kList) {
     for (const YamlValue& item : v.items) items.push_back(&item);
@@ -139,7 +141,7 @@ std::vector<std::string> Values(const std::string& source, const YamlValue& v, c
   }
   std::set<std::string> seen;
   for (const std::string& value : values) {
-    if (!seen.insert(value).second)
+    if (!seen.insert(value).second && unique)
       Fail(source, v, entry, fmt::format("'{}' is given twice; give each value once", value));
   }
   return values;
@@ -217,7 +219,7 @@ Sweep LoadSweepFromString(const std::string& text, const std::string& source) {
       if (std::string(e.axis_key) == "disturbance") sweep.axes.push_back({"disturbance", {"nominal"}});
       continue;
     }
-    SweepAxis axis{e.axis_key, Values(source, *v, e.file_key, e.axis_key)};
+    SweepAxis axis{e.axis_key, Values(source, *v, e.file_key, e.axis_key, sweep.product)};
     if (axis.key == "scenario") {
       for (std::string& path : axis.values) {
         if (fs::path(path).is_relative()) path = (folder / path).lexically_normal().string();
@@ -235,12 +237,12 @@ Sweep LoadSweepFromString(const std::string& text, const std::string& source) {
       } catch (const core::InputError& e) {
         Fail(source, values, entry, e.detail());
       }
-      sweep.axes.push_back({kSweepSetPrefix + path, Values(source, values, entry, "set")});
+      sweep.axes.push_back({kSweepSetPrefix + path, Values(source, values, entry, "set", sweep.product)});
     }
   }
   const YamlValue* seeds = doc.Find("seeds");
-  sweep.axes.push_back(
-      {"seed", seeds ? Values(source, *seeds, "seeds", "seed") : std::vector<std::string>{"1"}});
+  sweep.axes.push_back({"seed", seeds ? Values(source, *seeds, "seeds", "seed", sweep.product)
+                                      : std::vector<std::string>{"1"}});
   // The number of runs, and under `combine: list` the lengths.
   std::size_t runs = sweep.product ? 1 : 0;
   for (const SweepAxis& a : sweep.axes) {
@@ -257,6 +259,18 @@ Sweep LoadSweepFromString(const std::string& text, const std::string& source) {
   }
   if (runs > kMaxSweepRuns)
     throw core::InputError(source, fmt::format("the sweep has more than {} runs", kMaxSweepRuns));
+  if (!sweep.product) {  // a point given twice is two runs of the same thing under one name
+    std::map<std::vector<std::string>, std::size_t> first;
+    for (std::size_t i = 0; i < runs; ++i) {
+      std::vector<std::string> point;
+      for (const SweepAxis& a : sweep.axes) point.push_back(a.values.size() > 1 ? a.values[i] : a.values[0]);
+      if (const auto [at, fresh] = first.emplace(point, i); !fresh) {
+        throw core::InputError(source, fmt::format("combine: list: run {} repeats run {} (every value the "
+                                                   "same); give each point once",
+                                                   i + 1, at->second + 1));
+      }
+    }
+  }
   return sweep;
 }
 

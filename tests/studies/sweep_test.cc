@@ -89,6 +89,22 @@ TEST(SweepFile, ListTakesTheIthValueOfEveryAxisTogether) {
                         "--demand-factor", "1.2", "--set", "controller.horizon_steps=6"));
 }
 
+// A list's columns may repeat values (ILP-MPC under two costs, a heuristic once), its points may not.
+TEST(SweepFile, AListMayRepeatAValueButNotAPoint) {
+  const std::string list =
+      "scenarios: [../scenarios/ch2-integrated.yaml]\nplants: [flow]\ncombine: list\n"
+      "controllers: [static, ilp, ilp]\nset:\n  controller.cost: [thesis, thesis, operator]\n";
+  const std::vector<SweepPoint> points = ExpandSweep(LoadSweepFromString(list, "sweeps/l.yaml"));
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[0].name, "static-cost=thesis");
+  EXPECT_EQ(points[1].name, "ilp-cost=thesis");
+  EXPECT_EQ(points[2].name, "ilp-cost=operator");
+  EXPECT_THAT(LoadError(test::Replace(list, "[thesis, thesis, operator]", "[thesis, operator, operator]")),
+              HasSubstr("combine: list: run 3 repeats run 2 (every value the same); give each point once"));
+  EXPECT_THAT(LoadError(test::Replace(list, "combine: list", "combine: product")),
+              HasSubstr("controllers: 'ilp' is given twice"));
+}
+
 TEST(SweepFile, OnlyKeepsAPartUnderTheFullSweepsNames) {
   const Sweep sweep = LoadSweepFromString(
       std::string(kBase) + "disturbances: [nominal, I, IV]\nseeds: 1:20\n", "sweeps/mc.yaml");
