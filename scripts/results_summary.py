@@ -316,8 +316,10 @@ def calibration_section(results):
 
 def monte_carlo_section(results):
     parts = []
-    for name, text in text_blocks(results, "ch4-monte-carlo*", "aggregate.txt"):
-        parts += [f"## Monte-Carlo sweep `{name}` (`bagflow sweep`, docs/sweeps.md)", "",
+    blocks = text_blocks(results, "ch4-monte-carlo*", "aggregate.txt") + \
+        text_blocks(results, "terminal-load*", "aggregate.txt")
+    for name, text in blocks:
+        parts += [f"## Sweep `{name}` (`bagflow sweep`, docs/sweeps.md)", "",
                   f"How it was made: [`{name}/README.md`]({name}/README.md); per run: "
                   f"[`{name}/sweep.csv`]({name}/sweep.csv).", "", "```", text, "```", ""]
     return "\n".join(parts)
