@@ -1,4 +1,4 @@
-add_executable(bagflow main.cc cli_numbers.cc interrupt.cc run_command.cc validate_command.cc export_sumo_command.cc reach_command.cc report_command.cc diagnose_command.cc
+add_executable(bagflow main.cc cli_numbers.cc interrupt.cc run_command.cc validate_command.cc generate_command.cc export_sumo_command.cc reach_command.cc report_command.cc diagnose_command.cc
                synth_feedback_command.cc compare_command.cc travel_time_command.cc
                stress_command.cc calibrate_command.cc replay_command.cc sweep_command.cc synth_l2_command.cc two_level_study_command.cc)
 bagflow_target_defaults(bagflow)

@@ -28,5 +28,6 @@ void RegisterCalibrateCommand(CLI::App& app, CommandResult& result);
 void RegisterDiagnoseCommand(CLI::App& app, CommandResult& result);
 void RegisterReplayCommand(CLI::App& app, CommandResult& result);
 void RegisterSweepCommand(CLI::App& app, CommandResult& result);
+void RegisterGenerateCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace bagflow::apps

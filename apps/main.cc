@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   apps::RegisterCalibrateCommand(app, result);
   apps::RegisterReplayCommand(app, result);
   apps::RegisterSweepCommand(app, result);
+  apps::RegisterGenerateCommand(app, result);
   app.parse_complete_callback(
       [&] { core::SetLogLevel(verbose ? core::LogLevel::kInfo : core::LogLevel::kWarning); });
   try {
