@@ -276,8 +276,6 @@ std::vector<std::pair<std::string, double>> Shares(const Layout& layout, int hom
   return shares;
 }
 
-std::string Weight(double w) { return fmt::format("{:.6g}", w); }
-
 void EmitFlights(const Layout& layout, const std::vector<PlannedFlight>& flights,
                  const std::vector<int>& bags, const AirportOptions& o, std::string* out) {
   *out += "demand:\n  flights:\n";
@@ -288,19 +286,13 @@ void EmitFlights(const Layout& layout, const std::vector<PlannedFlight>& flights
   *out += "    list:\n";
   for (std::size_t f = 0; f < flights.size(); ++f) {
     const LayoutStation& st = layout.stations[flights[f].station];
-    std::string line = fmt::format("      - {{id: {}, station: {}, departure_s: {}, bags: {}, shares: {{",
-                                   flights[f].id, st.id, FormatNumber(flights[f].departure_s), bags[f]);
-    const auto shares = Shares(layout, layout.piers[st.pier].module, o);
-    for (std::size_t i = 0; i < shares.size(); ++i) {
-      std::string item = fmt::format("{}: {}{}", shares[i].first, Weight(shares[i].second),
-                                     i + 1 < shares.size() ? ", " : "}}\n");
-      if (line.size() + item.size() > 108) {
-        *out += line + "\n";
-        line = "          ";
-      }
-      line += item;
-    }
-    *out += line;
+    const std::string line =
+        fmt::format("      - {{id: {}, station: {}, departure_s: {}, bags: {}, shares: {{", flights[f].id,
+                    st.id, FormatNumber(flights[f].departure_s), bags[f]);
+    std::vector<std::string> items;
+    for (const auto& [id, w] : Shares(layout, layout.piers[st.pier].module, o))
+      items.push_back(fmt::format("{}: {:.6g}", id, w));
+    *out += airport_internal::WrappedItems(line, items, "          ", "}}");
   }
 }
 
@@ -341,9 +333,9 @@ std::string Header(const std::string& name, AirportPreset preset, int seed, cons
         "# Capacity {:.3f} carts/s: check-in {:.3f} (where the first station saturates at its share of the\n"
         "#   bags), loop {:.3f} (where track '{}' carries the lane flow {:.3f}; bags on shortest routes,\n"
         "#   their carts back empty to the same station).\n"
-        "# Demand: {} flights (one per make-up station), {} bags, departures {}-{} s, {} % of a flight's "
-        "bags\n"
-        "#   from its pier's terminal; the busiest 5 minutes bring {:.3f} bags/s = {:.3f} x capacity.\n",
+        "# Demand: {} flights (one per make-up station), {} bags, departures {}-{} s, {} % of a\n"
+        "#   flight's bags from its pier's terminal; the busiest 5 minutes bring {:.3f} bags/s = {:.3f} x\n"
+        "#   capacity.\n",
         c.carts_per_s(), c.checkin_carts_per_s, c.loop_carts_per_s, c.busiest_track, c.lane_carts_per_s,
         figures->flights, figures->bags, FormatNumber(kCheckinOpenS),
         FormatNumber(o.duration_s + kMakeup.close_before_s),
@@ -359,8 +351,7 @@ std::string Body(const std::string& name, AirportPreset preset, int seed, const 
   std::string b;
   b += fmt::format("name: {}\n", name);
   b += fmt::format(
-      "description: \"Generated ({}, seed {}): {} terminals, {} piers, {} check-in and {} make-up stations, "
-      "{} carts\"\n",
+      "description: \"Generated ({}, seed {}): {} terminals, {} piers, {} + {} stations, {} carts\"\n",
       ToString(preset), seed, o.terminals, o.piers, o.terminals * o.checkin_per_terminal,
       o.piers * o.makeup_per_pier, o.carts);
   b += "view: node\n";

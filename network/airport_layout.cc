@@ -241,26 +241,29 @@ double Layout::LaneFlowCartsPerS(double speed_mps) {
   return speed_mps / (kCartLengthM + kCartGapM + speed_mps * kTauS);
 }
 
-std::string Layout::CartsYaml(const AirportOptions& o) const {
-  std::string initial;
-  for (const LayoutStation& st : stations) {
-    if (st.initial_carts == 0) continue;
-    initial += fmt::format("{}{}: {}", initial.empty() ? "" : ", ", st.id, st.initial_carts);
-  }
-  std::string out = fmt::format("carts:\n  fleet: {}\n  initial: {{", o.carts);
-  std::size_t column = out.size() - out.rfind('\n');
-  for (std::size_t start = 0; start < initial.size();) {  // wrapped after a comma
-    std::size_t end = initial.find(", ", start);
-    end = end == std::string::npos ? initial.size() : end + 2;
-    if (column + (end - start) > 108) {
-      out += "\n            ";
-      column = 12;
+std::string WrappedItems(std::string line, const std::vector<std::string>& items, const std::string& indent,
+                         const std::string& end) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string item = items[i] + (i + 1 < items.size() ? "," : end);
+    if (i > 0 && line.size() + 1 + item.size() > kYamlColumns) {
+      out += line + "\n";
+      line = indent + item;
+    } else {
+      line += (i > 0 ? " " : "") + item;
     }
-    out += initial.substr(start, end - start);
-    column += end - start;
-    start = end;
   }
-  out += fmt::format("}}\n  length_m: {}\n  gap_m: {}\n  max_speed_mps: {}\n", FormatNumber(kCartLengthM),
+  return out + line + "\n";
+}
+
+std::string Layout::CartsYaml(const AirportOptions& o) const {
+  std::vector<std::string> initial;
+  for (const LayoutStation& st : stations) {
+    if (st.initial_carts > 0) initial.push_back(fmt::format("{}: {}", st.id, st.initial_carts));
+  }
+  std::string out = fmt::format("carts:\n  fleet: {}\n", o.carts);
+  out += WrappedItems("  initial: {", initial, "            ", "}");
+  out += fmt::format("  length_m: {}\n  gap_m: {}\n  max_speed_mps: {}\n", FormatNumber(kCartLengthM),
                      FormatNumber(kCartGapM), FormatNumber(o.track_speed_mps));
   out += "  accel_mps2: 2.5\n  decel_mps2: 4.5\n  emergency_decel_mps2: 9\n";
   return out;

@@ -63,6 +63,14 @@ struct Layout {
   std::string StationsYaml() const;
 };
 
+/// The width the file's wrapped lines stay within.
+inline constexpr std::size_t kYamlColumns = 108;
+
+/// `line` followed by `items` separated by ", ", wrapped before an item that would pass kYamlColumns onto a
+/// new line starting with `indent`; `end` closes the last item; ends with a newline.
+std::string WrappedItems(std::string line, const std::vector<std::string>& items, const std::string& indent,
+                         const std::string& end);
+
 /// The layout of valid `options` (AirportOptions::Validate).
 Layout BuildLayout(const AirportOptions& options);
 
