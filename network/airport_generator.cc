@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <type_traits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -49,90 +50,65 @@ class Rng {
   std::uint64_t state_;
 };
 
-std::string Integer(double v) { return fmt::format("{}", static_cast<long long>(std::llround(v))); }
-
-AirportParam Number(std::string_view key, std::string_view meaning, double min, double max, bool integer,
-                    void (*set)(AirportOptions&, double), std::string (*get)(const AirportOptions&)) {
+template <typename T>
+AirportParam Number(std::string_view key, std::string_view meaning, double min, double max,
+                    T AirportOptions::*field) {
   AirportParam p;
   p.key = key;
   p.meaning = meaning;
   p.min = min;
   p.max = max;
-  p.integer = integer;
-  p.set_number = set;
-  p.get = get;
+  p.integer = !std::is_floating_point_v<T>;
+  p.set_number = [field](AirportOptions& o, double v) { o.*field = static_cast<T>(v); };
+  p.get_number = [field](const AirportOptions& o) { return static_cast<double>(o.*field); };
   return p;
 }
 
-AirportParam Word(std::string_view key, std::string_view meaning, std::vector<std::string_view> choices,
-                  void (*set)(AirportOptions&, std::string_view), std::string (*get)(const AirportOptions&)) {
+template <typename T>
+AirportParam Word(std::string_view key, std::string_view meaning, T AirportOptions::*field,
+                  std::vector<std::pair<std::string_view, T>> choices) {
   AirportParam p;
   p.key = key;
   p.meaning = meaning;
-  p.choices = std::move(choices);
-  p.set_word = set;
-  p.get = get;
+  for (const auto& choice : choices) p.choices.push_back(choice.first);
+  p.set_word = [field, choices](AirportOptions& o, std::string_view w) {
+    for (const auto& [word, value] : choices) {
+      if (word == w) o.*field = value;
+    }
+  };
+  p.get_word = [field, choices](const AirportOptions& o) {
+    for (const auto& [word, value] : choices) {
+      if (o.*field == value) return std::string(word);
+    }
+    return std::string("?");
+  };
   return p;
 }
 
 std::vector<AirportParam> MakeParams() {
   using O = AirportOptions;
   return {
-      Number(
-          "terminals", "terminal modules (check-in row, up chord, down chord)", 1, 20, true,
-          [](O& o, double v) { o.terminals = static_cast<int>(v); },
-          [](const O& o) { return Integer(o.terminals); }),
-      Number(
-          "piers", "piers (make-up rows), spread over the modules", 1, 100, true,
-          [](O& o, double v) { o.piers = static_cast<int>(v); }, [](const O& o) { return Integer(o.piers); }),
-      Number(
-          "checkin_per_terminal", "check-in (loading) stations per terminal", 1, 40, true,
-          [](O& o, double v) { o.checkin_per_terminal = static_cast<int>(v); },
-          [](const O& o) { return Integer(o.checkin_per_terminal); }),
-      Number(
-          "makeup_per_pier", "make-up (unloading) stations per pier, one flight each", 1, 40, true,
-          [](O& o, double v) { o.makeup_per_pier = static_cast<int>(v); },
-          [](const O& o) { return Integer(o.makeup_per_pier); }),
-      Number(
-          "carts", "the fleet", 1, 100000, true, [](O& o, double v) { o.carts = static_cast<int>(v); },
-          [](const O& o) { return Integer(o.carts); }),
-      Number(
-          "track_speed", "track and cart speed, m/s; dt = 40 m / speed", 5, 10, false,
-          [](O& o, double v) { o.track_speed_mps = v; },
-          [](const O& o) { return FormatNumber(o.track_speed_mps); }),
-      Number(
-          "load", "busiest 5-minute demand over the capacity", 0.01, 2, false,
-          [](O& o, double v) { o.load = v; }, [](const O& o) { return FormatNumber(o.load); }),
-      Number(
-          "duration_s", "the run, s; every make-up window closes within it", 2400, 86400, false,
-          [](O& o, double v) { o.duration_s = v; }, [](const O& o) { return FormatNumber(o.duration_s); }),
-      Number(
-          "transfer_m", "chord length between the check-in and pier rows, m (a multiple of 40)", 160, 10000,
-          true, [](O& o, double v) { o.transfer_m = static_cast<int>(v); },
-          [](const O& o) { return Integer(o.transfer_m); }),
-      Number(
-          "ebs", "EBS stations (at most one per terminal module)", 1, 20, true,
-          [](O& o, double v) { o.ebs = static_cast<int>(v); }, [](const O& o) { return Integer(o.ebs); }),
-      Number(
-          "depots", "depots (at most one per terminal module)", 1, 20, true,
-          [](O& o, double v) { o.depots = static_cast<int>(v); },
-          [](const O& o) { return Integer(o.depots); }),
-      Number(
-          "sidings", "1: a passing siding beside every chord of 4 or more pieces; 0: none", 0, 1, true,
-          [](O& o, double v) { o.sidings = v != 0.0; }, [](const O& o) { return Integer(o.sidings); }),
-      Number(
-          "home_share", "share of a flight's bags checked in at its pier's terminal", 0, 1, false,
-          [](O& o, double v) { o.home_share = v; }, [](const O& o) { return FormatNumber(o.home_share); }),
-      Word(
-          "view", "the model view written", {"node", "link"},
-          [](O& o, std::string_view w) { o.view = w == "link" ? View::kLink : View::kNode; },
-          [](const O& o) { return std::string(ToString(o.view)); }),
-      Word(
-          "early_unloading", "what a make-up station does with carts before its window", {"accept", "refuse"},
-          [](O& o, std::string_view w) {
-            o.early_unloading = w == "refuse" ? EarlyUnloading::kRefuse : EarlyUnloading::kAccept;
-          },
-          [](const O& o) { return std::string(ToString(o.early_unloading)); }),
+      Number("terminals", "terminal modules (check-in row, up chord, down chord)", 1, 20, &O::terminals),
+      Number("piers", "piers (make-up rows), spread over the modules", 1, 100, &O::piers),
+      Number("checkin_per_terminal", "check-in (loading) stations per terminal", 1, 40,
+             &O::checkin_per_terminal),
+      Number("makeup_per_pier", "make-up (unloading) stations per pier, one flight each", 1, 40,
+             &O::makeup_per_pier),
+      Number("carts", "the fleet", 1, 100000, &O::carts),
+      Number("track_speed", "track and cart speed, m/s; dt = 40 m / speed", 5, 10, &O::track_speed_mps),
+      Number("load", "busiest 5-minute demand over the capacity", 0.01, 2, &O::load),
+      Number("duration_s", "the run, s; every make-up window closes within it", 2400, 86400, &O::duration_s),
+      Number("transfer_m", "chord length between the check-in and pier rows, m (a multiple of 40)", 160,
+             10000, &O::transfer_m),
+      Number("ebs", "EBS stations (at most one per terminal module)", 1, 20, &O::ebs),
+      Number("depots", "depots (at most one per terminal module)", 1, 20, &O::depots),
+      Number("sidings", "1: a passing siding beside every chord of 4 or more pieces; 0: none", 0, 1,
+             &O::sidings),
+      Number("home_share", "share of a flight's bags checked in at its pier's terminal", 0, 1,
+             &O::home_share),
+      Word("view", "the model view written", &O::view, {{"node", View::kNode}, {"link", View::kLink}}),
+      Word("early_unloading", "what a make-up station does with carts before its window", &O::early_unloading,
+           {{"accept", EarlyUnloading::kAccept}, {"refuse", EarlyUnloading::kRefuse}}),
   };
 }
 
@@ -148,6 +124,10 @@ const char* ToString(AirportPreset preset) {
       return "custom";
   }
   return "?";
+}
+
+std::string AirportParam::Text(const AirportOptions& options) const {
+  return choices.empty() ? fmt::format("{}", get_number(options)) : get_word(options);
 }
 
 const std::vector<AirportParam>& AirportParams() {
@@ -200,9 +180,9 @@ AirportOptions PresetOptions(AirportPreset preset) {
 std::string AirportOptions::Validate() const {
   for (const AirportParam& p : AirportParams()) {
     if (!p.choices.empty()) continue;
-    const double v = std::stod(p.get(*this));
+    const double v = p.get_number(*this);
     if (!(v >= p.min && v <= p.max) || (p.integer && v != std::floor(v))) {
-      return fmt::format("{} {} must be {} in [{}, {}]", p.key, p.get(*this),
+      return fmt::format("{} {} must be {} in [{}, {}]", p.key, p.Text(*this),
                          p.integer ? "an integer" : "a number", FormatNumber(p.min), FormatNumber(p.max));
     }
   }
@@ -307,7 +287,7 @@ std::string Header(const std::string& name, AirportPreset preset, int seed, cons
       name, ToString(preset), seed);
   std::size_t column = 3;
   for (const AirportParam& p : AirportParams()) {
-    const std::string item = fmt::format(" {}={}", p.key, p.get(o));
+    const std::string item = fmt::format(" {}={}", p.key, p.Text(o));
     if (column + item.size() > 108) {
       h += "\n#  ";
       column = 3;

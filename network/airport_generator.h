@@ -6,6 +6,7 @@
 /// goes into the file as `demand.flights`, so that network/flight_schedule.h turns it into bags when the
 /// file is loaded, as it does for the hand-made `terminal`.
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,8 +47,8 @@ struct AirportOptions {
 /// The preset's options; kCustom gives the generic defaults above, which a caller overrides.
 AirportOptions PresetOptions(AirportPreset preset);
 
-/// One `--param` key of `bagflow generate`: a number with its range, or a word with its choices; `set`
-/// stores a checked value, `get` reads it back (numbers as double, words as text).
+/// One `--param` key of `bagflow generate`: a number with its range, or a word with its choices, with the
+/// functions that store a checked value and read it back.
 struct AirportParam {
   std::string_view key;
   std::string_view meaning;
@@ -55,9 +56,13 @@ struct AirportParam {
   double max = 0.0;
   bool integer = false;
   std::vector<std::string_view> choices;  ///< words: the values allowed; empty for numbers
-  void (*set_number)(AirportOptions&, double) = nullptr;
-  void (*set_word)(AirportOptions&, std::string_view) = nullptr;
-  std::string (*get)(const AirportOptions&) = nullptr;
+  std::function<void(AirportOptions&, double)> set_number;
+  std::function<double(const AirportOptions&)> get_number;
+  std::function<void(AirportOptions&, std::string_view)> set_word;
+  std::function<std::string(const AirportOptions&)> get_word;
+
+  /// The value in `options` as `--param` takes it ("5", "0.7", "node").
+  std::string Text(const AirportOptions& options) const;
 };
 
 /// Every parameter, in the order docs/generate.md lists them.

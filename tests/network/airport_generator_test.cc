@@ -313,11 +313,12 @@ TEST(AirportGenerator, EveryParameterReadsBackWhatItSets) {
   for (const AirportParam& p : AirportParams()) {
     if (p.choices.empty()) {
       p.set_number(o, p.max);
-      EXPECT_EQ(std::stod(p.get(o)), p.max) << p.key;
+      EXPECT_EQ(p.get_number(o), p.max) << p.key;
+      EXPECT_EQ(std::stod(p.Text(o)), p.max) << p.key;
     } else {
       for (std::string_view c : p.choices) {
         p.set_word(o, c);
-        EXPECT_EQ(p.get(o), c) << p.key;
+        EXPECT_EQ(p.Text(o), c) << p.key;
       }
     }
     EXPECT_EQ(FindAirportParam(p.key), &p);
