@@ -178,6 +178,26 @@ TEST(AirportGenerator, TheGeometryIsWhatSumoNeeds) {
   }
 }
 
+// With an EBS in every module every bag's shortest route passes one (docs/generate.md, "Layout"): the route
+// runs through a junction where an EBS attaches, so static can store an early cart there.
+TEST(AirportGenerator, EveryShortestLoadedRoutePassesAnEbs) {
+  const Scenario s = Load(GenerateAirport(AirportPreset::kDenver, 1, PresetOptions(AirportPreset::kDenver)));
+  const NetworkGraph g = NetworkGraph::Build(s);
+  std::set<std::string> ebs_junctions;
+  for (int e : s.StationsOfKind(StationKind::kStorage)) ebs_junctions.insert(s.stations[e].junction);
+  for (int o : s.StationsOfKind(StationKind::kLoading)) {
+    for (int d : s.StationsOfKind(StationKind::kUnloading)) {
+      int passed = 0;
+      for (int l :
+           g.ShortestRoute(g.LinkIndex(s.stations[o].id + ".out"), g.DestinationIndex(s.stations[d].id))) {
+        const Link& link = g.links()[l];
+        if (link.track >= 0) passed += ebs_junctions.count(s.tracks[link.track].to) > 0 ? 1 : 0;
+      }
+      EXPECT_EQ(passed, 1) << s.stations[o].id << " -> " << s.stations[d].id;
+    }
+  }
+}
+
 // The check-in rate at which the first loading station saturates: its service rate over its share of the
 // manifest's bags.
 double CheckinCapacity(const Scenario& s) {
