@@ -116,7 +116,9 @@ TEST(OperatorCost, IlpDeliversTheRingsBagsInTheirWindow) {
   model::NodePlant plant(ring.model);
   test::RunSteps(ring, plant, ilp, 60, [&](int k) {
     EXPECT_NEAR(plant.CartsTotal(), 3.0, 1e-9) << "k " << k;
-    if (k < 19) EXPECT_NEAR(plant.bags_delivered(), 0.0, 1e-9) << "early at k " << k;
+    if (k < 19) {
+      EXPECT_NEAR(plant.bags_delivered(), 0.0, 1e-9) << "early at k " << k;
+    }
   });
   EXPECT_NEAR(plant.bags_delivered(), 2.0, 1e-6);
 }
