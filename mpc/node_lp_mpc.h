@@ -29,7 +29,7 @@ struct NodeLpMpcOptions {
   bool lp_warm_start = true;                   ///< re-solve from the previous basis (off: every solve cold)
   /// With lp_warm_start: dual simplex pivots a solve may take before it is abandoned for a cold solve with
   /// presolve (docs/lp-mpc.md, "Solving").
-  int dual_pivot_budget = 300;
+  int dual_pivot_budget = 1'000;
   /// Cost of one cart sent back from a station out-link's end to its stack (the slack that keeps the LP
   /// feasible when the track after the station is full); far above any weight of (2.18).
   double return_penalty = 1000.0;
