@@ -207,6 +207,12 @@ RunResult RunScenario(const network::Scenario& file_scenario, const RunRequest& 
         "are",
         scenario.source_path);
   }
+  if (scenario.demand.poisson && !scenario.demand.manifest.empty()) {
+    core::Log(core::LogLevel::kWarning,
+              "{}: demand: poisson: true draws the rate demand only; the {} bags of the manifest (or of "
+              "demand.flights) arrive at their given times, whatever the seed",
+              scenario.source_path, scenario.demand.manifest.size());
+  }
   const bool reroute = controller == kSumoReroute;
   if (reroute && plant != "sumo") {
     throw core::InputError(
