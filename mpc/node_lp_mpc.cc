@@ -66,11 +66,11 @@ FrozenDelays NodeLpMpc::InitialDelays(const model::Observation& observation) con
 // and a cold solve takes a fraction of the pivots (docs/lp-mpc.md, "Solving").
 solvers::SolveResult NodeLpMpc::SolveLp(double left_s) {
   solvers::LpSolveOptions lp;
-  lp.warm_start = options_.lp_warm_start;
   lp.time_limit_s = left_s;
   lp.iteration_limit = options_.lp_iteration_limit;
   if (!options_.lp_warm_start) {
     problem_->ResetBasis();
+    lp.warm_start = false;
     return problem_->Solve(lp);
   }
   lp.iteration_limit = std::min(options_.lp_iteration_limit, options_.dual_pivot_budget);

@@ -62,11 +62,6 @@ class NodeLpMpc : public model::Controller {
   /// the iteration before.
   model::ControlPlan Plan(const model::Observation& observation, const model::Forecast& forecast) override;
 
- private:
-  /// One LP solve within `left_s` (docs/lp-mpc.md, "Solving").
-  solvers::SolveResult SolveLp(double left_s);
-
- public:
   const NodeLpMpcOptions& options() const { return options_; }
   const NodeLpProblem& problem() const { return *problem_; }
   /// The prediction of the last Plan call (empty before the first successful one).
@@ -74,6 +69,8 @@ class NodeLpMpc : public model::Controller {
 
  private:
   FrozenDelays InitialDelays(const model::Observation& observation) const;
+  /// One LP solve within `left_s` (docs/lp-mpc.md, "Solving").
+  solvers::SolveResult SolveLp(double left_s);
 
   const model::NodeModel& model_;
   NodeLpMpcOptions options_;

@@ -41,35 +41,33 @@ Eigen::VectorXd NodeLpProblem::OperatorCosts(int k, const FrozenDelays& delays) 
     if (graph.destinations()[z].cart_class != CartClass::kLoaded) continue;
     for (int a = n; a >= 1; --a) reward[z][a] = reward[z][a + 1] + UndeliveredWeight(z, k + a);
   }
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < num_inputs_; ++i) {
-      const model::NodeInput& in = model_.inputs()[i];
-      const network::Destination& dest = graph.destinations()[in.destination];
-      if (dest.cart_class != CartClass::kLoaded) continue;
-      const int delay = delays[j][in.to_link];
-      const int arrival = j + delay + 1;  // the state x(arrival) first holds the carts at the link's end
-      const bool terminal = std::find(dest.terminal_links.begin(), dest.terminal_links.end(), in.to_link) !=
-                            dest.terminal_links.end();
-      if (arrival <= n) {
-        if (!terminal) continue;  // still on the way inside the horizon: its next move decides
+  for (int i = 0; i < num_inputs_; ++i) {
+    const model::NodeInput& in = model_.inputs()[i];
+    const network::Destination& dest = graph.destinations()[in.destination];
+    if (dest.cart_class != CartClass::kLoaded) continue;
+    const bool terminal = std::find(dest.terminal_links.begin(), dest.terminal_links.end(), in.to_link) !=
+                          dest.terminal_links.end();
+    // Beyond the horizon: the steps after N until its shortest trip delivers it.
+    const int rest = std::max(
+        graph.NominalStepsFromLink(in.to_link, in.destination) - graph.links()[in.to_link].delay_steps, 0);
+    for (int j = 0; j < n; ++j) {
+      const int arrival = j + delays[j][in.to_link] + 1;  // x(arrival) first holds the carts at its end
+      if (arrival > n) {
+        c[U(i, j)] += dt * UndeliveredWeight(in.destination, k + n) * (arrival - 1 - n + rest);
+      } else if (terminal) {  // (not terminal: still on the way inside the horizon, its next move decides)
         c[U(i, j)] -= dt * reward[in.destination][arrival];
         if (k + arrival < dest.open_step) c[U(i, j)] += dt * w.early * (dest.open_step - k - arrival);
-        continue;
       }
-      // Beyond the horizon: the steps after N until its shortest trip delivers it.
-      const int rest =
-          graph.NominalStepsFromLink(in.to_link, in.destination) - graph.links()[in.to_link].delay_steps;
-      c[U(i, j)] += dt * UndeliveredWeight(in.destination, k + n) * (arrival - 1 - n + std::max(rest, 0));
     }
   }
-  for (int j = 1; j <= n; ++j) {
-    for (int s = 0; s < num_states_; ++s) {
-      const model::NodeState& st = model_.states()[s];
-      const bool unloading_stack = st.kind == NodeStateKind::kStack &&
-                                   model_.scenario().stations[st.station].kind == StationKind::kUnloading;
-      if (st.kind == NodeStateKind::kBagQueue) c[X(s, j)] += w.waiting;
-      if (unloading_stack) c[X(s, j)] += w.blocking;
-    }
+  for (int s = 0; s < num_states_; ++s) {
+    const model::NodeState& st = model_.states()[s];
+    const bool unloading_stack = st.kind == NodeStateKind::kStack &&
+                                 model_.scenario().stations[st.station].kind == StationKind::kUnloading;
+    const double per_step = st.kind == NodeStateKind::kBagQueue ? w.waiting
+                            : unloading_stack                   ? w.blocking
+                                                                : 0.0;
+    for (int j = 1; j <= n; ++j) c[X(s, j)] += per_step;
   }
   for (int u = 0; u < num_units_; ++u) {
     if (units_[u].station >= 0) continue;  // a track: its carts, queued and in transit

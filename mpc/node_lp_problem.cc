@@ -388,18 +388,15 @@ void NodeLpProblem::SetDelays(const FrozenDelays& delays) {
   BAGFLOW_ASSERT(static_cast<int>(delays.size()) >= horizon_, "delays for {} steps, horizon {}",
                  delays.size(), horizon_);
   const double dt = model_.dt_s();
-  for (Tap& tap : taps_) {
-    const double value = delays[tap.step][tap.link] == tap.delay ? -dt : 0.0;
-    if (value == tap.value) continue;
+  auto set = [&](Tap& tap, bool on) {  // only the coefficients that change are written
+    const double value = on ? -dt : 0.0;
+    if (value == tap.value) return;
     backend_->SetCoefficient(tap.row, tap.col, value);
     tap.value = value;
-  }
-  for (Tap& tap : supply_taps_) {  // an empty counts for its station when it is still on the way at N
-    const double value = tap.step + delays[tap.step][tap.link] >= horizon_ ? -dt : 0.0;
-    if (value == tap.value) continue;
-    backend_->SetCoefficient(tap.row, tap.col, value);
-    tap.value = value;
-  }
+  };
+  for (Tap& tap : taps_) set(tap, delays[tap.step][tap.link] == tap.delay);
+  // An empty counts for its station when it is still on the way at N.
+  for (Tap& tap : supply_taps_) set(tap, tap.step + delays[tap.step][tap.link] >= horizon_);
   if (!operator_cost_) return;
   lp_.cost = OperatorCosts(step_, delays);
   backend_->SetCosts(lp_.cost);

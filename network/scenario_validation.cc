@@ -439,10 +439,11 @@ class Checker {
 
   void Weights() const {
     const char* kEntry = "controller.weights";
-    auto check = [&](std::initializer_list<std::pair<const char*, double>> weights) {
+    auto check = [&](std::initializer_list<std::pair<const char*, double>> weights,
+                     const char* table = "weights") {
       for (const auto& [name, value] : weights) {
         Bounded(value, std::string_view(name) == "c_gamma" ? "controller.weights.c_gamma" : kEntry,
-                fmt::format("controller: weights: {}", name));
+                fmt::format("controller: {}: {}", table, name));
       }
     };
     const NodeCostWeights& n = s_.controller.node;
@@ -468,14 +469,13 @@ class Checker {
              {"t1", n.t1}});
     }
     const OperatorCostWeights& o = s_.controller.operator_weights;
-    for (const auto& [name, value] : {std::pair<const char*, double>{"on_time", o.on_time},
-                                      {"late", o.late},
-                                      {"early", o.early},
-                                      {"waiting", o.waiting},
-                                      {"moving", o.moving},
-                                      {"blocking", o.blocking}}) {
-      Bounded(value, kEntry, fmt::format("controller: operator_weights: {}", name));
-    }
+    check({{"on_time", o.on_time},
+           {"late", o.late},
+           {"early", o.early},
+           {"waiting", o.waiting},
+           {"moving", o.moving},
+           {"blocking", o.blocking}},
+          "operator_weights");
   }
 
   void Fault(const FaultSpec& f) const {
