@@ -207,11 +207,11 @@ RunResult RunScenario(const network::Scenario& file_scenario, const RunRequest& 
         "are",
         scenario.source_path);
   }
-  if (scenario.demand.poisson && !scenario.demand.manifest.empty()) {
+  if (scenario.demand.poisson && !scenario.demand.manifest_path.empty()) {
     core::Log(core::LogLevel::kWarning,
-              "{}: demand: poisson: true draws the rate demand only; the {} bags of the manifest (or of "
-              "demand.flights) arrive at their given times, whatever the seed",
-              scenario.source_path, scenario.demand.manifest.size());
+              "{}: demand: poisson: true draws the rates and demand.flights only; the {} bags of the "
+              "manifest '{}' arrive at their given times, whatever the seed",
+              scenario.source_path, scenario.demand.manifest.size(), scenario.demand.manifest_path);
   }
   const bool reroute = controller == kSumoReroute;
   if (reroute && plant != "sumo") {

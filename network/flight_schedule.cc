@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 #include <fmt/format.h>
@@ -129,20 +130,44 @@ std::vector<int> SmoothRoundRobin(const std::vector<double>& weights, int n) {
   return picks;
 }
 
-std::vector<ManifestBag> FlightBags(const Flight& flight, const CheckinRules& rules) {
-  const auto& shares = flight.shares.empty() ? rules.shares : flight.shares;
+namespace {
+
+const std::vector<std::pair<std::string, double>>& SharesOf(const Flight& flight, const CheckinRules& rules) {
+  return flight.shares.empty() ? rules.shares : flight.shares;
+}
+
+std::vector<double> WeightsOf(const std::vector<std::pair<std::string, double>>& shares) {
   std::vector<double> weights;
   for (const auto& share : shares) weights.push_back(share.second);
-  const std::vector<int> station = SmoothRoundRobin(weights, flight.bags);
-  const double lo = flight.departure_s - rules.open_before_s;
-  const double mode = flight.departure_s - rules.peak_before_s;
-  const double hi = flight.departure_s - rules.close_before_s;
+  return weights;
+}
+
+// A flight's check-in curve: the triangular distribution on [lo, hi] with mode `mode`.
+struct CheckinCurve {
+  double lo, mode, hi;
+  CheckinCurve(const Flight& f, const CheckinRules& rules)
+      : lo(f.departure_s - rules.open_before_s),
+        mode(f.departure_s - rules.peak_before_s),
+        hi(f.departure_s - rules.close_before_s) {}
+  double ArrivalAt(double p) const { return std::max(0.0, TriangularQuantile(p, lo, mode, hi)); }
+};
+
+void SortByArrival(std::vector<ManifestBag>* bags) {
+  std::stable_sort(bags->begin(), bags->end(),
+                   [](const ManifestBag& a, const ManifestBag& b) { return a.arrival_s < b.arrival_s; });
+}
+
+}  // namespace
+
+std::vector<ManifestBag> FlightBags(const Flight& flight, const CheckinRules& rules) {
+  const auto& shares = SharesOf(flight, rules);
+  const std::vector<int> station = SmoothRoundRobin(WeightsOf(shares), flight.bags);
+  const CheckinCurve curve(flight, rules);
   std::vector<ManifestBag> bags;
   for (int i = 0; i < flight.bags; ++i) {
-    const double p = (i + 0.5) / flight.bags;
-    bags.push_back(
-        {fmt::format("{}-{}", flight.id, i + 1), std::max(0.0, TriangularQuantile(p, lo, mode, hi)),
-         shares[static_cast<std::size_t>(station[static_cast<std::size_t>(i)])].first, flight.station});
+    bags.push_back({fmt::format("{}-{}", flight.id, i + 1), curve.ArrivalAt((i + 0.5) / flight.bags),
+                    shares[static_cast<std::size_t>(station[static_cast<std::size_t>(i)])].first,
+                    flight.station});
   }
   return bags;
 }
@@ -152,8 +177,32 @@ std::vector<ManifestBag> ScheduleBags(const FlightSchedule& schedule) {
   for (const Flight& f : schedule.flights) {
     for (ManifestBag& bag : FlightBags(f, schedule.checkin)) bags.push_back(std::move(bag));
   }
-  std::stable_sort(bags.begin(), bags.end(),
-                   [](const ManifestBag& a, const ManifestBag& b) { return a.arrival_s < b.arrival_s; });
+  SortByArrival(&bags);
+  return bags;
+}
+
+std::vector<ManifestBag> DrawScheduleBags(const FlightSchedule& schedule, std::uint64_t seed) {
+  std::mt19937_64 rng(seed * 0xD1B54A32D192ED03ULL + 0x8CB92BA72F3D8DD7ULL);
+  std::vector<ManifestBag> bags;
+  for (const Flight& f : schedule.flights) {
+    const auto& shares = SharesOf(f, schedule.checkin);
+    const std::vector<double> weights = WeightsOf(shares);
+    std::discrete_distribution<std::size_t> station(weights.begin(), weights.end());
+    std::uniform_real_distribution<double> quantile(0.0, 1.0);
+    const CheckinCurve curve(f, schedule.checkin);
+    const long n = f.bags > 0 ? std::poisson_distribution<long>(f.bags)(rng) : 0;
+    std::vector<ManifestBag> flight;
+    for (long i = 0; i < n; ++i) {
+      const double at = curve.ArrivalAt(quantile(rng));
+      flight.push_back({"", at, shares[station(rng)].first, f.station});
+    }
+    SortByArrival(&flight);
+    for (std::size_t i = 0; i < flight.size(); ++i) {
+      flight[i].id = fmt::format("{}-{}", f.id, i + 1);
+      bags.push_back(std::move(flight[i]));
+    }
+  }
+  SortByArrival(&bags);
   return bags;
 }
 

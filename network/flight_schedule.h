@@ -2,11 +2,12 @@
 /// \file
 /// A departure schedule (FlightSchedule, network/scenario.h) turned into make-up windows and a bag manifest
 /// (docs/scenario-format.md,
-/// "`demand.flights`"). Pure functions on plain data, deterministic and without randomness: bag i of a
-/// flight of n bags arrives at the quantile (i + ½) / n of the flight's check-in curve, and takes the loading
-/// station a smooth weighted round robin of the shares picks. A scenario section (`demand.flights`) and the
-/// airport generator both build on it.
+/// "`demand.flights`"). Pure functions on plain data: bag i of a flight of n bags arrives at the quantile
+/// (i + ½) / n of the flight's check-in curve, and takes the loading station a smooth weighted round robin of
+/// the shares picks; the one random function, DrawScheduleBags, is the seeded draw the SUMO plant releases
+/// under `demand.poisson`. A scenario section (`demand.flights`) and the airport generator both build on it.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,13 @@ std::vector<ManifestBag> FlightBags(const Flight& flight, const CheckinRules& ru
 
 /// Every flight's bags (FlightBags), in arrival order (ties: the flights' order).
 std::vector<ManifestBag> ScheduleBags(const FlightSchedule& schedule);
+
+/// A seeded draw of the schedule's bags, which the SUMO plant releases instead of ScheduleBags' under
+/// `demand.poisson: true` (docs/scenario-format.md, "`demand.flights`"): per flight a Poisson number of bags
+/// with mean its `bags`, each at an independent draw of the check-in curve (clamped to t = 0) and at a
+/// loading station drawn with the shares' probabilities; ids "<flight>-<i + 1>" in arrival order within the
+/// flight, all bags in arrival order (ties: the flights' order). The same seed gives the same bags.
+std::vector<ManifestBag> DrawScheduleBags(const FlightSchedule& schedule, std::uint64_t seed);
 
 /// The rule a schedule breaks on its own (not against a scenario), "" when none: offsets within their
 /// bounds, check-in open > peak ≥ … ≥ close, make-up open > close, check-in closing before the make-up

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "network/flight_schedule.h"
+
 namespace bagflow::sumo_plant {
 namespace {
 
@@ -20,11 +22,15 @@ BagRelease::BagRelease(const network::Scenario& scenario, const model::DemandInd
       poisson_(scenario.demand.poisson),
       rng_(seed * 0x9E3779B97F4A7C15ULL + 0x5BD1E995ULL),
       integral_(demand.size(), 0.0),
-      released_(demand.size(), 0) {
-  for (const network::ManifestBag& bag : scenario.demand.manifest) {
-    manifest_pair_.push_back(
-        demand.Find(scenario.StationIndex(bag.origin), scenario.StationIndex(bag.destination)));
-  }
+      released_(demand.size(), 0),
+      released_manifest_(poisson_ && !scenario.demand.flights.flights.empty()
+                             ? network::DrawScheduleBags(scenario.demand.flights, seed)
+                             : scenario.demand.manifest) {
+  const auto pair_of = [&](const network::ManifestBag& bag) {
+    return demand.Find(scenario.StationIndex(bag.origin), scenario.StationIndex(bag.destination));
+  };
+  for (const network::ManifestBag& bag : scenario.demand.manifest) manifest_pair_.push_back(pair_of(bag));
+  for (const network::ManifestBag& bag : released_manifest_) released_pair_.push_back(pair_of(bag));
 }
 
 std::vector<ReleasedBag> BagRelease::Initial(const Eigen::VectorXd& initial_bags) {
@@ -47,16 +53,20 @@ std::vector<ReleasedBag> BagRelease::Initial(const Eigen::VectorXd& initial_bags
 std::vector<ReleasedBag> BagRelease::Step(int k, const Eigen::VectorXd& demand_bags_per_s) {
   const double t_k = k * dt_s_;
   const double t_end = (k + 1) * dt_s_;
-  // The manifest's bags of this step, and their part of the rates.
-  std::vector<std::vector<ReleasedBag>> by_pair(demand_bags_per_s.size());
+  const auto in_index = [&](int pair) { return pair >= 0 && pair < demand_bags_per_s.size(); };
+  // The scenario manifest's part of the rates (both lists are sorted by arrival).
   Eigen::VectorXd manifest_rate = Eigen::VectorXd::Zero(demand_bags_per_s.size());
-  const auto& manifest = scenario_.demand.manifest;  // sorted by arrival
-  while (next_manifest_ < manifest.size() && manifest[next_manifest_].arrival_s < t_end) {
-    const int pair = manifest_pair_[next_manifest_];
-    const network::ManifestBag& bag = manifest[next_manifest_++];
-    if (pair < 0 || pair >= demand_bags_per_s.size()) continue;
-    by_pair[pair].push_back({pair, Rounded(std::max(bag.arrival_s, t_k)), bag.id});
-    manifest_rate[pair] += 1.0 / dt_s_;
+  const auto& manifest = scenario_.demand.manifest;
+  for (; next_manifest_ < manifest.size() && manifest[next_manifest_].arrival_s < t_end; ++next_manifest_) {
+    if (const int pair = manifest_pair_[next_manifest_]; in_index(pair)) manifest_rate[pair] += 1.0 / dt_s_;
+  }
+  // The released manifest's bags of this step.
+  std::vector<std::vector<ReleasedBag>> by_pair(demand_bags_per_s.size());
+  for (; next_released_ < released_manifest_.size() && released_manifest_[next_released_].arrival_s < t_end;
+       ++next_released_) {
+    const network::ManifestBag& bag = released_manifest_[next_released_];
+    if (const int pair = released_pair_[next_released_]; in_index(pair))
+      by_pair[pair].push_back({pair, Rounded(std::max(bag.arrival_s, t_k)), bag.id});
   }
   for (int i = 0; i < demand_bags_per_s.size(); ++i) {
     std::vector<ReleasedBag>& bags = by_pair[i];

@@ -6,7 +6,9 @@
 /// The engine gives a plant the realised demand of each step as rates (bags/s per demand pair: the nominal
 /// profiles, the manifest's bags averaged over the step, the disturbance). A SUMO plant needs single bags:
 /// - **manifest bags** arrive at their own times with their own ids (the step's average of them is taken back
-///   out of the rates);
+///   out of the rates); a departure schedule's bags under `demand: poisson: true` are instead a seeded draw
+///   (network::DrawScheduleBags), released in place of the schedule's expected bags, whose average the rates
+///   (and the controllers' forecast) hold;
 /// - **the rest of the rates**, by default deterministically: per pair the integral of the rate releases a
 ///   bag each time it passes a whole number (within 1e-9), at the time within the step it does so, so totals
 ///   are exact; with the scenario's `demand: poisson: true`, as a Poisson process of that rate (per pair and
@@ -54,10 +56,14 @@ class BagRelease {
   double dt_s_;
   bool poisson_;
   std::mt19937_64 rng_;
-  std::vector<double> integral_;    ///< per pair: bags due from the rates, in exact arithmetic
-  std::vector<int> released_;       ///< per pair: bags released from the rates
-  std::vector<int> manifest_pair_;  ///< per manifest bag: its pair, -1 when none
-  std::size_t next_manifest_ = 0;   ///< first manifest bag not released yet
+  std::vector<double> integral_;  ///< per pair: bags due from the rates, in exact arithmetic
+  std::vector<int> released_;     ///< per pair: bags released from the rates
+  /// The bags released: the scenario's manifest, or the seeded draw of its schedule.
+  std::vector<network::ManifestBag> released_manifest_;
+  std::vector<int> manifest_pair_;  ///< per scenario manifest bag: its pair, -1 when none
+  std::vector<int> released_pair_;  ///< per released manifest bag: its pair, -1 when none
+  std::size_t next_manifest_ = 0;   ///< first scenario manifest bag not taken out of the rates yet
+  std::size_t next_released_ = 0;   ///< first released manifest bag not released yet
 };
 
 }  // namespace bagflow::sumo_plant

@@ -83,6 +83,54 @@ TEST(FlightSchedule, BagsArriveAtTheCurvesMidQuantiles) {
   EXPECT_EQ(early[1].origin, "B");
 }
 
+TEST(FlightSchedule, ADrawHasPoissonCountsTheCurvesArrivalsAndTheShares) {
+  // Departure 1000, check-in on [100, 700] peaking at 400 (half the mass either side); shares A 3 : B 1.
+  const FlightSchedule schedule{{800, 200},
+                                {900, 600, 300, {{"A", 3}, {"B", 1}}},
+                                {{"F", "U", 1000, 50, {}}, {"G", "V", 1100, 20, {}}}};
+  const int seeds = 200;
+  double f_bags = 0, g_bags = 0, before_peak = 0, at_a = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const std::vector<ManifestBag> bags = DrawScheduleBags(schedule, seed);
+    std::map<std::string, int> next = {{"F", 1}, {"G", 1}};
+    for (std::size_t i = 0; i < bags.size(); ++i) {
+      const ManifestBag& b = bags[i];
+      if (i > 0) {
+        EXPECT_LE(bags[i - 1].arrival_s, b.arrival_s);  // in arrival order
+      }
+      const std::string flight = b.id.substr(0, 1);
+      EXPECT_EQ(b.id, flight + "-" + std::to_string(next[flight]++));  // numbered in arrival order
+      EXPECT_EQ(b.destination, flight == "F" ? "U" : "V");
+      const double lo = flight == "F" ? 100 : 200;
+      EXPECT_GE(b.arrival_s, lo);
+      EXPECT_LE(b.arrival_s, lo + 600);
+      if (flight == "F") {
+        ++f_bags;
+        before_peak += b.arrival_s < 400;
+        at_a += b.origin == "A";
+      } else {
+        ++g_bags;
+      }
+    }
+  }
+  // Mean counts within 4 standard errors of the flights' bags (Poisson: variance = mean); F's arrivals
+  // before the peak and at A within 4 standard errors of 1/2 and 3/4.
+  EXPECT_NEAR(f_bags / seeds, 50, 4 * std::sqrt(50.0 / seeds));
+  EXPECT_NEAR(g_bags / seeds, 20, 4 * std::sqrt(20.0 / seeds));
+  EXPECT_NEAR(before_peak / f_bags, 0.5, 4 * std::sqrt(0.25 / f_bags));
+  EXPECT_NEAR(at_a / f_bags, 0.75, 4 * std::sqrt(0.75 * 0.25 / f_bags));
+  // One seed, one day; another seed, another.
+  const auto same = [](const std::vector<ManifestBag>& a, const std::vector<ManifestBag>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].id != b[i].id || a[i].arrival_s != b[i].arrival_s || a[i].origin != b[i].origin) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(same(DrawScheduleBags(schedule, 7), DrawScheduleBags(schedule, 7)));
+  EXPECT_FALSE(same(DrawScheduleBags(schedule, 7), DrawScheduleBags(schedule, 8)));
+}
+
 TEST(FlightSchedule, AScheduleDrawsAtMostTenMillionBags) {
   FlightSchedule schedule{{800, 200}, {900, 600, 300, {{"A", 1}}}, {}};
   for (int i = 0; i < 11; ++i) schedule.flights.push_back({"F" + std::to_string(i), "U", 1000, 1000000, {}});

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "model/demand.h"
 #include "model/node_model.h"
+#include "network/flight_schedule.h"
 #include "sumo_plant/bag_release.h"
 #include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
@@ -121,6 +123,34 @@ TEST(BagRelease, PoissonArrivalsHaveTheRateOnAverageAndFollowTheSeed) {
       if (i > 0 && step[i].pair == step[i - 1].pair) {
         EXPECT_GE(step[i].arrival_s, step[i - 1].arrival_s);
       }
+    }
+  }
+}
+
+TEST(BagRelease, UnderPoissonAScheduleReleasesTheSeedsDrawInsteadOfItsExpectedBags) {
+  Ch2 ch2;
+  ch2.scenario.demand.nominal.clear();
+  ch2.scenario.demand.initial_bags.clear();
+  network::FlightSchedule& schedule = ch2.scenario.demand.flights;
+  schedule = {{60, 5}, {70, 40, 10, {{"L1", 1}, {"L2", 1}}}, {{"F", "U1", 75, 30, {}}}};
+  ch2.scenario.demand.manifest = network::ScheduleBags(schedule);  // what the loader puts there
+  // Deterministic: the expected bags, at their times.
+  const std::vector<ReleasedBag> expected = ReleaseAll(ch2, 5);
+  ASSERT_EQ(expected.size(), 30u);
+  for (std::size_t b = 0; b < expected.size(); ++b)
+    EXPECT_EQ(expected[b].label, ch2.scenario.demand.manifest[b].id);
+  // Poisson: the seed's draw, and no bag besides it (the rates hold the expected bags' average, taken out).
+  ch2.scenario.demand.poisson = true;
+  for (std::uint64_t seed : {5u, 6u}) {
+    std::map<std::string, network::ManifestBag> drawn;  // by id (a step releases pair by pair)
+    for (const network::ManifestBag& bag : network::DrawScheduleBags(schedule, seed)) drawn[bag.id] = bag;
+    const std::vector<ReleasedBag> bags = ReleaseAll(ch2, seed);
+    ASSERT_EQ(bags.size(), drawn.size()) << seed;
+    for (const ReleasedBag& bag : bags) {
+      ASSERT_EQ(drawn.count(bag.label), 1u) << bag.label;
+      const network::ManifestBag& d = drawn.at(bag.label);
+      EXPECT_NEAR(bag.arrival_s, d.arrival_s, 1e-6);
+      EXPECT_EQ(bag.pair, ch2.Pair(d.origin, d.destination));
     }
   }
 }
