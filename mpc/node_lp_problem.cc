@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "model/node_limits.h"
 #include "model/node_occupancy.h"
+#include "network/calibration.h"
 
 namespace bagflow::mpc {
 namespace {
@@ -180,7 +181,11 @@ class NodeLpProblem::Builder {
       }
       if (dest < 0 || next == network::kUnreachable) continue;
       const double time_s = stations[st].out_time_s;  // the load time
-      const double rate = time_s > 0.0 ? stations[st].servers / time_s : m_.u_max_carts_per_s();
+      double rate = time_s > 0.0 ? stations[st].servers / time_s : m_.u_max_carts_per_s();
+      if (const network::Calibration* c = m_.scenario().calibration.get()) {
+        if (const network::StationCalibration* cal = c->Station(stations[st].id))
+          rate = std::min(rate, cal->out_rate_carts_per_s);  // what SUMO lets the station load (out[o])
+      }
       p_.supplies_.push_back({st, dest, -1, -1, (w.waiting + w.on_time) * next, rate * dt_ * next});
     }
   }

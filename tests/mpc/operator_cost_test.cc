@@ -7,6 +7,8 @@
 #include "model/node_plant.h"
 #include "mpc/node_lp_mpc.h"
 #include "mpc/node_lp_problem.h"
+#include "network/calibration.h"
+#include "network/scenario_loader.h"
 #include "tests/common/loaded_scenario.h"
 #include "tests/common/test_util.h"
 #include "tests/common/tiny_refuse.h"
@@ -105,6 +107,27 @@ TEST(OperatorCost, ABagMatchedWithAnEmptyAtTheHorizonsEndIsWorthTheWaitForTheNex
   const test::LoadedScenario<model::NodeModel> thesis("refuse-ring", test::kRefuseRing);
   const model::NodeCost cost(thesis.model);
   EXPECT_EQ(NodeLpProblem(thesis.model, cost, 4, 1000.0).num_cols(), ring.lp.num_cols() - 1);
+}
+
+// With a calibration the cap takes L's measured out-rate when it is below the nominal 1 cart/s: 0.5 × 6 s.
+TEST(OperatorCost, TheMatchedBagsCapIsTheCalibratedOutRateWhenLower) {
+  network::Scenario s = network::LoadScenarioFromString(OperatorRing(), test::ScenarioPath("refuse-ring"));
+  auto c = std::make_shared<network::Calibration>();
+  c->stations = {{"L", 1.0, 0.5}};  // in 1.0, out 0.5 carts/s
+  s.calibration = c;
+  const network::NetworkGraph graph = network::NetworkGraph::Build(s);
+  const model::NodeModel model = model::NodeModel::Build(s, graph);
+  const model::NodeCost cost(model);
+  NodeLpProblem lp(model, cost, 4, 1000.0);
+  model::Observation obs = model::NodePlant(model).Observe();
+  lp.SetStep(obs, model::Forecast{});
+  lp.SetDelays(lp.DelaysAt(obs.state));
+  EXPECT_DOUBLE_EQ(lp.lp().col_upper[lp.num_cols() - 1], 3.0);
+  c->stations = {{"L", 1.0, 4.0}};  // above the nominal rate: the nominal stays
+  NodeLpProblem fast(model, cost, 4, 1000.0);
+  fast.SetStep(obs, model::Forecast{});
+  fast.SetDelays(fast.DelaysAt(obs.state));
+  EXPECT_DOUBLE_EQ(fast.lp().col_upper[fast.num_cols() - 1], 6.0);
 }
 
 // The closed loop on the ring: both bags delivered inside U's window [20, 60) s, every cart kept.
