@@ -32,18 +32,31 @@ NodeLimits NodeLimitsOf(const NodeModel& model) {
     limits.groups.push_back(std::move(out));
     limits.groups.push_back(std::move(in));
   }
+  // The routes leaving the end of link `id` (a track, or a station's out-link).
+  const auto leaving = [&](const std::string& id) {
+    std::vector<int> routes;
+    for (int i = 0; i < static_cast<int>(inputs.size()); ++i) {
+      if (inputs[i].kind == NodeInputKind::kRoute && links[inputs[i].from_link].id == id) routes.push_back(i);
+    }
+    return routes;
+  };
   for (const network::MergeCalibration& m : c->merges) {
     NodeInputGroup merge{fmt::format("merge[{}]", m.junction), {}, m.capacity_carts_per_s};
-    for (int i = 0; i < static_cast<int>(inputs.size()); ++i) {
-      if (inputs[i].kind != NodeInputKind::kRoute) continue;
-      const std::string& from = links[inputs[i].from_link].id;
-      for (const network::MergeInput& input : m.inputs) {
-        if (input.link == from) merge.inputs.push_back(i);
-      }
+    for (const network::MergeInput& input : m.inputs) {
+      for (int i : leaving(input.link)) merge.inputs.push_back(i);
     }
+    std::sort(merge.inputs.begin(), merge.inputs.end());
     limits.groups.push_back(std::move(merge));
+    if (m.yield) {
+      limits.yields.push_back({fmt::format("yield[{}]", m.junction), leaving(m.yield->minor),
+                               leaving(m.yield->major), m.yield->alone_carts_per_s, m.yield->block_s});
+    }
   }
   return limits;
+}
+
+double NodeYieldRow::MinorLimit(double major_carts_per_s) const {
+  return std::max(0.0, alone_carts_per_s * (1.0 - block_s * major_carts_per_s));
 }
 
 }  // namespace bagflow::model

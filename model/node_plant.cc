@@ -192,8 +192,8 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
   }
   refuse_early();  // the shortest route of an out-link's arrivals may be the refusing in-link
   // Each track's end within its discharge limit (u_max; with a calibration its saturation flow), and the
-  // calibration's groups within theirs (model/node_limits.h): what a group cuts from an out-link's end
-  // returns to its stack in Apply, as blocked flow there does.
+  // calibration's groups and yields within theirs (model/node_limits.h): what they cut from an out-link's
+  // end returns to its stack in Apply, as blocked flow there does.
   const NodeLimits limits = NodeLimitsOf(model_);
   for (std::size_t l = 0; l < by_track.size(); ++l) {
     if (!by_track[l].empty())
@@ -201,6 +201,13 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
   }
   for (const NodeInputGroup& group : limits.groups)
     report->unavailable_carts += CapSum(group.inputs, group.limit_carts_per_s * dt, &r);
+  // A priority merge's minor passes what its major leaves it (the major keeps its flow: it has the right of
+  // way).
+  for (const NodeYieldRow& yield : limits.yields) {
+    double major = 0.0;
+    for (int i : yield.major) major += r[i];
+    report->unavailable_carts += CapSum(yield.minor, yield.MinorLimit(major / dt) * dt, &r);
+  }
   // Faults: a closed track's carts wait; a station out of service dispatches nothing.
   for (int i = 0; i < r.size(); ++i) {
     const NodeInput& in = inputs[i];

@@ -156,9 +156,19 @@ class NodeLpProblem::Builder {
       for (int i : limits_.groups[g].inputs) groups_of_input_[i].push_back(g);
     }
     group_row_.assign(n, std::vector<int>(limits_.groups.size(), -1));
+    // A priority merge's minor: Σ minor + alone·block_s·Σ major ≤ alone (model/node_limits.h).
+    yields_of_input_.assign(p_.num_inputs_, {});
+    for (int y = 0; y < static_cast<int>(limits_.yields.size()); ++y) {
+      const model::NodeYieldRow& row = limits_.yields[y];
+      for (int i : row.minor) yields_of_input_[i].emplace_back(y, 1.0);
+      for (int i : row.major) yields_of_input_[i].emplace_back(y, row.alone_carts_per_s * row.block_s);
+    }
+    yield_row_.assign(n, std::vector<int>(limits_.yields.size(), -1));
     for (int j = 0; j < n; ++j) {
       for (std::size_t g = 0; g < limits_.groups.size(); ++g)
         group_row_[j][g] = AddRow(-kInfinity, limits_.groups[g].limit_carts_per_s);
+      for (std::size_t y = 0; y < limits_.yields.size(); ++y)
+        yield_row_[j][y] = AddRow(-kInfinity, limits_.yields[y].alone_carts_per_s);
     }
   }
 
@@ -256,6 +266,7 @@ class NodeLpProblem::Builder {
         Add(balance_row_[j][in.from_pair], col, dt_);  // (2.5), (2.9), (2.13): no queue on the out-link
       }
       for (int g : groups_of_input_[i]) Add(group_row_[j][g], col, 1.0);
+      for (const auto& [y, coefficient] : yields_of_input_[i]) Add(yield_row_[j][y], col, coefficient);
       AddTaps(i, j);
       if (const int u = unit_into_[in.to_link]; u >= 0) {
         Add(cap_row_[j][u], col, dt_);  // room at the start of the step
@@ -312,7 +323,8 @@ class NodeLpProblem::Builder {
   std::vector<int> unit_into_, unit_from_, return_dispatch_;
   std::vector<std::vector<int>> dyn_row_, balance_row_, occ_dyn_row_, cap_row_, discharge_row_;
   const model::NodeLimits limits_ = model::NodeLimitsOf(m_);
-  std::vector<std::vector<int>> groups_of_input_, group_row_;
+  std::vector<std::vector<int>> groups_of_input_, group_row_, yield_row_;
+  std::vector<std::vector<std::pair<int, double>>> yields_of_input_;  ///< per input: (yield, coefficient)
 };
 
 NodeLpProblem::NodeLpProblem(const model::NodeModel& model, const model::NodeCost& cost, int horizon_steps,

@@ -134,6 +134,7 @@ class CalibrationChecker {
       for (const std::string& link : it->inputs) {
         if (!inputs.count(link)) Fail(fmt::format("{}: input '{}' is missing", entry, link));
       }
+      if (m.yield) Yield(*m.yield, *it, entry + ": yield");
       if (std::abs(sum - m.capacity_carts_per_s) > kMergeSumTolerance * m.capacity_carts_per_s) {
         Fail(
             fmt::format("{}: the inputs' capacities sum to {} carts/s, not the merge's {} carts/s (within "
@@ -145,6 +146,24 @@ class CalibrationChecker {
       if (!seen.count(l.junction))
         Fail(fmt::format("merges: junction '{}' is missing; every merge has its capacity", l.junction));
     }
+  }
+
+  void Yield(const MergeYield& y, const MergeLayout& layout, const std::string& entry) const {
+    for (const auto& [link, key] : {std::pair{&y.minor, "minor"}, std::pair{&y.major, "major"}}) {
+      if (std::find(layout.inputs.begin(), layout.inputs.end(), *link) == layout.inputs.end()) {
+        Fail(fmt::format("{}: {} '{}' does not enter the junction; its inputs are {}", entry, key,
+                         core::Shortened(*link), fmt::join(layout.inputs, ", ")));
+      }
+    }
+    if (y.minor == y.major)
+      Fail(fmt::format("{}: minor and major are both '{}'; they are two inputs", entry,
+                       core::Shortened(y.minor)));
+    if (layout.inputs.size() != 2) {
+      Fail(fmt::format("{}: the junction has {} inputs; a yield is for a merge of two", entry,
+                       layout.inputs.size()));
+    }
+    Bounded(y.alone_carts_per_s, "calibration.rate_carts_per_s", entry + ": alone_carts_per_s");
+    Bounded(y.block_s, "calibration.block_s", entry + ": block_s");
   }
 
   void TravelTime(const TravelTimeCalibration& t) const {
@@ -277,6 +296,21 @@ std::vector<ModelFigure> ModelFigures(const Scenario& s, const Calibration& meas
                          has ? cal->inputs[i].capacity_carts_per_s : u_max,
                          m.inputs[i].capacity_carts_per_s});
     }
+    // The minor beside the major at each probe: what the model lets it pass there (a yield's row, else what
+    // the merge's capacity leaves, else u_max) against what SUMO passed.
+    if (!m.yield) continue;
+    for (const MergeYield::Probe& p : m.yield->probes) {
+      double model = u_max;
+      if (has && cal->yield) {
+        const MergeYield& y = *cal->yield;
+        model = std::max(0.0, y.alone_carts_per_s * (1.0 - y.block_s * p.major_carts_per_s));
+      } else if (has) {
+        model = std::clamp(cal->capacity_carts_per_s - p.major_carts_per_s, 0.0, u_max);
+      }
+      figures.push_back({fmt::format("merge {} {} beside {}/s", m.junction, m.yield->minor,
+                                     FormatNumber(p.major_carts_per_s)),
+                         "carts/s", model, p.minor_carts_per_s});
+    }
   }
   return figures;
 }
@@ -329,6 +363,11 @@ std::string CalibrationYaml(const Calibration& c) {
     for (const MergeInput& in : m.inputs) {
       y += fmt::format("      - {{link: {}, capacity_carts_per_s: {}}}\n", Quoted(in.link),
                        Six(in.capacity_carts_per_s));
+    }
+    if (m.yield) {
+      y += fmt::format("    yield: {{minor: {}, major: {}, alone_carts_per_s: {}, block_s: {}}}\n",
+                       Quoted(m.yield->minor), Quoted(m.yield->major), Six(m.yield->alone_carts_per_s),
+                       Six(m.yield->block_s));
     }
   }
   if (c.travel_time) {

@@ -38,11 +38,29 @@ struct MergeInput {
   double capacity_carts_per_s = 0.0;
 };
 
+/// The minor input of a priority merge and what the major's carts take from it (docs/calibration.md,
+/// "Merges"): the minor passes at most alone·(1 − block_s·q_major) carts/s, i.e.
+/// q_minor + alone·block_s·q_major ≤ alone, each major cart closing the junction to it for block_s seconds.
+struct MergeYield {
+  std::string minor;               ///< the input that gives way
+  std::string major;               ///< the input with the right of way
+  double alone_carts_per_s = 0.0;  ///< what the minor passes while the major is empty
+  double block_s = 0.0;            ///< minor time lost per major cart
+  struct Probe {
+    double major_carts_per_s = 0.0;  ///< what the major passed
+    double minor_carts_per_s = 0.0;  ///< what the saturated minor passed beside it
+  };
+  /// The experiments' probes, for calibrate's table (docs/calibration.md); not written to the file.
+  std::vector<Probe> probes = {};
+};
+
 /// A junction where two or more links enter (docs/calibration.md, "Merges"), with its capacity.
 struct MergeCalibration {
   std::string junction;
   double capacity_carts_per_s = 0.0;  ///< carts leaving the merge while every input is saturated
   std::vector<MergeInput> inputs;     ///< every link entering the junction, once each
+  std::optional<MergeYield> yield =
+      std::nullopt;  ///< a two-input merge whose major takes (nearly) all at saturation
 };
 
 /// The travel-time fit on all network traversals (docs/travel-time.md; the keys of travel_time_fit.yaml).

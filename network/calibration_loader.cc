@@ -41,13 +41,20 @@ Calibration ParseCalibration(const YAML::Node& doc, const std::string& source) {
                         t.Require<int>("capacity_carts"), t.Require<double>("jam_spacing_m")});
   });
   ForEachItem(root, "merges", [&](const Section& m) {
-    m.AllowOnly({"junction", "capacity_carts_per_s", "inputs"});
-    MergeCalibration merge{m.Require<std::string>("junction"), m.Require<double>("capacity_carts_per_s"), {}};
+    m.AllowOnly({"junction", "capacity_carts_per_s", "inputs", "yield"});
+    MergeCalibration merge{
+        m.Require<std::string>("junction"), m.Require<double>("capacity_carts_per_s"), {}, std::nullopt};
     if (!m.Has("inputs")) m.Fail(m.Path("inputs"), "is required");
     ForEachItem(m, "inputs", [&](const Section& in) {
       in.AllowOnly({"link", "capacity_carts_per_s"});
       merge.inputs.push_back({in.Require<std::string>("link"), in.Require<double>("capacity_carts_per_s")});
     });
+    if (m.Has("yield")) {
+      const Section y = m.Child("yield");
+      y.AllowOnly({"minor", "major", "alone_carts_per_s", "block_s"});
+      merge.yield = MergeYield{y.Require<std::string>("minor"), y.Require<std::string>("major"),
+                               y.Require<double>("alone_carts_per_s"), y.Require<double>("block_s")};
+    }
     c.merges.push_back(std::move(merge));
   });
   if (root.Has("travel_time")) {

@@ -66,6 +66,7 @@ const std::vector<Bound>& ScenarioBounds() {
       {"calibration.rate_carts_per_s", 1e-3, 1000, "carts/s"},
       {"calibration.capacity_carts", 1, 1e6, "carts"},
       {"calibration.jam_spacing_m", 0.01, 200, "m"},
+      {"calibration.block_s", 0, 1000, "s"},
       {"calibration.travel_time.traversals", 0, 1e9, ""},
       {"calibration.travel_time.density_per_m", 0, 100, "carts/m"},
       {"calibration.travel_time.discharge_carts_per_s", 0, 1000, "carts/s"},

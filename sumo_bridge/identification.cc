@@ -543,28 +543,29 @@ double EdgeLength(const ExportResult& exported, const std::string& id) {
   throw core::RuntimeError(fmt::format("calibrate: '{}' is not an exported edge", id));
 }
 
-// Every input fed as fast as SUMO inserts carts (one wanting to depart every SUMO step), all to one output,
-// on the exported network; a loop at each input's end counts the carts entering the junction.
-MergeMeasurement MeasureMerge(const network::Scenario& s, const network::MergeLayout& merge, int index,
+// One run of a merge on the exported network: input i fed with a cart every periods_s[i] seconds (0: not
+// fed), all to `output`; a loop at each input's end counts the carts entering the junction during
+// [warmup_s, warmup_s + window_s). The rates per input, in carts/s.
+std::vector<double> FeedMerge(const network::Scenario& s, const network::MergeLayout& merge,
+                              const std::string& output, const std::string& name,
+                              const std::vector<double>& periods_s, double window_s,
                               const ExportResult& exported, const IdentificationOptions& o) {
-  MergeMeasurement m;
-  m.junction = merge.junction;
-  m.output = MergeOutput(merge, exported);
-  const std::string name = fmt::format("merge{}", index);
   const std::string base = (std::filesystem::path(o.work_dir) / name).string();
   std::filesystem::copy_file(exported.net_path, base + ".net.xml",
                              std::filesystem::copy_options::overwrite_existing);
-  const double end_s = o.merge_warmup_s + o.merge_window_s;
+  const double end_s = o.merge_warmup_s + window_s;
   std::string routes = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<routes>\n";
   std::string add = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<additional>\n";
   for (std::size_t i = 0; i < merge.inputs.size(); ++i) {
     const std::string& in = merge.inputs[i];
-    routes +=
-        fmt::format("    <route id=\"r{}\" edges=\"{}\"/>\n", i, XmlEscape(RouteTo(in, m.output, exported)));
-    routes += fmt::format(
-        "    <flow id=\"f{0}\" type=\"dcv\" route=\"r{0}\" begin=\"0\" end=\"{1}\" period=\"{2}\" "
-        "departLane=\"0\" departPos=\"base\" departSpeed=\"max\"/>\n",
-        i, end_s, s.sumo.step_s);
+    if (periods_s[i] > 0.0) {
+      routes +=
+          fmt::format("    <route id=\"r{}\" edges=\"{}\"/>\n", i, XmlEscape(RouteTo(in, output, exported)));
+      routes += fmt::format(
+          "    <flow id=\"f{0}\" type=\"dcv\" route=\"r{0}\" begin=\"0\" end=\"{1}\" period=\"{2}\" "
+          "departLane=\"0\" departPos=\"base\" departSpeed=\"max\"/>\n",
+          i, end_s, periods_s[i]);
+    }
     add += fmt::format(
         "    <inductionLoop id=\"loop{}\" lane=\"{}_0\" pos=\"{}\" period=\"1e6\" file=\"NUL\"/>\n", i,
         XmlEscape(in), std::max(0.0, EdgeLength(exported, in) - kHoldBackM));
@@ -583,11 +584,70 @@ MergeMeasurement MeasureMerge(const network::Scenario& s, const network::MergeLa
     }
   }
   session.Close();
-  for (std::size_t i = 0; i < merge.inputs.size(); ++i) {
-    const double rate = counted[i].size() / o.merge_window_s;
-    m.inputs.push_back({merge.inputs[i], rate});
-    m.capacity_carts_per_s += rate;
+  std::vector<double> rates;
+  for (const std::set<std::string>& ids : counted) rates.push_back(ids.size() / window_s);
+  return rates;
+}
+
+// docs/calibration.md, "Merges": the minor of a two-input merge whose other input took at least
+// kMajorShare of it at saturation — alone (the major not fed), then with the major fed every 1 / q seconds
+// for each probe q; block_s is the least-squares slope of 1 − minor / alone against the major's flow over
+// the probes where the minor still passes at least a tenth of alone (the first probe always).
+constexpr double kMajorShare = 0.9;
+constexpr double kProbeRates[] = {0.05, 0.1, 0.2, 0.4};  // carts/s on the major
+
+std::optional<network::MergeYield> MeasureYield(const network::Scenario& s, const network::MergeLayout& merge,
+                                                const MergeMeasurement& saturated, int index,
+                                                const ExportResult& exported,
+                                                const IdentificationOptions& o) {
+  if (merge.inputs.size() != 2 || !(saturated.capacity_carts_per_s > 0.0)) return std::nullopt;
+  int major = -1;
+  for (int i = 0; i < 2; ++i) {
+    if (saturated.inputs[i].carts_per_s >= kMajorShare * saturated.capacity_carts_per_s) major = i;
   }
+  if (major < 0) return std::nullopt;
+  const int minor = 1 - major;
+  const double step = s.sumo.step_s;
+  const double window = 2.0 * o.merge_window_s;  // the slowest probe sends a cart every 20 s
+  std::vector<double> periods(2, 0.0);
+  periods[minor] = step;
+  network::MergeYield y;
+  y.minor = merge.inputs[minor];
+  y.major = merge.inputs[major];
+  y.alone_carts_per_s = FeedMerge(s, merge, saturated.output, fmt::format("merge{}-alone", index), periods,
+                                  window, exported, o)[minor];
+  if (!(y.alone_carts_per_s > 0.0)) return std::nullopt;
+  double xy = 0.0, xx = 0.0;
+  for (std::size_t k = 0; k < std::size(kProbeRates); ++k) {
+    periods[major] = 1.0 / kProbeRates[k];
+    const std::vector<double> rates = FeedMerge(
+        s, merge, saturated.output, fmt::format("merge{}-probe{}", index, k), periods, window, exported, o);
+    y.probes.push_back({rates[major], rates[minor]});
+    const double lost = 1.0 - rates[minor] / y.alone_carts_per_s;
+    if (k == 0 || rates[minor] >= 0.1 * y.alone_carts_per_s) {
+      xy += rates[major] * lost;
+      xx += rates[major] * rates[major];
+    }
+  }
+  y.block_s = xx > 0.0 ? std::max(0.0, xy / xx) : 0.0;
+  return y;
+}
+
+// Every input fed as fast as SUMO inserts carts (one wanting to depart every SUMO step), all to one output,
+// on the exported network; a loop at each input's end counts the carts entering the junction.
+MergeMeasurement MeasureMerge(const network::Scenario& s, const network::MergeLayout& merge, int index,
+                              const ExportResult& exported, const IdentificationOptions& o) {
+  MergeMeasurement m;
+  m.junction = merge.junction;
+  m.output = MergeOutput(merge, exported);
+  const std::vector<double> rates =
+      FeedMerge(s, merge, m.output, fmt::format("merge{}", index),
+                std::vector<double>(merge.inputs.size(), s.sumo.step_s), o.merge_window_s, exported, o);
+  for (std::size_t i = 0; i < merge.inputs.size(); ++i) {
+    m.inputs.push_back({merge.inputs[i], rates[i]});
+    m.capacity_carts_per_s += rates[i];
+  }
+  m.yield = MeasureYield(s, merge, m, index, exported, o);
   return m;
 }
 
@@ -614,8 +674,9 @@ network::Calibration CalibrationFrom(const network::Scenario& scenario, const Id
   for (const TrackMeasurement& t : measured.tracks)
     c.tracks.push_back({t.track_id, t.saturation_flow_carts_per_s, t.capacity_carts, t.jam_spacing_m});
   for (const MergeMeasurement& m : measured.merges) {
-    network::MergeCalibration merge{m.junction, m.capacity_carts_per_s, {}};
+    network::MergeCalibration merge{m.junction, m.capacity_carts_per_s, {}, std::nullopt};
     for (const MergeInputMeasurement& in : m.inputs) merge.inputs.push_back({in.link, in.carts_per_s});
+    merge.yield = m.yield;
     c.merges.push_back(std::move(merge));
   }
   return c;

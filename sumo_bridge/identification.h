@@ -13,11 +13,14 @@
 ///     rate), then released as the SUMO plant releases them — handled for the out-time, the farthest along
 ///     first, at most `servers` leaving at once — and counted past the station edge's end (the out rate).
 /// - **Merges**, one SUMO run each on the exported network: every input fed as fast as SUMO inserts carts,
-///   all to one output; the carts each input passes into the junction per second over a window.
+///   all to one output; the carts each input passes into the junction per second over a window. Where one
+///   of two inputs takes (nearly) everything, more runs measure the other's flow beside a major fed at a
+///   few rates (the yield).
 ///
 /// libsumo is a process-wide singleton: each run opens one SumoSession and closes it before the next (no
 /// other session may be open). No libsumo type appears here.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +71,8 @@ struct MergeMeasurement {
   std::string output;  ///< the edge every input was routed to
   std::vector<MergeInputMeasurement> inputs;
   double capacity_carts_per_s = 0.0;  ///< the inputs' sum
+  /// When one of two inputs takes ≥ 90 % at saturation: the other's yield to it, with the probes.
+  std::optional<network::MergeYield> yield;
 };
 
 struct Identification {

@@ -19,7 +19,7 @@ namespace {
 using test::kTriangle;
 
 struct Calibrated {
-  explicit Calibrated(bool with_calibration)
+  explicit Calibrated(bool with_calibration, bool with_yield = false)
       : scenario(network::LoadScenarioFromString(kTriangle, "t.yaml")) {
     if (with_calibration) {
       auto c = std::make_shared<network::Calibration>();
@@ -27,6 +27,7 @@ struct Calibrated {
       c->stations = {{"L", 1.0, 0.5}, {"U", 0.8, 0.9}};
       c->tracks = {{"AB", 2.0, 12, 2.0}, {"BC", 3.0, 15, 2.0}, {"CA", 3.0, 15, 2.0}};
       c->merges = {{"A", 1.5, {{"CA", 1.0}, {"L.out", 0.5}}}, {"C", 3.0, {{"BC", 3.0}, {"U.out", 0.0}}}};
+      if (with_yield) c->merges[1].yield = network::MergeYield{"BC", "U.out", 2.0, 2.0};
       network::ValidateCalibration(*c, scenario);
       scenario.calibration = c;
     }
@@ -89,6 +90,42 @@ TEST(NodeLimits, ThePlantDispatchesNoFasterThanTheStationsOutRate) {
     EXPECT_DOUBLE_EQ(r.realised_inputs[t.Input("dispatch[L, U]")], calibrated ? 0.5 : 5.0);
     EXPECT_DOUBLE_EQ(r.unavailable_carts, calibrated ? 4.5 : 0.0);
   }
+}
+
+// Merge C's minor BC yields to U's empties on U.out: BC passes at most 2·(1 − 2·q_U.out) carts/s.
+TEST(NodeLimits, AYieldRowTakesTheMinorsRoutesAndItsMajors) {
+  const Calibrated t(true, true);
+  const NodeLimits limits = NodeLimitsOf(*t.model);
+  ASSERT_EQ(limits.yields.size(), 1u);
+  const NodeYieldRow& y = limits.yields[0];
+  EXPECT_EQ(y.name, "yield[C]");
+  for (int i : y.minor) EXPECT_EQ(t.graph->links()[t.model->inputs()[i].from_link].id, "BC");
+  for (int i : y.major) EXPECT_EQ(t.graph->links()[t.model->inputs()[i].from_link].id, "U.out");
+  EXPECT_FALSE(y.minor.empty());
+  EXPECT_FALSE(y.major.empty());
+  EXPECT_DOUBLE_EQ(y.MinorLimit(0.0), 2.0);
+  EXPECT_DOUBLE_EQ(y.MinorLimit(0.25), 1.0);
+  EXPECT_DOUBLE_EQ(y.MinorLimit(0.8), 0.0);  // never below 0
+  EXPECT_TRUE(NodeLimitsOf(*Calibrated(true).model).yields.empty());
+}
+
+// Every input asked for 100 carts/s for 60 steps: in each step the minor passes no more than the major leaves
+// it, and the loaded carts that meet U's empties at C are held back at least once.
+TEST(NodeLimits, ThePlantLetsTheMinorPassOnlyWhatTheMajorLeavesIt) {
+  const Calibrated t(true, true);
+  const NodeYieldRow y = NodeLimitsOf(*t.model).yields.at(0);
+  NodePlant plant(*t.model);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(static_cast<int>(t.model->inputs().size()), 100.0);
+  int held = 0;
+  for (int k = 0; k < 60; ++k) {
+    const PlantStep r = plant.Step(u, Eigen::VectorXd::Zero(t.model->demand().size()));
+    double minor = 0.0, major = 0.0;
+    for (int i : y.minor) minor += r.realised_inputs[i];
+    for (int i : y.major) major += r.realised_inputs[i];
+    EXPECT_LE(minor, y.MinorLimit(major) + 1e-9) << "step " << k;
+    held += major > 0.0 && minor < 2.0 && y.MinorLimit(major) < 2.0 && minor > 0.0;
+  }
+  EXPECT_GT(held, 0);
 }
 
 }  // namespace

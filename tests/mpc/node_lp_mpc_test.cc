@@ -3,6 +3,7 @@
 #include "mpc/node_lp_mpc.h"
 
 #include <cmath>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -10,10 +11,14 @@
 #include "co_sim/engine.h"
 #include "co_sim/run.h"
 #include "model/demand.h"
+#include "model/node_limits.h"
 #include "model/node_plant.h"
 #include "mpc/node_heuristics.h"
+#include "mpc/node_lp_problem.h"
+#include "network/calibration.h"
 #include "network/scenario_loader.h"
 #include "tests/common/test_util.h"
+#include "tests/common/tiny_triangle.h"
 
 namespace bagflow::mpc {
 namespace {
@@ -407,6 +412,37 @@ TEST(NodeLpMpc, ASolveOverItsPivotBudgetEndsColdWithTheSameOptimum) {
   NodeLpMpcOptions bad;
   bad.dual_pivot_budget = 0;
   EXPECT_EQ(bad.Validate(), "dual_pivot_budget 0 must be >= 1");
+}
+
+// A calibrated merge yield (docs/calibration.md, "Merges") is one LP row per step: on the triangle, C's
+// minor BC yields to U.out with alone 2 carts/s and 2 s per major cart: q_BC + 4 q_U.out ≤ 2.
+TEST(NodeLpProblem, AMergeYieldIsOneRowPerStepWithTheMajorWeighted) {
+  network::Scenario s = network::LoadScenarioFromString(test::kTriangle, "t.yaml");
+  auto c = std::make_shared<network::Calibration>();
+  c->stations = {{"L", 1.0, 0.5}, {"U", 0.8, 0.9}};
+  c->merges = {{"C", 3.0, {{"BC", 3.0}, {"U.out", 0.0}}, network::MergeYield{"BC", "U.out", 2.0, 2.0}}};
+  s.calibration = c;
+  const network::NetworkGraph graph = network::NetworkGraph::Build(s);
+  const model::NodeModel model = model::NodeModel::Build(s, graph);
+  const model::NodeCost cost(model);
+  const int horizon = 3;
+  const NodeLpProblem lp(model, cost, horizon, 1000.0);
+  const model::NodeYieldRow y = model::NodeLimitsOf(model).yields.at(0);
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> a = lp.lp().constraints;
+  int rows = 0;
+  for (int row = 0; row < a.rows(); ++row) {
+    if (lp.lp().row_upper[row] != 2.0) continue;
+    std::map<int, double> entries;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(a, row); it; ++it)
+      entries[static_cast<int>(it.col())] = it.value();
+    for (int j = 0; j < horizon; ++j) {
+      std::map<int, double> expected;
+      for (int i : y.minor) expected[lp.InputCol(i, j)] = 1.0;
+      for (int i : y.major) expected[lp.InputCol(i, j)] = 4.0;
+      rows += entries == expected;
+    }
+  }
+  EXPECT_EQ(rows, horizon);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ Calibration TinyCalibration(const Scenario& s) {
   c.stations = {{"L", 0.8, 0.75}, {"U", 0.9, 0.7}};
   c.tracks = {{"AB", 3.77, 11, 1.6}, {"BA", 3.76, 11, 1.6}};
   c.merges = {{"A", 3.0, {{"BA", 2.0}, {"L.out", 1.0}}}, {"B", 3.5, {{"AB", 3.5}, {"U.out", 0.0}}}};
+  c.merges[1].yield = MergeYield{"U.out", "AB", 3.3, 2.5};
   c.travel_time = TravelTimeCalibration{"jam", 120, 0.625, 3.1, 0.5, 2.25, 0.4, 2.5};
   return c;
 }
@@ -77,6 +78,12 @@ TEST_F(CalibrationFile, WrittenTextReadsBackTheSameFigures) {
   ASSERT_EQ(c.merges.size(), 2u);
   EXPECT_EQ(c.merges[0].inputs[1].link, "L.out");
   EXPECT_DOUBLE_EQ(c.merges[1].inputs[1].capacity_carts_per_s, 0.0);
+  EXPECT_FALSE(c.merges[0].yield.has_value());
+  ASSERT_TRUE(c.merges[1].yield.has_value());
+  EXPECT_EQ(c.merges[1].yield->minor, "U.out");
+  EXPECT_EQ(c.merges[1].yield->major, "AB");
+  EXPECT_DOUBLE_EQ(c.merges[1].yield->alone_carts_per_s, 3.3);
+  EXPECT_DOUBLE_EQ(c.merges[1].yield->block_s, 2.5);
   ASSERT_TRUE(c.travel_time.has_value());
   EXPECT_EQ(c.travel_time->traversals, 120);
   EXPECT_DOUBLE_EQ(c.travel_time->bpr_beta, 2.5);
@@ -210,6 +217,14 @@ TEST_F(CalibrationFile, BadValuesAreRefusedNamingEntryValueAndRule) {
       {"capacity_carts_per_s: 3\n", "capacity_carts_per_s: 3.2\n",
        "cal.yaml: merges: 'A': the inputs' capacities sum to 3 carts/s, not the merge's 3.2 carts/s (within "
        "1 %)"},
+      {"minor: \"U.out\"", "minor: \"BA\"",
+       "cal.yaml: merges: 'B': yield: minor 'BA' does not enter the junction; its inputs are AB, U.out"},
+      {"minor: \"U.out\"", "minor: \"AB\"",
+       "cal.yaml: merges: 'B': yield: minor and major are both 'AB'; they are two inputs"},
+      {"block_s: 2.5", "block_s: -1", "cal.yaml: merges: 'B': yield: block_s -1 s must be in [0, 1000] s"},
+      {"alone_carts_per_s: 3.3", "alone_carts_per_s: 0",
+       "cal.yaml: merges: 'B': yield: alone_carts_per_s 0 carts/s must be in [0.001, 1000] carts/s"},
+      {"block_s: 2.5}", "block_s: 2.5, extra: 1}", "yield.extra: unknown key"},
       {"experiment: jam", "experiment: wave", "cal.yaml: travel_time: experiment 'wave' must be jam or ramp"},
       {"bpr_beta: 2.5", "bpr_beta: 0.1", "cal.yaml: travel_time: bpr_beta 0.1 must be in [0.5, 20]"},
   };

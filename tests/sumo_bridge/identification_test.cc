@@ -91,9 +91,23 @@ TEST(Identify, MergesShareWhatLeavesThem) {
     EXPECT_LT(m.capacity_carts_per_s, 10.0 / 1.6) << m.junction;
     // The station's out-spur has the right of way (docs/sumo-export.md, station_exit_priority).
     EXPECT_GT(m.inputs[1].carts_per_s, m.inputs[0].carts_per_s) << m.junction;
+    // It takes (nearly) all at saturation, so the track yields to it: alone below one lane's flow (a cart on
+    // a minor link slows to be able to stop until it sees the junction: 2.2 of 3.85 carts/s here), less
+    // beside a busier out-spur, each of its carts costing the track time.
+    ASSERT_TRUE(m.yield.has_value()) << m.junction;
+    EXPECT_EQ(m.yield->minor, m.inputs[0].link);
+    EXPECT_EQ(m.yield->major, m.inputs[1].link);
+    EXPECT_GT(m.yield->alone_carts_per_s, 0.4 * krauss) << m.junction;
+    EXPECT_LE(m.yield->alone_carts_per_s, 1.001 * krauss) << m.junction;
+    ASSERT_EQ(m.yield->probes.size(), 4u);
+    EXPECT_LT(m.yield->probes.back().minor_carts_per_s, m.yield->alone_carts_per_s) << m.junction;
+    EXPECT_GT(m.yield->probes.back().major_carts_per_s, 0.3) << m.junction;  // fed at 0.4
+    EXPECT_GT(m.yield->block_s, 0.0) << m.junction;
   }
   const network::Calibration c = CalibrationFrom(lab.scenario, id, 3);
   EXPECT_NO_THROW(network::ValidateCalibration(c, lab.scenario));
+  ASSERT_TRUE(c.merges[0].yield.has_value());
+  EXPECT_DOUBLE_EQ(c.merges[0].yield->block_s, id.merges[0].yield->block_s);
   EXPECT_EQ(c.layout_sha256, network::LayoutSha256(lab.scenario));
   EXPECT_EQ(c.seed, 3);
 }
