@@ -543,13 +543,20 @@ double EdgeLength(const ExportResult& exported, const std::string& id) {
   throw core::RuntimeError(fmt::format("calibrate: '{}' is not an exported edge", id));
 }
 
-// One run of a merge on the exported network: input i fed with a cart every periods_s[i] seconds (0: not
-// fed), all to `output`; a loop at each input's end counts the carts entering the junction during
-// [warmup_s, warmup_s + window_s). The rates per input, in carts/s.
+// What a merge experiment feeds into one input: nothing, a cart wanting to depart every SUMO step, or random
+// arrivals of `rate` carts/s (SUMO's flow `probability`, drawn each step with the run's seed).
+struct Feed {
+  enum Kind { kOff, kSaturated, kRandom } kind = kOff;
+  double rate_carts_per_s = 0.0;
+};
+
+// One run of a merge on the exported network: input i fed as feeds[i] says, all to `output`; a loop at each
+// input's end counts the carts entering the junction during [warmup_s, warmup_s + window_s). The rates per
+// input, in carts/s.
 std::vector<double> FeedMerge(const network::Scenario& s, const network::MergeLayout& merge,
                               const std::string& output, const std::string& name,
-                              const std::vector<double>& periods_s, double window_s,
-                              const ExportResult& exported, const IdentificationOptions& o) {
+                              const std::vector<Feed>& feeds, double window_s, const ExportResult& exported,
+                              const IdentificationOptions& o) {
   const std::string base = (std::filesystem::path(o.work_dir) / name).string();
   std::filesystem::copy_file(exported.net_path, base + ".net.xml",
                              std::filesystem::copy_options::overwrite_existing);
@@ -558,13 +565,16 @@ std::vector<double> FeedMerge(const network::Scenario& s, const network::MergeLa
   std::string add = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<additional>\n";
   for (std::size_t i = 0; i < merge.inputs.size(); ++i) {
     const std::string& in = merge.inputs[i];
-    if (periods_s[i] > 0.0) {
+    if (feeds[i].kind != Feed::kOff) {
       routes +=
           fmt::format("    <route id=\"r{}\" edges=\"{}\"/>\n", i, XmlEscape(RouteTo(in, output, exported)));
+      const std::string how = feeds[i].kind == Feed::kSaturated
+                                  ? fmt::format("period=\"{}\"", s.sumo.step_s)
+                                  : fmt::format("probability=\"{}\"", feeds[i].rate_carts_per_s);
       routes += fmt::format(
-          "    <flow id=\"f{0}\" type=\"dcv\" route=\"r{0}\" begin=\"0\" end=\"{1}\" period=\"{2}\" "
+          "    <flow id=\"f{0}\" type=\"dcv\" route=\"r{0}\" begin=\"0\" end=\"{1}\" {2} "
           "departLane=\"0\" departPos=\"base\" departSpeed=\"max\"/>\n",
-          i, end_s, periods_s[i]);
+          i, end_s, how);
     }
     add += fmt::format(
         "    <inductionLoop id=\"loop{}\" lane=\"{}_0\" pos=\"{}\" period=\"1e6\" file=\"NUL\"/>\n", i,
@@ -590,7 +600,7 @@ std::vector<double> FeedMerge(const network::Scenario& s, const network::MergeLa
 }
 
 // docs/calibration.md, "Merges": the minor of a two-input merge whose other input took at least
-// kMajorShare of it at saturation — alone (the major not fed), then with the major fed every 1 / q seconds
+// kMajorShare of it at saturation — alone (the major not fed), then with random major arrivals of q carts/s
 // for each probe q; block_s is the least-squares slope of 1 − minor / alone against the major's flow over
 // the probes where the minor still passes at least a tenth of alone (the first probe always).
 constexpr double kMajorShare = 0.9;
@@ -607,21 +617,20 @@ std::optional<network::MergeYield> MeasureYield(const network::Scenario& s, cons
   }
   if (major < 0) return std::nullopt;
   const int minor = 1 - major;
-  const double step = s.sumo.step_s;
-  const double window = 2.0 * o.merge_window_s;  // the slowest probe sends a cart every 20 s
-  std::vector<double> periods(2, 0.0);
-  periods[minor] = step;
+  const double window = 4.0 * o.merge_window_s;  // the slowest probe sends a cart every 20 s on average
+  std::vector<Feed> feeds(2);
+  feeds[minor].kind = Feed::kSaturated;
   network::MergeYield y;
   y.minor = merge.inputs[minor];
   y.major = merge.inputs[major];
-  y.alone_carts_per_s = FeedMerge(s, merge, saturated.output, fmt::format("merge{}-alone", index), periods,
+  y.alone_carts_per_s = FeedMerge(s, merge, saturated.output, fmt::format("merge{}-alone", index), feeds,
                                   window, exported, o)[minor];
   if (!(y.alone_carts_per_s > 0.0)) return std::nullopt;
   double xy = 0.0, xx = 0.0;
   for (std::size_t k = 0; k < std::size(kProbeRates); ++k) {
-    periods[major] = 1.0 / kProbeRates[k];
+    feeds[major] = {Feed::kRandom, kProbeRates[k]};
     const std::vector<double> rates = FeedMerge(
-        s, merge, saturated.output, fmt::format("merge{}-probe{}", index, k), periods, window, exported, o);
+        s, merge, saturated.output, fmt::format("merge{}-probe{}", index, k), feeds, window, exported, o);
     y.probes.push_back({rates[major], rates[minor]});
     const double lost = 1.0 - rates[minor] / y.alone_carts_per_s;
     if (k == 0 || rates[minor] >= 0.1 * y.alone_carts_per_s) {
@@ -640,9 +649,9 @@ MergeMeasurement MeasureMerge(const network::Scenario& s, const network::MergeLa
   MergeMeasurement m;
   m.junction = merge.junction;
   m.output = MergeOutput(merge, exported);
-  const std::vector<double> rates =
-      FeedMerge(s, merge, m.output, fmt::format("merge{}", index),
-                std::vector<double>(merge.inputs.size(), s.sumo.step_s), o.merge_window_s, exported, o);
+  const std::vector<double> rates = FeedMerge(s, merge, m.output, fmt::format("merge{}", index),
+                                              std::vector<Feed>(merge.inputs.size(), {Feed::kSaturated, 0.0}),
+                                              o.merge_window_s, exported, o);
   for (std::size_t i = 0; i < merge.inputs.size(); ++i) {
     m.inputs.push_back({merge.inputs[i], rates[i]});
     m.capacity_carts_per_s += rates[i];
