@@ -3,6 +3,7 @@
 // aggregate.csv. As root, OpenMPI needs OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (set
 // here for every user: they change nothing for others).
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -27,6 +28,10 @@ CliRun In(const std::string& dir, std::vector<std::string> argv, const std::stri
   options.output_path = dir + "/" + log;
   options.working_dir = dir;
   options.environment = {{"OMPI_ALLOW_RUN_AS_ROOT", "1"}, {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"}};
+  // Under scripts/sanitize.sh: OpenMPI's libraries have no frame pointers, so LeakSanitizer's fast unwinder
+  // ends their allocations' stacks in "<unknown module>"; the slow one lets scripts/lsan.supp see libmpi.
+  if (const char* asan = std::getenv("ASAN_OPTIONS"); asan != nullptr)
+    options.environment.emplace_back("ASAN_OPTIONS", std::string(asan) + ":fast_unwind_on_malloc=0");
   return test::RunLogged(options);
 }
 
