@@ -75,7 +75,7 @@ void CheckDocument(const YAML::Node& doc, const std::string& source) {
   auto fail = [&](const YAML::Node& at, const std::string& path, const std::string& rule) {
     const int line = at.Mark().line;
     throw core::InputError(source, fmt::format("{}{}{}", line >= 0 ? fmt::format("line {}: ", line + 1) : "",
-                                               path.empty() ? "" : path + ": ", rule));
+                                               path.empty() ? "" : core::Shortened(path) + ": ", rule));
   };
   while (!stack.empty()) {
     const Item item = std::move(stack.back());

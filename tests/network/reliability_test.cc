@@ -159,6 +159,13 @@ TEST(Reliability, AnIdWithALineBreakStaysOnOneLine) {
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
+// A fuzzing find: a key holding a control character, given twice, was echoed raw into a two-line message.
+TEST(Reliability, ADuplicateKeyWithAControlCharacterStaysOnOneLine) {
+  const std::string message = ErrorOf("name: tiny\n\"x\\ny\": 1\n\"x\\ny\": 2\n");  // a key "x<LF>y", twice
+  EXPECT_THAT(message, HasSubstr("the key is given twice")) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
 TEST(Reliability, DuplicateKeyNamesBothLines) {
   const std::string message = ErrorOf(Replace(kNode, "view: node", "view: node\nview: link"));
   EXPECT_THAT(message,
