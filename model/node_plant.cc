@@ -34,7 +34,7 @@ int NodePlant::DemandPairOf(int station, int destination) const {
   return pair;
 }
 
-NodePlant::NodePlant(const NodeModel& model) : model_(model) {
+NodePlant::NodePlant(const NodeModel& model) : model_(model), limits_(NodeLimitsOf(model)) {
   const network::Scenario& s = model.scenario();
   x_ = Eigen::VectorXd::Zero(static_cast<int>(model.states().size()));
   for (const auto& [id, carts] : s.carts.initial_by_station) {
@@ -194,7 +194,7 @@ Eigen::VectorXd NodePlant::Requests(const Eigen::VectorXd& u, const Eigen::Vecto
   // Each track's end within its discharge limit (u_max; with a calibration its saturation flow), and the
   // calibration's groups and yields within theirs (model/node_limits.h): what they cut from an out-link's
   // end returns to its stack in Apply, as blocked flow there does.
-  const NodeLimits limits = NodeLimitsOf(model_);
+  const NodeLimits& limits = limits_;
   for (std::size_t l = 0; l < by_track.size(); ++l) {
     if (!by_track[l].empty())
       report->unavailable_carts += CapSum(by_track[l], limits.discharge_carts_per_s[l] * dt, &r);

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "model/controller.h"
+#include "model/node_limits.h"
 #include "model/node_model.h"
 #include "model/plant.h"
 
@@ -71,6 +72,7 @@ class NodePlant : public Plant {
   int DemandPairOf(int station, int destination) const;
 
   const NodeModel& model_;
+  NodeLimits limits_;  ///< NodeLimitsOf(model_): fixed for the run, so built once
   int step_ = 0;
   Eigen::VectorXd x_;
   std::vector<Eigen::VectorXd> transit_;
